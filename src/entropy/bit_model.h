@@ -1,0 +1,40 @@
+// Adaptive binary probability model, shared by the range encoder and decoder.
+//
+// The engine layer of docs/style.md: it knows bits and probabilities, nothing of meshes.
+// Written by hand because the coder is the product: no packaged library offers an adaptive
+// binary range coder whose decoder can stop and resume at any event boundary (docs/FORMAT.md §4).
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+namespace salient::entropy {
+
+inline constexpr int kProbBits = 15;
+inline constexpr uint32_t kProbOne = 1u << kProbBits;  // probabilities are in (0, kProbOne)
+
+/// P(bit == 0) in kProbBits fixed point, with a rate that starts fast and settles: the first
+/// few symbols move the estimate a lot, later ones refine it (a count-based two-speed scheme).
+struct BitModel {
+  uint16_t p0 = kProbOne / 2;
+  uint8_t count = 0;
+
+  void update(int bit) {
+    static constexpr std::array<uint8_t, 16> kShift = {2, 3, 3, 4, 4, 4, 5, 5, 5, 5, 5, 6, 6, 6, 6, 7};
+    const int shift = kShift[count];
+    if (count < kShift.size() - 1) ++count;
+    if (bit) {
+      p0 -= p0 >> shift;
+    } else {
+      p0 += (kProbOne - p0) >> shift;
+    }
+    // Keep both symbols codable: the engine needs 0 < p0 < kProbOne with margin.
+    if (p0 < 31) p0 = 31;
+    if (p0 > kProbOne - 31) p0 = kProbOne - 31;
+  }
+};
+
+/// Information content, -log2(p), of coding a symbol whose probability is p (fixed point).
+double cost_bits(uint32_t p);
+
+}  // namespace salient::entropy

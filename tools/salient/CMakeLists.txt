@@ -1,0 +1,5 @@
+add_executable(salient
+  main.cpp
+)
+target_include_directories(salient PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(salient PRIVATE salient::salient CLI11::CLI11 fmt::fmt)
