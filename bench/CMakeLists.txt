@@ -1,0 +1,1 @@
+# Benchmarks (Google Benchmark); the comparison scripts beside them run the competitor too.
