@@ -21,9 +21,7 @@ add_library(salient::decoder ALIAS salient_decoder)
 # --- salient::encoder: everything the encoder adds.
 add_library(salient_encoder
   entropy/range_encoder.cpp
-  bitstream/header_writer.cpp
   codec/encoder.cpp
-  codec/reconstruction.cpp
 )
 target_include_directories(salient_encoder
   PUBLIC ${PROJECT_SOURCE_DIR}/include

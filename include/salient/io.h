@@ -23,6 +23,8 @@ Expected<Mesh> read_mesh(const std::string& path, ReadReport* report = nullptr);
 Expected<Mesh> read_ply(const std::vector<uint8_t>& bytes, ReadReport* report = nullptr);
 Expected<Mesh> read_off(const std::vector<uint8_t>& bytes, ReadReport* report = nullptr);
 Expected<Mesh> read_obj(const std::string& path, ReadReport* report = nullptr);
+/// OBJ from bytes already in memory (read_obj and read_mesh use it after read_file).
+Expected<Mesh> read_obj_bytes(const std::vector<uint8_t>& bytes, ReadReport* report = nullptr);
 
 enum class PlyEncoding : uint8_t { kBinaryLittleEndian, kAscii };
 

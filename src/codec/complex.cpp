@@ -1,1 +1,115 @@
-// placeholder: being written
+#include "codec/complex.h"
+
+#include <algorithm>
+#include <cassert>
+
+namespace salient::codec {
+
+void Complex::reset(const kdtree::Box& root, uint32_t count) {
+  nodes_.clear();
+  tris_.clear();
+  edges_ = 0;
+  if (count == 0) return;
+  Node n;
+  n.box = root;
+  n.count = count;
+  nodes_.push_back(std::move(n));
+}
+
+std::array<NodeId, 2> Complex::others(TriId t, NodeId c) const {
+  const auto& v = tris_[t.value].v;
+  if (v[0] == c) return {v[1], v[2]};
+  if (v[1] == c) return {v[2], v[0]};
+  return {v[0], v[1]};
+}
+
+TriId Complex::add_tri(NodeId a, NodeId b, NodeId c, uint8_t orient) {
+  const TriId id(static_cast<uint32_t>(tris_.size()));
+  tris_.push_back(Tri{{a, b, c}, orient});
+  return id;
+}
+
+namespace {
+void replace_in(std::vector<NodeId>& list, NodeId from, NodeId to) {
+  auto it = std::find(list.begin(), list.end(), from);
+  assert(it != list.end());
+  if (it != list.end()) *it = to;
+}
+}  // namespace
+
+NodeId Complex::apply_split(NodeId c, const SplitDecisions& d) {
+  const NodeId c2(static_cast<uint32_t>(nodes_.size()));
+  nodes_.emplace_back();
+  Node& p = nodes_[c.value];
+  Node& q = nodes_.back();
+  p.box = d.box1;
+  p.count = d.n1;
+  q.box = d.box2;
+  q.count = d.n2;
+
+  // Edges: cx becomes c1x, c2x or both.
+  std::vector<NodeId> old_nbrs = std::move(p.nbrs);
+  p.nbrs.clear();
+  for (size_t j = 0; j < old_nbrs.size(); ++j) {
+    const NodeId x = old_nbrs[j];
+    const uint8_t s = d.nbr_state[j];
+    if (s & 1) p.nbrs.push_back(x);
+    if (s & 2) q.nbrs.push_back(x);
+    if (s == 2) replace_in(nodes_[x.value].nbrs, c, c2);
+    if (s == 3) {
+      nodes_[x.value].nbrs.push_back(c2);
+      ++edges_;
+    }
+  }
+  if (d.e12) {
+    p.nbrs.push_back(c2);
+    q.nbrs.push_back(c);
+    ++edges_;
+  }
+
+  // Triangles cxy become c1xy, c2xy or both; the child-1 image keeps the record.
+  std::vector<TriId> old_tris = std::move(p.tris);
+  p.tris.clear();
+  for (size_t i = 0; i < old_tris.size(); ++i) {
+    const TriId t = old_tris[i];
+    const uint8_t o1 = d.child1[i], o2 = d.child2[i];
+    if (o1 != kNone) {
+      tris_[t.value].orient = o1;
+      p.tris.push_back(t);
+      if (o2 != kNone) {
+        Tri copy = tris_[t.value];
+        for (auto& v : copy.v)
+          if (v == c) v = c2;
+        const TriId t2 = add_tri(copy.v[0], copy.v[1], copy.v[2], o2);
+        q.tris.push_back(t2);
+        for (NodeId v : copy.v)
+          if (v != c2) nodes_[v.value].tris.push_back(t2);
+      }
+    } else {
+      Tri& tr = tris_[t.value];
+      for (auto& v : tr.v)
+        if (v == c) v = c2;
+      tr.orient = o2;
+      q.tris.push_back(t);
+    }
+  }
+
+  // New triangles c1 c2 x, from edges cx that now reach both children.
+  for (size_t j = 0; j < old_nbrs.size(); ++j) {
+    if (d.new_tri[j] == kNone) continue;
+    const NodeId x = old_nbrs[j];
+    const TriId t = add_tri(c, c2, x, d.new_tri[j]);
+    p.tris.push_back(t);
+    q.tris.push_back(t);
+    nodes_[x.value].tris.push_back(t);
+  }
+  return c2;
+}
+
+size_t Complex::memory_bytes() const {
+  size_t b = nodes_.capacity() * sizeof(Node) + tris_.capacity() * sizeof(Tri);
+  for (const auto& n : nodes_) b += n.nbrs.capacity() * sizeof(NodeId) + n.tris.capacity() * sizeof(TriId);
+  return b;
+}
+
+}  // namespace salient::codec

@@ -1,1 +1,236 @@
-// placeholder: being written
+// The decoder side of every coding unit, and the streaming state machine (docs/FORMAT.md §4).
+#include "salient/decoder.h"
+
+#include <algorithm>
+#include <limits>
+
+#include "bitstream/header.h"
+#include "codec/complex.h"
+#include "codec/event_coder.h"
+#include "codec/lod_mesh.h"
+#include "codec/split_models.h"
+#include "entropy/range_decoder.h"
+#include "kdtree/cell.h"
+#include "kdtree/traversal.h"
+
+namespace salient {
+
+namespace {
+
+/// The decoder's symbol port for the shared event coder.
+struct DecodeIO {
+  entropy::RangeDecoder& dec;
+  const char* error = nullptr;
+
+  int bit(entropy::BitModel& m, int /*truth*/) { return dec.decode(m); }
+  uint32_t tree(entropy::TreeModel<4>& t, uint32_t /*truth*/) { return t.decode(dec); }
+  int64_t sgolomb(entropy::SignedGolombModel& g, int64_t /*truth*/) { return g.decode(dec); }
+  void category(CostPart p) { dec.set_category(static_cast<unsigned>(p)); }
+  void fail(const char* why) {
+    if (!error) error = why;
+  }
+};
+
+}  // namespace
+
+Mesh codec::lod_mesh(const Complex& cx, const StreamHeader& header) {
+  Mesh mesh;
+  mesh.positions.reserve(cx.node_count());
+  for (const Node& n : cx.nodes()) {
+    Position p;
+    for (int a = 0; a < 3; ++a) p[a] = world_coordinate(header, a, static_cast<double>(n.box.center2(a)));
+    mesh.positions.push_back(p);
+  }
+  mesh.triangles.reserve(cx.tri_count());
+  for (const Tri& t : cx.tris()) {
+    const uint32_t a = t.v[0].value, b = t.v[1].value, c = t.v[2].value;
+    if (t.orient & kSame) mesh.triangles.push_back({a, b, c});
+    if (t.orient & kFlipped) mesh.triangles.push_back({a, c, b});
+  }
+  return mesh;
+}
+
+struct ProgressiveDecoder::State {
+  DecoderLimits limits;
+  std::vector<uint8_t> buffer;  // every byte fed so far: header, then payload
+  bool has_header = false;
+  StreamHeader header;
+  bool started = false;
+  bool complete = false;
+  Status error;
+  uint64_t events = 0;
+  uint64_t event_limit = std::numeric_limits<uint64_t>::max();
+
+  entropy::RangeDecoder dec;
+  entropy::ModelUndoLog undo;
+  codec::SplitModels models;
+  codec::Complex cx;
+  kdtree::Traversal order;
+  codec::SplitDecisions d;
+  CostReport cost;
+
+  Status run();
+  Status decode_event(codec::NodeId c, DecodeIO& io);
+  Status fail_corrupt(const std::string& why) {
+    error = Status(StatusCode::kCorruptData, why, static_cast<int64_t>(header.header_bytes + dec.position()));
+    return error;
+  }
+};
+
+ProgressiveDecoder::ProgressiveDecoder(DecoderLimits limits) : state_(std::make_unique<State>()) {
+  state_->limits = limits;
+}
+ProgressiveDecoder::~ProgressiveDecoder() = default;
+
+bool ProgressiveDecoder::has_header() const { return state_->has_header; }
+const StreamHeader& ProgressiveDecoder::header() const { return state_->header; }
+uint64_t ProgressiveDecoder::events_decoded() const { return state_->events; }
+bool ProgressiveDecoder::complete() const { return state_->complete; }
+const CostReport& ProgressiveDecoder::cost() const { return state_->cost; }
+uint64_t ProgressiveDecoder::bytes_consumed() const {
+  if (!state_->has_header) return 0;
+  return state_->header.header_bytes +
+         std::min<uint64_t>(state_->dec.position(), state_->header.payload_bytes);
+}
+
+void ProgressiveDecoder::set_event_limit(uint64_t max_events) { state_->event_limit = max_events; }
+
+Mesh ProgressiveDecoder::current_mesh() const {
+  if (!state_->has_header) return {};
+  return codec::lod_mesh(state_->cx, state_->header);
+}
+
+Status ProgressiveDecoder::feed(std::span<const uint8_t> bytes) {
+  State& s = *state_;
+  if (!s.error.is_ok()) return s.error;
+  s.buffer.insert(s.buffer.end(), bytes.begin(), bytes.end());
+  if (!s.has_header) {
+    Expected<StreamHeader> h = bitstream::parse_header(s.buffer, s.limits);
+    if (!h) {
+      if (h.status().code() == StatusCode::kTruncated) return Status::ok();  // wait for more
+      s.error = h.status();
+      return s.error;
+    }
+    s.header = *h;
+    s.has_header = true;
+    const uint32_t root_size = 1u << s.header.params.position_bits;
+    kdtree::Box root;
+    root.hi = {root_size, root_size, root_size};
+    s.cx.reset(root, static_cast<uint32_t>(s.header.vertex_count));
+    s.order.reset(s.header.vertex_count > 0);
+    if (s.header.vertex_count > 0 && s.header.payload_bytes < 4) return s.fail_corrupt("payload too short");
+  }
+  const uint64_t total = uint64_t{s.header.header_bytes} + s.header.payload_bytes;
+  if (s.buffer.size() > total) {
+    s.error = Status(StatusCode::kCorruptData,
+                     std::to_string(s.buffer.size() - total) + " bytes after the end of the stream",
+                     static_cast<int64_t>(total));
+    return s.error;
+  }
+  return s.run();
+}
+
+Status ProgressiveDecoder::State::run() {
+  const size_t avail = buffer.size() - header.header_bytes;
+  const bool final_data = avail == header.payload_bytes;
+  if (header.vertex_count == 0) {
+    complete = final_data;
+    return Status::ok();
+  }
+  dec.set_input(buffer.data() + header.header_bytes, avail);
+  if (!started) {
+    if (avail < 4) return Status::ok();
+    dec.start();
+    started = true;
+  }
+  dec.set_undo_log(final_data ? nullptr : &undo);
+  DecodeIO io{dec};
+  while (!complete && events < event_limit) {
+    const codec::NodeId c = order.peek(cx);
+    if (!c.valid()) {
+      if (cx.tri_count() != header.triangle_count)
+        return fail_corrupt("stream gives " + std::to_string(cx.tri_count()) + " triangles, header says " +
+                            std::to_string(header.triangle_count));
+      complete = true;
+      break;
+    }
+    const entropy::RangeDecoder::Checkpoint checkpoint = dec.save();
+    undo.clear();
+    io.error = nullptr;
+    SALIENT_RETURN_IF_ERROR(decode_event(c, io));
+    if (dec.overrun()) {
+      if (final_data) return fail_corrupt("stream ends inside an event");
+      // The event needs bytes that have not arrived: undo it and wait (transactional events).
+      dec.restore(checkpoint);
+      undo.rollback();
+      break;
+    }
+    ++events;
+  }
+  for (size_t i = 0; i < cost.bits.size(); ++i) cost.bits[i] = dec.cost()[i];
+  return Status::ok();
+}
+
+Status ProgressiveDecoder::State::decode_event(codec::NodeId c, DecodeIO& io) {
+  // Decisions are collected first and applied only when the event is whole and valid.
+  codec::Node& p = cx.node(c);
+  const uint32_t n = p.count;
+  uint32_t n1;
+  kdtree::Cut cut{-1, 0};
+  if (p.box.is_unit()) {
+    n1 = 1;  // a virtual split peels one vertex off a shared grid point
+    d.box1 = d.box2 = p.box;
+  } else {
+    cut = kdtree::middle_cut(p.box);
+    n1 = codec::code_count(io, models.geometry, cx, c, cut, n, 0);
+    d.box1 = kdtree::lower_child(p.box, cut);
+    d.box2 = kdtree::upper_child(p.box, cut);
+  }
+  if (dec.overrun()) return Status::ok();
+  if (io.error) return fail_corrupt(io.error);
+  if (n1 == 0 || n1 == n) {
+    p.box = n1 == 0 ? d.box2 : d.box1;
+    order.done(c);
+    return Status::ok();
+  }
+  d.n1 = n1;
+  d.n2 = n - n1;
+  d.reset(p.nbrs.size(), p.tris.size());
+  codec::code_connectivity(io, models, cx, c, cut.axis, d);
+  if (dec.overrun()) return Status::ok();
+  if (io.error) return fail_corrupt(io.error);
+  size_t added_tris = 0;
+  for (size_t j = 0; j < d.new_tri.size(); ++j) added_tris += d.new_tri[j] != codec::kNone;
+  for (size_t i = 0; i < d.child1.size(); ++i) added_tris += d.child1[i] != codec::kNone && d.child2[i] != codec::kNone;
+  if (cx.tri_count() + added_tris > header.triangle_count)
+    return fail_corrupt("more triangles than the header's triangle_count");
+  size_t added_edges = d.e12 ? 1 : 0;
+  for (uint8_t st : d.nbr_state) added_edges += st == 3;
+  if (cx.edge_count() + added_edges > 3 * header.triangle_count)
+    return fail_corrupt("more edges than the triangles allow");
+  const codec::NodeId c2 = cx.apply_split(c, d);
+  order.done(c, c2);
+  return Status::ok();
+}
+
+Expected<StreamHeader> read_header(std::span<const uint8_t> bytes, const DecoderLimits& limits) {
+  return bitstream::parse_header(bytes, limits);
+}
+
+Expected<DecodeResult> decode(std::span<const uint8_t> bytes, const DecodeOptions& options) {
+  ProgressiveDecoder decoder(options.limits);
+  decoder.set_event_limit(options.max_events);
+  const size_t used = static_cast<size_t>(std::min<uint64_t>(bytes.size(), options.max_bytes));
+  SALIENT_RETURN_IF_ERROR(decoder.feed(bytes.first(used)));
+  if (!decoder.has_header()) return Status(StatusCode::kTruncated, "input ends inside the stream header", 0);
+  DecodeResult r;
+  r.header = decoder.header();
+  r.events = decoder.events_decoded();
+  r.bytes_used = decoder.bytes_consumed();
+  r.complete = decoder.complete();
+  r.cost = decoder.cost();
+  r.mesh = decoder.current_mesh();
+  return r;
+}
+
+}  // namespace salient

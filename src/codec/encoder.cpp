@@ -1,1 +1,283 @@
-// placeholder: being written
+// The encoder side: quantization, the kd-tree walk, the truth of each vertex split.
+#include "salient/encoder.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "bitstream/header.h"
+#include "codec/event_coder.h"
+#include "codec/kd_encoder.h"
+#include "codec/lod_mesh.h"
+#include "kdtree/cell.h"
+
+namespace salient {
+namespace codec {
+
+namespace {
+
+/// The encoder's symbol port for the shared event coder.
+struct EncodeIO {
+  entropy::RangeEncoder& enc;
+  int bit(entropy::BitModel& m, int value) {
+    enc.encode(value, m);
+    return value;
+  }
+  uint32_t tree(entropy::TreeModel<4>& t, uint32_t value) {
+    t.encode(enc, value);
+    return value;
+  }
+  int64_t sgolomb(entropy::SignedGolombModel& g, int64_t value) {
+    g.encode(enc, value);
+    return value;
+  }
+  void category(CostPart p) { enc.set_category(static_cast<unsigned>(p)); }
+  void fail(const char*) {}  // the truth always satisfies the rules
+};
+
+bool same_cycle(const std::array<NodeId, 3>& a, const std::array<NodeId, 3>& b) {
+  for (int r = 0; r < 3; ++r)
+    if (a[0] == b[r] && a[1] == b[(r + 1) % 3] && a[2] == b[(r + 2) % 3]) return true;
+  return false;
+}
+
+uint64_t pair_key(NodeId x, NodeId y) {
+  const uint32_t lo = std::min(x.value, y.value), hi = std::max(x.value, y.value);
+  return (uint64_t{lo} << 32) | hi;
+}
+
+constexpr uint64_t kMaxVertices = 1ull << 28;
+
+}  // namespace
+
+Status KdEncoder::prepare(const Mesh& mesh, const StreamParams& params) {
+  SALIENT_RETURN_IF_ERROR(params.validate());
+  SALIENT_RETURN_IF_ERROR(validate(mesh));
+  const size_t n = mesh.positions.size();
+  if (n > kMaxVertices) return {StatusCode::kLimitExceeded, "more than 2^28 vertices"};
+  header_ = StreamHeader{};
+  header_.format_version = bitstream::kFormatVersion;
+  header_.params = params;
+  header_.vertex_count = n;
+
+  // Quantization over the bounding cube (codec brief §1): grid point q stands for the cell
+  // [q, q + 1) of side cube_size / 2^B, dequantized at its centre.
+  std::array<double, 3> lo{0, 0, 0}, hi{0, 0, 0};
+  if (n > 0) lo = hi = mesh.positions[0];
+  for (const Position& p : mesh.positions)
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = std::min(lo[a], p[a]);
+      hi[a] = std::max(hi[a], p[a]);
+    }
+  double extent = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
+  if (!(extent > 0)) extent = 1;
+  header_.origin = lo;
+  header_.cube_size = extent;
+  const uint32_t cells = 1u << params.position_bits;
+  const double scale = cells / extent;
+  qpos_.resize(n);
+  for (size_t v = 0; v < n; ++v)
+    for (int a = 0; a < 3; ++a) {
+      const double g = std::floor((mesh.positions[v][a] - lo[a]) * scale);
+      qpos_[v][a] = static_cast<uint32_t>(std::clamp(g, 0.0, static_cast<double>(cells - 1)));
+    }
+
+  // Faces: a face with a repeated vertex has no orientation and no area, and an exact
+  // duplicate adds nothing: both are dropped (and counted). Opposite faces are both kept.
+  tris_.clear();
+  std::vector<std::pair<std::array<uint32_t, 3>, uint32_t>> canon;
+  canon.reserve(mesh.triangles.size());
+  for (uint32_t f = 0; f < mesh.triangles.size(); ++f) {
+    Triangle t = mesh.triangles[f];
+    if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) continue;
+    std::rotate(t.begin(), std::min_element(t.begin(), t.end()), t.end());
+    canon.push_back({t, f});
+  }
+  std::sort(canon.begin(), canon.end());
+  std::vector<std::array<uint32_t, 3>> unordered;
+  for (size_t i = 0; i < canon.size(); ++i) {
+    if (i > 0 && canon[i].first == canon[i - 1].first) continue;
+    tris_.push_back(mesh.triangles[canon[i].second]);
+    auto u = canon[i].first;
+    std::sort(u.begin(), u.end());
+    unordered.push_back(u);
+  }
+  dropped_ = mesh.triangles.size() - tris_.size();
+  std::sort(unordered.begin(), unordered.end());
+  header_.triangle_count = std::unique(unordered.begin(), unordered.end()) - unordered.begin();
+
+  vt_offset_.assign(n + 1, 0);
+  for (const Triangle& t : tris_)
+    for (uint32_t v : t) ++vt_offset_[v + 1];
+  for (size_t v = 0; v < n; ++v) vt_offset_[v + 1] += vt_offset_[v];
+  vt_list_.resize(vt_offset_[n]);
+  std::vector<uint32_t> fill(vt_offset_.begin(), vt_offset_.end() - 1);
+  for (uint32_t f = 0; f < tris_.size(); ++f)
+    for (uint32_t v : tris_[f]) vt_list_[fill[v]++] = f;
+
+  perm_.resize(n);
+  for (uint32_t v = 0; v < n; ++v) perm_[v] = v;
+  vnode_.assign(n, NodeId(0));
+  begin_.assign(n > 0 ? 1 : 0, 0);
+  kdtree::Box root;
+  root.hi = {cells, cells, cells};
+  cx_.reset(root, static_cast<uint32_t>(n));
+  order_.reset(n > 0);
+  models_ = SplitModels{};
+  return Status::ok();
+}
+
+uint64_t KdEncoder::run(entropy::RangeEncoder& enc, uint64_t max_events, bool progress) {
+  EncodeIO io{enc};
+  uint64_t events = 0;
+  int reported_level = -1;
+  while (events < max_events) {
+    const NodeId c = order_.peek(cx_);
+    if (!c.valid()) break;
+    if (progress && order_.level() != reported_level && order_.level() % 6 == 0) {
+      reported_level = order_.level();
+      std::fprintf(stderr, "\rencoding: level %d of about %d, %zu of %zu cells", reported_level,
+                   3 * header_.params.position_bits, cx_.node_count(), qpos_.size());
+    }
+    ++events;
+    Node& p = cx_.node(c);
+    const uint32_t n = p.count, b = begin_[c.value];
+    if (p.box.is_unit()) {
+      split_connectivity(enc, c, -1, 1);  // virtual split: peel one vertex off the grid point
+      continue;
+    }
+    const kdtree::Cut cut = kdtree::middle_cut(p.box);
+    auto* first = perm_.data() + b;
+    auto* mid = std::partition(first, first + n, [&](uint32_t v) { return qpos_[v][cut.axis] < cut.position; });
+    const auto n1 = static_cast<uint32_t>(mid - first);
+    code_count(io, models_.geometry, cx_, c, cut, n, n1);
+    if (n1 == 0 || n1 == n) {
+      p.box = n1 == 0 ? kdtree::upper_child(p.box, cut) : kdtree::lower_child(p.box, cut);
+      order_.done(c);
+      continue;
+    }
+    split_connectivity(enc, c, cut.axis, n1);
+  }
+  if (progress) std::fprintf(stderr, "\rencoding: done, %llu events%40s\n", static_cast<unsigned long long>(events), "");
+  return events;
+}
+
+void KdEncoder::split_connectivity(entropy::RangeEncoder& enc, NodeId c, int axis, uint32_t n1) {
+  const Node& p = cx_.node(c);
+  const uint32_t b = begin_[c.value], n = p.count;
+  if (axis < 0) {
+    d_.box1 = d_.box2 = p.box;
+  } else {
+    const kdtree::Cut cut = kdtree::middle_cut(p.box);
+    d_.box1 = kdtree::lower_child(p.box, cut);
+    d_.box2 = kdtree::upper_child(p.box, cut);
+  }
+  d_.n1 = n1;
+  d_.n2 = n - n1;
+  d_.reset(p.nbrs.size(), p.tris.size());
+  const NodeId c2(static_cast<uint32_t>(cx_.node_count()));
+  for (uint32_t i = b + n1; i < b + n; ++i) vnode_[perm_[i]] = c2;
+  derive_truth(c, c2, b, b + n);
+  EncodeIO io{enc};
+  code_connectivity(io, models_, cx_, c, axis, d_);
+  const NodeId made = cx_.apply_split(c, d_);
+  (void)made;  // equals c2: the complex appends the second child
+  begin_.push_back(b + n1);
+  order_.done(c, c2);
+}
+
+void KdEncoder::derive_truth(NodeId c, NodeId c2, uint32_t begin, uint32_t end) {
+  // Every image of an input face that touches the two children says which preimages exist.
+  const Node& p = cx_.node(c);
+  for (size_t j = 0; j < p.nbrs.size(); ++j) cx_.node(p.nbrs[j]).mark = static_cast<uint32_t>(j + 1);
+  tri_index_.clear();
+  for (size_t i = 0; i < p.tris.size(); ++i) {
+    const auto xy = cx_.others(p.tris[i], c);
+    tri_index_[pair_key(xy[0], xy[1])] = static_cast<uint32_t>(i);
+  }
+  auto child_of = [&](NodeId v) { return v == c ? 1 : (v == c2 ? 2 : 0); };
+  for (uint32_t k = begin; k < end; ++k) {
+    const uint32_t v = perm_[k];
+    for (uint32_t e = vt_offset_[v]; e < vt_offset_[v + 1]; ++e) {
+      const Triangle& f = tris_[vt_list_[e]];
+      const std::array<NodeId, 3> img = {vnode_[f[0]], vnode_[f[1]], vnode_[f[2]]};
+      for (int a = 0; a < 3; ++a) {
+        const NodeId u = img[a], w = img[(a + 1) % 3];
+        if (u == w) continue;
+        const int cu = child_of(u), cw = child_of(w);
+        if (cu && cw) {
+          d_.e12 = true;
+        } else if (cu || cw) {
+          const NodeId x = cu ? w : u;
+          d_.nbr_state[cx_.node(x).mark - 1] |= static_cast<uint8_t>(cu ? cu : cw);
+        }
+      }
+      if (img[0] == img[1] || img[1] == img[2] || img[0] == img[2]) continue;
+      const int inside = (child_of(img[0]) != 0) + (child_of(img[1]) != 0) + (child_of(img[2]) != 0);
+      if (inside == 2) {
+        NodeId x;
+        for (NodeId u : img)
+          if (!child_of(u)) x = u;
+        const uint8_t o = same_cycle({c, c2, x}, img) ? kSame : kFlipped;
+        d_.new_tri[cx_.node(x).mark - 1] |= o;
+      } else {
+        NodeId ci, x, y;
+        for (int a = 0; a < 3; ++a)
+          if (child_of(img[a])) {
+            ci = img[a];
+            x = img[(a + 1) % 3];
+            y = img[(a + 2) % 3];
+          }
+        const uint32_t i = tri_index_.at(pair_key(x, y));
+        std::array<NodeId, 3> rec = cx_.tri(p.tris[i]).v;
+        for (auto& r : rec)
+          if (r == c) r = ci;
+        const uint8_t o = same_cycle(rec, img) ? kSame : kFlipped;
+        (ci == c ? d_.child1 : d_.child2)[i] |= o;
+      }
+    }
+  }
+  for (NodeId x : p.nbrs) cx_.node(x).mark = 0;
+}
+
+Mesh KdEncoder::image_mesh() const {
+  Mesh m;
+  m.positions.reserve(cx_.node_count());
+  for (const Node& nd : cx_.nodes()) {
+    Position pos;
+    for (int a = 0; a < 3; ++a) pos[a] = world_coordinate(header_, a, static_cast<double>(nd.box.center2(a)));
+    m.positions.push_back(pos);
+  }
+  std::vector<std::array<uint32_t, 3>> faces;
+  for (const Triangle& f : tris_) {
+    std::array<uint32_t, 3> t = {vnode_[f[0]].value, vnode_[f[1]].value, vnode_[f[2]].value};
+    if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) continue;
+    std::rotate(t.begin(), std::min_element(t.begin(), t.end()), t.end());
+    faces.push_back(t);
+  }
+  std::sort(faces.begin(), faces.end());
+  faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
+  m.triangles.assign(faces.begin(), faces.end());
+  return m;
+}
+
+}  // namespace codec
+
+Expected<EncodeResult> encode(const Mesh& mesh, const StreamParams& params, const EncoderOptions& options) {
+  SALIENT_RETURN_IF_ERROR(options.validate());
+  codec::KdEncoder kd;
+  SALIENT_RETURN_IF_ERROR(kd.prepare(mesh, params));
+  entropy::RangeEncoder enc;
+  EncodeResult r;
+  r.event_count = kd.run(enc, UINT64_MAX, options.progress);
+  for (size_t i = 0; i < r.cost.bits.size(); ++i) r.cost.bits[i] = enc.cost()[i];
+  std::vector<uint8_t> payload = kd.header().vertex_count > 0 ? enc.finish() : std::vector<uint8_t>{};
+  StreamHeader h = kd.header();
+  h.payload_bytes = payload.size();
+  r.bytes = bitstream::write_header(h);
+  r.bytes.insert(r.bytes.end(), payload.begin(), payload.end());
+  r.dropped_triangles = kd.dropped_triangles();
+  return r;
+}
+
+}  // namespace salient

@@ -1,5 +1,7 @@
 add_executable(salient
   main.cpp
+  commands.cpp
 )
 target_include_directories(salient PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(salient PRIVATE salient::salient CLI11::CLI11 fmt::fmt)
+target_compile_definitions(salient PRIVATE SALIENT_VERSION="${PROJECT_VERSION}")

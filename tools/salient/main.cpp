@@ -1,1 +1,150 @@
-int main() { return 0; }
+// The `salient` command line: every flag, its default and its help are defined here, once
+// (docs/style.md, "A declarative CLI"); the work is in commands.cpp.
+//
+// Exit codes: 0 success; 1 a command-line usage error (CLI11); otherwise
+// salient::exit_code_for(status.code()), distinct for every error code. Every error is one line
+// on stderr: "salient: error: <status>" or "salient: usage error: <what>".
+
+#include <cstdint>
+#include <exception>
+#include <new>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include "commands.h"
+#include "salient/samples.h"
+#include "salient/status.h"
+
+#ifndef SALIENT_VERSION
+#define SALIENT_VERSION "unknown"
+#endif
+
+namespace {
+
+constexpr int kUsageExitCode = 1;
+
+// Draco's tools spell multi-letter flags with one dash (-qp 14 -cl 10); CLI11 reserves one dash
+// for single letters, so those spellings are rewritten to their long form before parsing.
+std::vector<std::string> draco_style_to_long(int argc, char** argv) {
+  std::vector<std::string> args;
+  args.reserve(static_cast<size_t>(argc));
+  for (int i = 0; i < argc; ++i) {
+    std::string_view a = argv[i];
+    if (i > 0 && (a == "-qp" || a == "-cl")) {
+      args.push_back("-" + std::string(a));
+    } else {
+      args.emplace_back(a);
+    }
+  }
+  return args;
+}
+
+int report(const salient::Status& status) {
+  if (status.is_ok()) return 0;
+  fmt::print(stderr, "salient: error: {}\n", status.to_string());
+  return salient::exit_code_for(status.code());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  namespace cli = salient::cli;
+
+  CLI::App app{"salient: progressive, data-driven mesh compression (.spm streams)", "salient"};
+  app.set_version_flag("--version", std::string("salient ") + SALIENT_VERSION);
+  app.require_subcommand(1);
+  app.failure_message([](const CLI::App*, const CLI::Error& e) {
+    return fmt::format("salient: usage error: {} (see salient --help)\n", e.what());
+  });
+
+  // --- encode
+  cli::EncodeArgs enc;
+  CLI::App* encode = app.add_subcommand("encode", "Encode a PLY, OFF or OBJ mesh into a progressive .spm stream");
+  encode->add_option("input,-i,--input", enc.input, "Input mesh (.ply, .off, .obj)")->required();
+  encode->add_option("-o,--output", enc.output, "Output stream (.spm)")->required();
+  encode->add_option("--qp", enc.position_bits, "Bits per coordinate over the bounding cube (Draco's -qp)")
+      ->capture_default_str();
+  encode->add_option("--split", enc.split, "Split policy of the kd-tree")
+      ->check(CLI::IsMember({"middle"}))
+      ->capture_default_str();
+  encode->add_option("--cl", enc.draco_level, "Draco's compression level; accepted and ignored")
+      ->check(CLI::Range(0, 10));
+  encode->add_flag("-q,--quiet", enc.quiet, "Print errors only");
+  encode->add_flag("--json", enc.json, "Print the summary as one JSON object");
+
+  // --- decode
+  cli::DecodeArgs dec;
+  CLI::App* decode = app.add_subcommand("decode", "Decode a .spm stream, or a prefix of it, into a PLY mesh");
+  decode->add_option("input,-i,--input", dec.input, "Input stream (.spm)")->required();
+  decode->add_option("-o,--output", dec.output, "Output mesh (.ply)")->required();
+  CLI::Option* bytes_opt =
+      decode->add_option("--bytes", dec.bytes, "Use only the first N bytes of the stream")->check(CLI::NonNegativeNumber);
+  CLI::Option* bpv_opt = decode->add_option("--bpv", dec.bpv,
+                                            "Use only the first X × vertex_count / 8 bytes (X bits per vertex "
+                                            "of the full mesh)")
+                             ->check(CLI::NonNegativeNumber);
+  bytes_opt->excludes(bpv_opt);
+  decode->add_flag("--ascii", dec.ascii, "Write ASCII PLY instead of binary");
+  decode->add_flag("-q,--quiet", dec.quiet, "Print errors only");
+  decode->add_flag("--json", dec.json, "Print the summary as one JSON object");
+
+  // --- info
+  cli::InfoArgs inf;
+  CLI::App* info = app.add_subcommand("info", "Print the header fields of a .spm stream and where its bits went");
+  info->add_option("input,-i,--input", inf.input, "Input stream (.spm)")->required();
+  info->add_flag("--json", inf.json, "Print one JSON object");
+
+  // --- sample
+  cli::SampleArgs smp;
+  CLI::App* sample = app.add_subcommand("sample", "Write a generated sample mesh as PLY");
+  sample->add_option("--kind", smp.kind, "What to generate")
+      ->check(CLI::IsMember(salient::sample_kind_names()))
+      ->capture_default_str();
+  sample->add_option("--vertices", smp.vertices, "Approximate vertex count")
+      ->check(CLI::Range(uint64_t{1}, uint64_t{100000000}))
+      ->capture_default_str();
+  sample->add_option("-o,--output", smp.output, "Output mesh (.ply)")->required();
+  sample->add_flag("--ascii", smp.ascii, "Write ASCII PLY instead of binary");
+  sample->add_flag("-q,--quiet", smp.quiet, "Print errors only");
+
+  // --- convert
+  cli::ConvertArgs cnv;
+  CLI::App* convert = app.add_subcommand("convert", "Read a PLY, OFF or OBJ mesh and write it as PLY");
+  convert->add_option("input,-i,--input", cnv.input, "Input mesh (.ply, .off, .obj)")->required();
+  convert->add_option("-o,--output", cnv.output, "Output mesh (.ply)")->required();
+  convert->add_flag("--ascii", cnv.ascii, "Write ASCII PLY instead of binary");
+  convert->add_flag("--positions-only", cnv.positions_only, "Drop every vertex attribute");
+  convert->add_flag("--double", cnv.double_positions, "Write x y z as double (Draco reads float only)");
+  convert->add_flag("-q,--quiet", cnv.quiet, "Print errors only");
+
+  std::vector<std::string> args = draco_style_to_long(argc, argv);
+  std::vector<char*> cargs;
+  cargs.reserve(args.size());
+  for (std::string& a : args) cargs.push_back(a.data());
+
+  try {
+    app.parse(static_cast<int>(cargs.size()), cargs.data());
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);  // prints help/version (code 0) or the one-line usage error
+    return code == 0 ? 0 : kUsageExitCode;
+  }
+
+  try {
+    if (encode->parsed()) return report(cli::run_encode(enc));
+    if (decode->parsed()) return report(cli::run_decode(dec));
+    if (info->parsed()) return report(cli::run_info(inf));
+    if (sample->parsed()) return report(cli::run_sample(smp));
+    if (convert->parsed()) return report(cli::run_convert(cnv));
+  } catch (const std::bad_alloc&) {
+    return report(salient::Status(salient::StatusCode::kLimitExceeded, "out of memory"));
+  } catch (const std::exception& e) {
+    // Not expected: the library reports failures as Status. Still one line and non-zero.
+    fmt::print(stderr, "salient: error: internal error: {}\n", e.what());
+    return salient::exit_code_for(static_cast<salient::StatusCode>(255));
+  }
+  return kUsageExitCode;
+}

@@ -1,0 +1,57 @@
+#!/usr/bin/env bash
+# Installs every Debian package salient needs (only when one is missing), then configures and
+# builds the project into build/ (Release). Safe to run again: a no-op when all is in place.
+#
+# Environment: BUILD_DIR (default build), BUILD_TYPE (default Release), JOBS (default nproc).
+set -euo pipefail
+
+ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+BUILD_DIR=${BUILD_DIR:-build}
+BUILD_TYPE=${BUILD_TYPE:-Release}
+JOBS=${JOBS:-$(nproc 2>/dev/null || echo 2)}
+
+PACKAGES=(
+  build-essential cmake ninja-build
+  libcli11-dev libfmt-dev libtinyobjloader-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+  draco time
+)
+
+installed() { dpkg-query -W -f='${Status}' "$1" 2>/dev/null | grep -q 'install ok installed'; }
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  installed "$p" || missing+=("$p")
+done
+
+if [ "${#missing[@]}" -gt 0 ]; then
+  if [ "$(id -u)" -eq 0 ]; then
+    as_root=()
+  elif command -v sudo >/dev/null 2>&1; then
+    as_root=(sudo)
+  else
+    echo "setup: error: packages missing (${missing[*]}); run as root or install them with apt-get" >&2
+    exit 1
+  fi
+  echo "setup: installing ${missing[*]}"
+  "${as_root[@]}" env DEBIAN_FRONTEND=noninteractive apt-get update -qq
+  "${as_root[@]}" env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+else
+  echo "setup: all ${#PACKAGES[@]} Debian packages present"
+fi
+
+cd "$ROOT"
+if [ ! -f "$BUILD_DIR/CMakeCache.txt" ]; then
+  echo "setup: configuring $BUILD_DIR ($BUILD_TYPE)"
+  log=$(mktemp)
+  if ! cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE="$BUILD_TYPE" >"$log" 2>&1; then
+    cat "$log" >&2
+    rm -f "$log"
+    echo "setup: error: cmake configure failed" >&2
+    exit 1
+  fi
+  rm -f "$log"
+fi
+echo "setup: building $BUILD_DIR"
+cmake --build "$BUILD_DIR" -j "$JOBS"
+echo "setup: done; the CLI is $BUILD_DIR/tools/salient/salient"

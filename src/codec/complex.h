@@ -1,0 +1,92 @@
+// The coarse simplicial complex at the current level of detail (codec brief §4), shared by
+// encoder and decoder: both apply the same split decisions through the same code, so both walk
+// stars in the same order and derive the same contexts.
+//
+// A node is a non-empty kd-tree cell. Its id survives splits that leave one child empty (the
+// node just shrinks); a split with two non-empty children keeps the id for the first child
+// and appends a node for the second. Edges and triangles are never removed by a split.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "core/strong_id.h"
+#include "kdtree/cell.h"
+
+namespace salient::codec {
+
+using NodeId = StrongId<struct NodeTag>;
+using TriId = StrongId<struct TriTag>;
+
+/// Orientation state of a coarse triangle relative to its stored vertex order (a, b, c):
+/// kSame: some preimage runs a->b->c; kFlipped: some runs a->c->b; both bits: both occur.
+enum Orientation : uint8_t { kNone = 0, kSame = 1, kFlipped = 2, kBoth = 3 };
+
+struct Node {
+  kdtree::Box box;
+  uint32_t count = 0;         // input vertices in the cell
+  std::vector<NodeId> nbrs;   // edges, each stored at both ends
+  std::vector<TriId> tris;    // incident triangles
+  uint32_t mark = 0;          // scratch for the event being coded; 0 outside events
+  uint32_t aux = 0;           // scratch likewise
+};
+
+struct Tri {
+  std::array<NodeId, 3> v;
+  uint8_t orient = kSame;
+};
+
+/// What one split with two non-empty children changes (codec brief §4). Vectors are indexed
+/// like the parent's `nbrs` and `tris` as they were before the split.
+struct SplitDecisions {
+  kdtree::Box box1, box2;
+  uint32_t n1 = 0, n2 = 0;
+  bool e12 = false;                  // edge between the two children
+  std::vector<uint8_t> nbr_state;    // per neighbour: bit 0 edge to child 1, bit 1 to child 2
+  std::vector<uint8_t> new_tri;      // per neighbour: Orientation of (c1, c2, x), kNone if absent
+  std::vector<uint8_t> child1;       // per triangle: Orientation of its child-1 image, kNone if absent
+  std::vector<uint8_t> child2;       // per triangle: Orientation of its child-2 image, kNone if absent
+
+  void reset(size_t nbr_count, size_t tri_count) {
+    nbr_state.assign(nbr_count, 0);
+    new_tri.assign(nbr_count, kNone);
+    child1.assign(tri_count, kNone);
+    child2.assign(tri_count, kNone);
+    e12 = false;
+  }
+};
+
+class Complex {
+ public:
+  /// Starts from the root cell holding all `count` vertices (no node if count == 0).
+  void reset(const kdtree::Box& root, uint32_t count);
+
+  size_t node_count() const { return nodes_.size(); }
+  size_t tri_count() const { return tris_.size(); }
+  uint64_t edge_count() const { return edges_; }
+  Node& node(NodeId id) { return nodes_[id.value]; }
+  const Node& node(NodeId id) const { return nodes_[id.value]; }
+  const Tri& tri(TriId id) const { return tris_[id.value]; }
+  const std::vector<Node>& nodes() const { return nodes_; }
+  const std::vector<Tri>& tris() const { return tris_; }
+
+  /// The two vertices of triangle t other than c, in the stored cyclic order after c.
+  std::array<NodeId, 2> others(TriId t, NodeId c) const;
+
+  /// Applies a two-child split of `c`; returns the new node (the second child).
+  NodeId apply_split(NodeId c, const SplitDecisions& d);
+
+  /// Bytes held, for the memory benchmark.
+  size_t memory_bytes() const;
+
+ private:
+  TriId add_tri(NodeId a, NodeId b, NodeId c, uint8_t orient);
+
+  std::vector<Node> nodes_;
+  std::vector<Tri> tris_;
+  uint64_t edges_ = 0;
+};
+
+}  // namespace salient::codec

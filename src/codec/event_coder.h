@@ -1,0 +1,192 @@
+// The symbols of one split event, in stream order (docs/FORMAT.md §5), written once for both
+// sides. `IO` is the encoder's or the decoder's symbol port:
+//   int bit(BitModel&, int value)            encoder codes `value`; decoder returns what it reads
+//   uint32_t tree(TreeModel<4>&, uint32_t)   likewise for a 4-bit tree symbol
+//   int64_t sgolomb(SignedGolombModel&, int64_t)
+//   void category(CostPart)                  cost accounting
+//   void fail(const char*)                   decoded symbols contradict the stream's rules
+// On the encoder side the value arguments are the truth; on the decoder side they are ignored.
+#pragma once
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstdint>
+
+#include "codec/complex.h"
+#include "codec/split_models.h"
+#include "kdtree/cell.h"
+#include "salient/stream_info.h"
+
+namespace salient::codec {
+
+/// Offset of the mean neighbour centre from the cut, in units of the cell's half-size; `has`
+/// is false for a cell without neighbours.
+inline double neighbour_offset(const Complex& cx, const Node& p, const kdtree::Cut& cut, bool& has) {
+  has = !p.nbrs.empty();
+  if (!has) return 0;
+  int64_t sum = 0;
+  for (NodeId x : p.nbrs) sum += cx.node(x).box.center2(cut.axis);
+  const double mean = static_cast<double>(sum) / static_cast<double>(p.nbrs.size());
+  return (mean - 2.0 * cut.position) / p.box.size(cut.axis);
+}
+
+/// Codes n1, the count of the lower child, for a middle cut of a cell with n > 0 vertices.
+template <typename IO>
+uint32_t code_count(IO& io, GeometryModels& m, const Complex& cx, NodeId c, const kdtree::Cut& cut,
+                    uint32_t n, uint32_t n1) {
+  const Node& p = cx.node(c);
+  io.category(CostPart::kGeometry);
+  bool has = false;
+  const double d = neighbour_offset(cx, p, cut, has);
+  if (n == 1) {
+    const int k = static_cast<int>(std::min<size_t>(p.nbrs.size(), 3));
+    const int ctx = has ? 1 + (k - 1) * kSignedBuckets + signed_bucket(d) : 0;
+    return io.bit(m.single[ctx], n1 == 0) ? 0 : 1;
+  }
+  const int side = !has ? 3 : (d < -0.35 ? 0 : (d > 0.35 ? 2 : 1));
+  const int nb = static_cast<int>(std::min<uint32_t>(n, 5)) - 2;
+  if (io.bit(m.some_empty[nb * 4 + side], n1 == 0 || n1 == n))
+    return io.bit(m.which_empty[side], n1 == 0) ? 0 : n;
+  if (n == 2) return 1;
+  const uint32_t span = n - 2;  // n1 - 1 lies in [0, span]
+  uint32_t v;
+  if (n <= kSmallCountMax) {
+    v = io.tree(m.small[n - 3], n1 - 1);
+  } else {
+    const uint32_t mid = span / 2;
+    const int log = std::bit_width(n);
+    const int64_t delta = io.sgolomb(m.large[log], int64_t{n1 - 1} - mid);
+    const int64_t value = int64_t{mid} + delta;
+    v = (value < 0 || value > span) ? span + 1 : static_cast<uint32_t>(value);
+  }
+  if (v > span) {
+    io.fail("decoded count is larger than the cell's");
+    return 1;
+  }
+  return v + 1;
+}
+
+namespace detail {
+
+template <typename IO>
+uint8_t code_orientation(IO& io, OrientationModels& m, OrientKind kind, int pred, uint8_t value) {
+  const int k = static_cast<int>(kind);
+  if (io.bit(m.both[k], value == kBoth)) return kBoth;
+  return io.bit(m.flipped[k * 3 + pred], value == kFlipped) ? kFlipped : kSame;
+}
+
+/// Second image of a triangle seen both ways: the two images together must show both.
+template <typename IO>
+uint8_t code_second_orientation(IO& io, OrientationModels& m, uint8_t first, int pred, uint8_t value) {
+  if (first == kBoth) return code_orientation(io, m, OrientKind::kChild2, pred, value);
+  const uint8_t single = first == kSame ? uint8_t{kFlipped} : uint8_t{kSame};
+  return io.bit(m.second_both[first == kSame ? 0 : 1], value == kBoth) ? uint8_t{kBoth} : single;
+}
+
+inline std::array<std::array<double, 3>, 3> tri_positions(const Complex& cx, const Tri& r, NodeId c,
+                                                          const kdtree::Box& child) {
+  std::array<std::array<double, 3>, 3> pos;
+  for (int k = 0; k < 3; ++k) pos[k] = center2(r.v[k] == c ? child : cx.node(r.v[k]).box);
+  return pos;
+}
+
+}  // namespace detail
+
+/// Codes the connectivity of a split of `c` into two non-empty children (codec brief §4).
+/// `axis` is the cut axis, or -1 for a virtual split of a unit cell. `d` holds the truth on
+/// the encoder side and receives the decisions on the decoder side (sized by the caller).
+template <typename IO>
+void code_connectivity(IO& io, SplitModels& models, Complex& cx, NodeId c, int axis, SplitDecisions& d) {
+  ConnectivityModels& m = models.connectivity;
+  const Node& p = cx.node(c);
+  const size_t k = p.nbrs.size();
+
+  // Scratch: mark = neighbour index + 1, aux = triangles on the edge c-x.
+  for (size_t j = 0; j < k; ++j) cx.node(p.nbrs[j]).mark = static_cast<uint32_t>(j + 1);
+  for (TriId t : p.tris)
+    for (NodeId x : cx.others(t, c)) ++cx.node(x).aux;
+
+  const double half = axis < 0 ? 1.0 : static_cast<double>(p.box.size(axis));
+  const int64_t mid2 = axis < 0 ? 0 : p.box.center2(axis);
+  auto offset = [&](NodeId x) {
+    return axis < 0 ? 0.0 : static_cast<double>(cx.node(x).box.center2(axis) - mid2) / half;
+  };
+
+  io.category(CostPart::kConnectivity);
+  d.e12 = io.bit(m.e12[std::min<size_t>(k, 3)], d.e12);
+
+  for (size_t j = 0; j < k; ++j) {
+    const NodeId x = p.nbrs[j];
+    const double dx = offset(x);
+    const int tc = static_cast<int>(std::min<uint32_t>(cx.node(x).aux, 3));
+    const int ctx = ((d.e12 ? kAbsBuckets : 0) + abs_bucket(std::fabs(dx))) * 4 + tc;
+    if (io.bit(m.nbr_both[ctx], d.nbr_state[j] == 3)) {
+      d.nbr_state[j] = 3;
+    } else {
+      d.nbr_state[j] = io.bit(m.nbr_side[signed_bucket(dx)], d.nbr_state[j] == 2) ? 2 : 1;
+    }
+  }
+
+  int new_count = 0;
+  for (size_t j = 0; j < k; ++j) {
+    if (!d.e12 || d.nbr_state[j] != 3) {
+      d.new_tri[j] = kNone;
+      continue;
+    }
+    const NodeId x = p.nbrs[j];
+    const int tc = static_cast<int>(std::min<uint32_t>(cx.node(x).aux, 3));
+    io.category(CostPart::kConnectivity);
+    if (!io.bit(m.new_tri[tc * 3 + std::min(new_count, 2)], d.new_tri[j] != kNone)) {
+      d.new_tri[j] = kNone;
+      continue;
+    }
+    ++new_count;
+    io.category(CostPart::kOrientation);
+    const std::array<std::array<double, 3>, 3> pos = {center2(d.box1), center2(d.box2), center2(cx.node(x).box)};
+    const int pred = predict_orientation(cx, pos, {x, x}, c);
+    d.new_tri[j] = detail::code_orientation(io, models.orientation, OrientKind::kNew, pred, d.new_tri[j]);
+  }
+
+  for (size_t i = 0; i < p.tris.size(); ++i) {
+    const TriId t = p.tris[i];
+    const auto xy = cx.others(t, c);
+    const uint8_t sx = d.nbr_state[cx.node(xy[0]).mark - 1];
+    const uint8_t sy = d.nbr_state[cx.node(xy[1]).mark - 1];
+    const bool can1 = (sx & 1) && (sy & 1);
+    const bool can2 = (sx & 2) && (sy & 2);
+    if (!can1 && !can2) {
+      io.fail("a triangle loses both its images");
+      break;
+    }
+    bool has1 = can1, has2 = can2;
+    if (can1 && can2) {
+      io.category(CostPart::kConnectivity);
+      const double dm = 0.5 * (offset(xy[0]) + offset(xy[1]));
+      if (io.bit(m.tri_both[abs_bucket(std::fabs(dm))], d.child1[i] != kNone && d.child2[i] != kNone)) {
+        has1 = has2 = true;
+      } else {
+        const bool upper = io.bit(m.tri_side[signed_bucket(dm)], d.child1[i] == kNone);
+        has1 = !upper;
+        has2 = upper;
+      }
+    }
+    const Tri& r = cx.tri(t);
+    uint8_t o1 = r.orient, o2 = r.orient;
+    if (has1 && has2 && r.orient == kBoth) {
+      io.category(CostPart::kOrientation);
+      const int pred1 = predict_orientation(cx, detail::tri_positions(cx, r, c, d.box1), xy, c);
+      o1 = detail::code_orientation(io, models.orientation, OrientKind::kChild1, pred1, d.child1[i]);
+      const int pred2 = predict_orientation(cx, detail::tri_positions(cx, r, c, d.box2), xy, c);
+      o2 = detail::code_second_orientation(io, models.orientation, o1, pred2, d.child2[i]);
+    }
+    d.child1[i] = has1 ? o1 : uint8_t{kNone};
+    d.child2[i] = has2 ? o2 : uint8_t{kNone};
+  }
+
+  for (size_t j = 0; j < k; ++j) cx.node(p.nbrs[j]).mark = 0;
+  for (TriId t : p.tris)
+    for (NodeId x : cx.others(t, c)) cx.node(x).aux = 0;
+}
+
+}  // namespace salient::codec

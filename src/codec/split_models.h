@@ -1,0 +1,71 @@
+// Context models of a split event and the context derivations (codec brief §3–4). Shared:
+// encoder and decoder own one SplitModels each and derive every context index with the
+// functions here, from what the decoder already knows.
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include "codec/complex.h"
+#include "entropy/binarization.h"
+#include "entropy/bit_model.h"
+
+namespace salient::codec {
+
+using entropy::BitModel;
+
+inline constexpr int kSignedBuckets = 10;
+inline constexpr int kAbsBuckets = 6;
+inline constexpr int kMaxCountLog = 32;
+inline constexpr uint32_t kSmallCountMax = 17;  // counts 3..17 use a full distribution
+
+/// Where a signed offset, in units of the parent's half-size along the cut axis, falls.
+int signed_bucket(double d);
+/// Likewise for a magnitude.
+int abs_bucket(double a);
+
+struct GeometryModels {
+  std::array<BitModel, 1 + 3 * kSignedBuckets> single{};  // n = 1: is the vertex in the upper child
+  std::array<BitModel, 4 * 4> some_empty{};               // n >= 2: does one child get everything
+  std::array<BitModel, 4> which_empty{};                  // ... and is it the upper child
+  std::array<entropy::TreeModel<4>, kSmallCountMax - 2> small{};  // n in [3, 17]: n1 - 1
+  std::array<entropy::SignedGolombModel, kMaxCountLog> large{};   // n > 17: offset from n/2
+};
+
+struct ConnectivityModels {
+  std::array<BitModel, 4> e12{};
+  std::array<BitModel, 2 * kAbsBuckets * 4> nbr_both{};
+  std::array<BitModel, kSignedBuckets> nbr_side{};
+  std::array<BitModel, 4 * 3> new_tri{};
+  std::array<BitModel, kAbsBuckets> tri_both{};
+  std::array<BitModel, kSignedBuckets> tri_side{};
+};
+
+/// Orientation kinds: a new triangle (c1 c2 x), the first and second image of a split triangle.
+enum class OrientKind : uint8_t { kNew = 0, kChild1 = 1, kChild2 = 2 };
+
+struct OrientationModels {
+  std::array<BitModel, 3> both{};
+  std::array<BitModel, 3 * 3> flipped{};
+  std::array<BitModel, 2> second_both{};
+};
+
+struct SplitModels {
+  GeometryModels geometry;
+  ConnectivityModels connectivity;
+  OrientationModels orientation;
+};
+
+/// Predicted orientation of the triangle (a, b, c) (positions in 2x grid units) from the
+/// triangles around `around` that do not touch `skip` and have a single orientation: 0 no
+/// prediction, 1 as stored, 2 flipped. Consistently oriented surfaces make this nearly free.
+int predict_orientation(const Complex& cx, const std::array<std::array<double, 3>, 3>& tri,
+                        const std::array<NodeId, 2>& around, NodeId skip);
+
+/// Twice the centre of a box, as doubles.
+inline std::array<double, 3> center2(const kdtree::Box& b) {
+  return {static_cast<double>(b.center2(0)), static_cast<double>(b.center2(1)),
+          static_cast<double>(b.center2(2))};
+}
+
+}  // namespace salient::codec

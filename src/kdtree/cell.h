@@ -1,0 +1,44 @@
+// Cells of the kd-tree and the middle cut (shared by encoder and decoder).
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+namespace salient::kdtree {
+
+/// A box of grid points [lo, hi) per axis, in quantized integer coordinates.
+struct Box {
+  std::array<uint32_t, 3> lo{};
+  std::array<uint32_t, 3> hi{};
+
+  uint32_t size(int axis) const { return hi[axis] - lo[axis]; }
+  bool is_unit() const { return size(0) == 1 && size(1) == 1 && size(2) == 1; }
+  /// Twice the centre along `axis`: exact in integers (docs/FORMAT.md §3, "2x units").
+  int64_t center2(int axis) const { return int64_t{lo[axis]} + hi[axis]; }
+};
+
+/// A cut: grid points with coordinate < `position` along `axis` go to the first child.
+struct Cut {
+  int axis = 0;
+  uint32_t position = 0;
+};
+
+/// Gandoin–Devillers middle cut: across the longest side, ties to the lowest axis, at
+/// lo + floor(size / 2). Requires a box that is not a unit cell.
+inline Cut middle_cut(const Box& b) {
+  int axis = 0;
+  for (int a = 1; a < 3; ++a)
+    if (b.size(a) > b.size(axis)) axis = a;
+  return {axis, b.lo[axis] + b.size(axis) / 2};
+}
+
+inline Box lower_child(Box b, const Cut& c) {
+  b.hi[c.axis] = c.position;
+  return b;
+}
+inline Box upper_child(Box b, const Cut& c) {
+  b.lo[c.axis] = c.position;
+  return b;
+}
+
+}  // namespace salient::kdtree

@@ -1,0 +1,149 @@
+#!/usr/bin/env bash
+# Functions are called through expect(), which shellcheck cannot follow.
+# shellcheck disable=SC2317
+# End-to-end checks of the `salient` CLI: exit codes, one-line errors, no partial output files,
+# and a sample -> encode -> decode round trip (full and prefix).
+#
+# Usage: tests/cli_test.sh path/to/salient
+# Run by CTest as "cli_test"; exits non-zero with one FAIL line per failed check.
+set -uo pipefail
+
+SALIENT=${1:?usage: cli_test.sh path/to/salient}
+WORK=$(mktemp -d "${TMPDIR:-/tmp}/salient_cli_test.XXXXXX")
+trap 'rm -rf "$WORK"' EXIT
+
+failures=0
+checks=0
+pass() { checks=$((checks + 1)); echo "ok   $1"; }
+fail() { checks=$((checks + 1)); failures=$((failures + 1)); echo "FAIL $1"; }
+expect() {  # expect DESCRIPTION CONDITION...
+  local what=$1; shift
+  if "$@"; then pass "$what"; else fail "$what"; fi
+}
+
+# run OUT_PREFIX ARGS...: runs salient, stdout/stderr to $WORK/OUT_PREFIX.{out,err}, sets $rc.
+rc=0
+run() {
+  local name=$1; shift
+  "$SALIENT" "$@" >"$WORK/$name.out" 2>"$WORK/$name.err"
+  rc=$?
+}
+lines() { wc -l <"$1" | tr -d ' '; }
+# Vertex count written in a PLY header ("element vertex N"), binary or ASCII.
+ply_vertices() { head -c 4096 "$1" | tr -d '\r' | sed -n 's/^element vertex \([0-9][0-9]*\).*/\1/p' | head -n 1; }
+# $WORK/out must hold nothing, not even a temporary file; emptied after each check so that one
+# failure does not repeat in every later check.
+out_is_empty() {
+  local found
+  found=$(ls -A "$WORK/out")
+  rm -rf "${WORK:?}/out" && mkdir -p "$WORK/out"
+  [ -z "$found" ]
+}
+mkdir -p "$WORK/out"
+
+# ---- usage errors are CLI11's: exit 1, one line
+run unknown_option encode --no-such-option "$WORK/x.ply" -o "$WORK/out/x.spm"
+expect "unknown option exits 1 (got $rc)" test "$rc" -eq 1
+expect "unknown option: one line on stderr" test "$(lines "$WORK/unknown_option.err")" -eq 1
+expect "unknown option: no output file" out_is_empty
+
+run no_subcommand
+expect "no subcommand exits 1 (got $rc)" test "$rc" -eq 1
+
+run bytes_and_bpv decode "$WORK/x.spm" -o "$WORK/out/x.ply" --bytes 10 --bpv 2
+expect "--bytes with --bpv exits 1 (got $rc)" test "$rc" -eq 1
+
+run version --version
+expect "--version exits 0 (got $rc)" test "$rc" -eq 0
+
+# ---- bad input files: a Status error, distinct non-zero code, one line, no output file
+run missing encode "$WORK/does_not_exist.ply" -o "$WORK/out/missing.spm"
+rc_missing=$rc
+expect "missing input exits non-zero, not 1 (got $rc)" test "$rc" -ne 0 -a "$rc" -ne 1
+expect "missing input: one line on stderr" test "$(lines "$WORK/missing.err")" -eq 1
+expect "missing input: message starts with 'salient: error:'" grep -q '^salient: error: ' "$WORK/missing.err"
+expect "missing input: no output file" out_is_empty
+
+printf 'ply\nformat binary_little_endian 1.0\nelement vertex 1000000000\nproperty float x\nend_header\n\001\002' \
+  >"$WORK/corrupt.ply"
+run corrupt_mesh encode "$WORK/corrupt.ply" -o "$WORK/out/corrupt.spm"
+rc_corrupt=$rc
+expect "corrupt mesh exits non-zero, not 1 (got $rc)" test "$rc" -ne 0 -a "$rc" -ne 1
+expect "corrupt mesh: one line on stderr" test "$(lines "$WORK/corrupt_mesh.err")" -eq 1
+expect "corrupt mesh: no output file" out_is_empty
+expect "missing file and corrupt file exit differently ($rc_missing vs $rc_corrupt)" test "$rc_missing" -ne "$rc_corrupt"
+
+head -c 256 /dev/urandom >"$WORK/garbage.spm"
+# Make sure the bytes cannot start with a plausible magic by fixing the first four.
+printf 'JUNK' | dd of="$WORK/garbage.spm" bs=1 count=4 conv=notrunc status=none
+run garbage_stream decode "$WORK/garbage.spm" -o "$WORK/out/garbage.ply"
+expect "garbage stream exits non-zero, not 1 (got $rc)" test "$rc" -ne 0 -a "$rc" -ne 1
+expect "garbage stream: one line on stderr" test "$(lines "$WORK/garbage_stream.err")" -eq 1
+expect "garbage stream: no output file" out_is_empty
+
+run garbage_info info "$WORK/garbage.spm"
+expect "info on garbage exits non-zero, not 1 (got $rc)" test "$rc" -ne 0 -a "$rc" -ne 1
+
+run bad_qp encode "$WORK/corrupt.ply" -o "$WORK/out/bad_qp.spm" --qp 99
+expect "--qp 99 exits non-zero, not 1 (got $rc)" test "$rc" -ne 0 -a "$rc" -ne 1
+expect "--qp 99: no output file" out_is_empty
+
+# ---- round trip: sample -> encode -> decode (full and prefix)
+run sample sample --kind painted --vertices 5000 -o "$WORK/painted.ply"
+expect "sample exits 0 (got $rc)" test "$rc" -eq 0
+sample_vertices=$(ply_vertices "$WORK/painted.ply")
+expect "sample has vertices ($sample_vertices)" test "${sample_vertices:-0}" -gt 0
+
+run encode encode "$WORK/painted.ply" -o "$WORK/painted.spm" --qp 14
+expect "encode exits 0 (got $rc)" test "$rc" -eq 0
+expect "encode wrote a stream" test -s "$WORK/painted.spm"
+expect "encode names the dropped colour attributes" grep -q 'red, green, blue' "$WORK/encode.err"
+expect "encode prints one summary line" test "$(lines "$WORK/encode.out")" -eq 1
+
+run draco_style encode -i "$WORK/painted.ply" -o "$WORK/painted_draco.spm" -qp 14 -cl 10
+expect "Draco-style flags (-i, -qp, -cl) accepted (got $rc)" test "$rc" -eq 0
+expect "Draco-style flags give the same stream" cmp -s "$WORK/painted.spm" "$WORK/painted_draco.spm"
+
+run info info "$WORK/painted.spm"
+expect "info exits 0 (got $rc)" test "$rc" -eq 0
+for field in format_version position_bits split vertex_count triangle_count origin cube_size header_bytes \
+  payload_bytes geometry connectivity orientation total; do
+  expect "info prints $field" grep -q "$field" "$WORK/info.out"
+done
+run info_json info --json "$WORK/painted.spm"
+expect "info --json exits 0 (got $rc)" test "$rc" -eq 0
+if command -v jq >/dev/null 2>&1; then
+  expect "info --json is valid JSON" jq -e . "$WORK/info_json.out" >/dev/null
+fi
+
+run decode_full decode "$WORK/painted.spm" -o "$WORK/full.ply"
+expect "decode full exits 0 (got $rc)" test "$rc" -eq 0
+full_vertices=$(ply_vertices "$WORK/full.ply")
+expect "full decode has the sample's $sample_vertices vertices (got ${full_vertices:-none})" \
+  test "${full_vertices:--1}" -eq "${sample_vertices:-0}"
+expect "full decode says complete" grep -q 'complete' "$WORK/decode_full.out"
+
+run decode_2bpv decode "$WORK/painted.spm" -o "$WORK/bpv2.ply" --bpv 2
+expect "decode --bpv 2 exits 0 (got $rc)" test "$rc" -eq 0
+bpv2_vertices=$(ply_vertices "$WORK/bpv2.ply")
+expect "decode --bpv 2 gives fewer vertices (${bpv2_vertices:-none}) than full (${full_vertices:-none})" \
+  test "${bpv2_vertices:-999999999}" -lt "${full_vertices:-0}"
+
+run decode_ascii decode "$WORK/painted.spm" -o "$WORK/ascii.ply" --bpv 4 --ascii
+expect "decode --ascii exits 0 (got $rc)" test "$rc" -eq 0
+expect "decode --ascii writes ASCII PLY" grep -q '^format ascii' "$WORK/ascii.ply"
+
+head -c 3 "$WORK/painted.spm" >"$WORK/truncated.spm"
+run truncated decode "$WORK/truncated.spm" -o "$WORK/out/truncated.ply"
+expect "3-byte stream exits non-zero, not 1 (got $rc)" test "$rc" -ne 0 -a "$rc" -ne 1
+expect "3-byte stream: one line on stderr" test "$(lines "$WORK/truncated.err")" -eq 1
+expect "3-byte stream: no output file" out_is_empty
+
+echo "$((checks - failures)) of $checks checks passed"
+if [ "$failures" -ne 0 ]; then
+  for f in "$WORK"/*.err; do
+    [ -s "$f" ] && { echo "--- $(basename "$f")"; head -n 5 "$f"; }
+  done
+  exit 1
+fi
+exit 0

@@ -1,0 +1,274 @@
+#include "commands.h"
+
+#include <cmath>
+#include <cstdio>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "json_writer.h"
+#include "salient/decoder.h"
+#include "salient/encoder.h"
+#include "salient/io.h"
+#include "salient/mesh.h"
+#include "salient/params.h"
+#include "salient/samples.h"
+#include "salient/stream_info.h"
+
+namespace salient::cli {
+namespace {
+
+// Inputs at least this large get a progress indication while encoding (unless --quiet).
+constexpr size_t kProgressVertices = 100000;
+
+// Bits per vertex, always over the vertices of the full mesh (README, "Bits per vertex").
+double bpv(double bits, uint64_t vertices) { return vertices ? bits / static_cast<double>(vertices) : 0.0; }
+
+double part_bits(const CostReport& cost, CostPart part) { return cost.bits[static_cast<size_t>(part)]; }
+
+void note(const std::string& text) { fmt::print(stderr, "note: {}\n", text); }
+
+std::string join(const std::vector<std::string>& items) {
+  std::string s;
+  for (size_t i = 0; i < items.size(); ++i) s += (i ? ", " : "") + items[i];
+  return s;
+}
+
+std::vector<std::string> attribute_names(const Mesh& mesh) {
+  std::vector<std::string> names;
+  names.reserve(mesh.attributes.size());
+  for (const VertexAttribute& a : mesh.attributes) names.push_back(a.name);
+  return names;
+}
+
+// Reads a mesh file and prints what the reader noticed (unless quiet).
+Expected<Mesh> read_input_mesh(const std::string& path, bool quiet) {
+  ReadReport report;
+  Expected<Mesh> mesh = read_mesh(path, &report);
+  if (!mesh) return mesh;
+  if (!quiet) {
+    for (const std::string& n : report.notes) note(fmt::format("{}: {}", path, n));
+  }
+  return mesh;
+}
+
+Expected<std::vector<uint8_t>> read_stream(const std::string& path) { return read_file(path); }
+
+PlyEncoding ply_encoding(bool ascii) { return ascii ? PlyEncoding::kAscii : PlyEncoding::kBinaryLittleEndian; }
+
+}  // namespace
+
+Status run_encode(const EncodeArgs& args) {
+  StreamParams params;
+  params.position_bits = args.position_bits;
+  Expected<SplitMode> split = parse_split_mode(args.split);
+  if (!split) return split.status();
+  params.split = *split;
+  SALIENT_RETURN_IF_ERROR(params.validate());
+
+  Expected<Mesh> mesh = read_input_mesh(args.input, args.quiet);
+  if (!mesh) return mesh.status();
+
+  if (!args.quiet) {
+    if (args.draco_level) note(fmt::format("-cl {} has no effect: salient has one compression level", *args.draco_level));
+    std::vector<std::string> names = attribute_names(*mesh);
+    if (names.size() == 1) {
+      note(fmt::format("attribute {} is not coded by this version and is dropped", names[0]));
+    } else if (names.size() > 1) {
+      note(fmt::format("attributes {} are not coded by this version and are dropped", join(names)));
+    }
+  }
+
+  EncoderOptions options;
+  options.progress = !args.quiet && mesh->vertex_count() >= kProgressVertices;
+  SALIENT_RETURN_IF_ERROR(options.validate());
+
+  Expected<EncodeResult> result = encode(*mesh, params, options);
+  if (!result) return result.status();
+  SALIENT_RETURN_IF_ERROR(write_file_atomic(args.output, result->bytes));
+
+  const uint64_t vertices = mesh->vertex_count();
+  const uint64_t faces = mesh->triangles.size();
+  const uint64_t bytes = result->bytes.size();
+  const CostReport& cost = result->cost;
+  if (!args.quiet && result->dropped_triangles > 0) {
+    note(fmt::format("dropped {} faces with a repeated vertex or duplicating another face", result->dropped_triangles));
+  }
+  if (args.json) {
+    JsonObject j;
+    j.add("input", args.input);
+    j.add("output", args.output);
+    j.add("position_bits", args.position_bits);
+    j.add("split", split_mode_name(params.split));
+    j.add("vertices", vertices);
+    j.add("faces", faces);
+    j.add("bytes", bytes);
+    j.add("bpv", bpv(8.0 * static_cast<double>(bytes), vertices));
+    j.add("geometry_bits", part_bits(cost, CostPart::kGeometry));
+    j.add("connectivity_bits", part_bits(cost, CostPart::kConnectivity));
+    j.add("orientation_bits", part_bits(cost, CostPart::kOrientation));
+    j.add("geometry_bpv", bpv(part_bits(cost, CostPart::kGeometry), vertices));
+    j.add("connectivity_bpv", bpv(part_bits(cost, CostPart::kConnectivity), vertices));
+    j.add("orientation_bpv", bpv(part_bits(cost, CostPart::kOrientation), vertices));
+    j.add("events", result->event_count);
+    j.add("dropped_triangles", result->dropped_triangles);
+    fmt::print("{}", j.str());
+  } else if (!args.quiet) {
+    fmt::print("encoded {} vertices, {} faces into {} bytes: {:.3f} bpv (geometry {:.3f}, connectivity {:.3f}, "
+               "orientation {:.3f}) -> {}\n",
+               vertices, faces, bytes, bpv(8.0 * static_cast<double>(bytes), vertices),
+               bpv(part_bits(cost, CostPart::kGeometry), vertices),
+               bpv(part_bits(cost, CostPart::kConnectivity), vertices),
+               bpv(part_bits(cost, CostPart::kOrientation), vertices), args.output);
+  }
+  return Status::ok();
+}
+
+Status run_decode(const DecodeArgs& args) {
+  Expected<std::vector<uint8_t>> bytes = read_stream(args.input);
+  if (!bytes) return bytes.status();
+  const std::span<const uint8_t> all(*bytes);
+
+  DecodeOptions options;
+  Expected<StreamHeader> header = read_header(all, options.limits);
+  if (!header) return header.status();
+
+  if (args.bytes) {
+    options.max_bytes = *args.bytes;
+  } else if (args.bpv) {
+    const double b = std::floor(*args.bpv * static_cast<double>(header->vertex_count) / 8.0);
+    options.max_bytes = b >= static_cast<double>(UINT64_MAX) ? UINT64_MAX : static_cast<uint64_t>(b);
+  }
+  if (options.max_bytes < header->header_bytes) {
+    return Status(StatusCode::kInvalidArgument,
+                  fmt::format("a prefix of {} bytes does not hold the {}-byte header; ask for more", options.max_bytes,
+                              header->header_bytes));
+  }
+
+  Expected<DecodeResult> result = decode(all, options);
+  if (!result) return result.status();
+  SALIENT_RETURN_IF_ERROR(write_file_atomic(args.output, write_ply(result->mesh, ply_encoding(args.ascii))));
+
+  const uint64_t full_vertices = header->vertex_count;
+  if (args.json) {
+    JsonObject j;
+    j.add("input", args.input);
+    j.add("output", args.output);
+    j.add("vertices", static_cast<uint64_t>(result->mesh.vertex_count()));
+    j.add("faces", static_cast<uint64_t>(result->mesh.triangles.size()));
+    j.add("full_vertices", full_vertices);
+    j.add("full_triangles", header->triangle_count);
+    j.add("bytes_used", result->bytes_used);
+    j.add("stream_bytes", static_cast<uint64_t>(bytes->size()));
+    j.add("bpv", bpv(8.0 * static_cast<double>(result->bytes_used), full_vertices));
+    j.add("events", result->events);
+    j.add("complete", result->complete);
+    fmt::print("{}", j.str());
+  } else if (!args.quiet) {
+    fmt::print("decoded {} of {} vertices, {} faces from {} of {} bytes ({:.3f} bpv), {} events, {} -> {}\n",
+               result->mesh.vertex_count(), full_vertices, result->mesh.triangles.size(), result->bytes_used,
+               bytes->size(), bpv(8.0 * static_cast<double>(result->bytes_used), full_vertices), result->events,
+               result->complete ? "complete" : "partial", args.output);
+  }
+  return Status::ok();
+}
+
+Status run_info(const InfoArgs& args) {
+  Expected<std::vector<uint8_t>> bytes = read_stream(args.input);
+  if (!bytes) return bytes.status();
+  const std::span<const uint8_t> all(*bytes);
+  Expected<StreamHeader> header = read_header(all);
+  if (!header) return header.status();
+  const StreamHeader& h = *header;
+
+  // Text output shows the header even when the payload turns out to be corrupt; JSON output is
+  // all or nothing.
+  if (!args.json) {
+    fmt::print("{:<16}{}\n", "format_version", h.format_version);
+    fmt::print("{:<16}{}\n", "position_bits", h.params.position_bits);
+    fmt::print("{:<16}{}\n", "split", split_mode_name(h.params.split));
+    fmt::print("{:<16}{}\n", "vertex_count", h.vertex_count);
+    fmt::print("{:<16}{}\n", "triangle_count", h.triangle_count);
+    fmt::print("{:<16}{} {} {}\n", "origin", h.origin[0], h.origin[1], h.origin[2]);
+    fmt::print("{:<16}{}\n", "cube_size", h.cube_size);
+    fmt::print("{:<16}{}\n", "header_bytes", h.header_bytes);
+    fmt::print("{:<16}{}\n", "payload_bytes", h.payload_bytes);
+    fmt::print("{:<16}{}\n", "file_bytes", bytes->size());
+    std::fflush(stdout);
+  }
+
+  Expected<DecodeResult> result = decode(all);
+  if (!result) return result.status();
+  const CostReport& cost = result->cost;
+  const double file_bits = 8.0 * static_cast<double>(bytes->size());
+  const uint64_t v = h.vertex_count;
+
+  if (args.json) {
+    JsonObject j;
+    j.add("input", args.input);
+    j.add("format_version", static_cast<unsigned>(h.format_version));
+    j.add("position_bits", h.params.position_bits);
+    j.add("split", split_mode_name(h.params.split));
+    j.add("vertex_count", h.vertex_count);
+    j.add("triangle_count", h.triangle_count);
+    j.add_array("origin", {h.origin[0], h.origin[1], h.origin[2]});
+    j.add("cube_size", h.cube_size);
+    j.add("header_bytes", static_cast<uint64_t>(h.header_bytes));
+    j.add("payload_bytes", h.payload_bytes);
+    j.add("file_bytes", static_cast<uint64_t>(bytes->size()));
+    j.add("events", result->events);
+    j.add("complete", result->complete);
+    for (size_t p = 0; p < static_cast<size_t>(CostPart::kCount); ++p) {
+      const auto part = static_cast<CostPart>(p);
+      j.add(fmt::format("{}_bits", cost_part_name(part)), part_bits(cost, part));
+      j.add(fmt::format("{}_bpv", cost_part_name(part)), bpv(part_bits(cost, part), v));
+    }
+    j.add("total_bits", cost.total());
+    j.add("total_bpv", bpv(cost.total(), v));
+    j.add("file_bpv", bpv(file_bits, v));
+    fmt::print("{}", j.str());
+    return Status::ok();
+  }
+
+  fmt::print("{:<16}{}{}\n", "events", result->events, result->complete ? " (complete)" : " (incomplete)");
+  fmt::print("cost (information content of the decoded events, bpv over vertex_count):\n");
+  for (size_t p = 0; p < static_cast<size_t>(CostPart::kCount); ++p) {
+    const auto part = static_cast<CostPart>(p);
+    fmt::print("  {:<14}{:>14.1f} bits {:>9.3f} bpv\n", cost_part_name(part), part_bits(cost, part),
+               bpv(part_bits(cost, part), v));
+  }
+  fmt::print("  {:<14}{:>14.1f} bits {:>9.3f} bpv\n", "total", cost.total(), bpv(cost.total(), v));
+  fmt::print("  {:<14}{:>14.1f} bits {:>9.3f} bpv\n", "file", file_bits, bpv(file_bits, v));
+  return Status::ok();
+}
+
+Status run_sample(const SampleArgs& args) {
+  Expected<SampleKind> kind = parse_sample_kind(args.kind);
+  if (!kind) return kind.status();
+  const Mesh mesh = make_sample(*kind, static_cast<size_t>(args.vertices));
+  SALIENT_RETURN_IF_ERROR(validate(mesh));
+  SALIENT_RETURN_IF_ERROR(write_file_atomic(args.output, write_ply(mesh, ply_encoding(args.ascii))));
+  if (!args.quiet) {
+    const std::vector<std::string> names = attribute_names(mesh);
+    fmt::print("sample {}: {} vertices, {} faces{}{} -> {}\n", args.kind, mesh.vertex_count(), mesh.triangles.size(),
+               names.empty() ? "" : ", attributes ", join(names), args.output);
+  }
+  return Status::ok();
+}
+
+Status run_convert(const ConvertArgs& args) {
+  Expected<Mesh> mesh = read_input_mesh(args.input, args.quiet);
+  if (!mesh) return mesh.status();
+  if (args.positions_only) mesh->attributes.clear();
+  SALIENT_RETURN_IF_ERROR(
+      write_file_atomic(args.output, write_ply(*mesh, ply_encoding(args.ascii), args.double_positions)));
+  if (!args.quiet) {
+    fmt::print("converted {} vertices, {} faces{}{} -> {}\n", mesh->vertex_count(), mesh->triangles.size(),
+               mesh->attributes.empty() ? "" : ", attributes ", join(attribute_names(*mesh)), args.output);
+  }
+  return Status::ok();
+}
+
+}  // namespace salient::cli

@@ -1,0 +1,64 @@
+// The subcommands of the `salient` CLI, apart from their command-line definitions (main.cpp).
+//
+// Contract: each run_* either does all its work and writes its output file atomically, or
+// writes nothing and returns the Status that explains why. Messages for the user go to stderr
+// (notes, progress) and stdout (one summary line, or one JSON object with --json).
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "salient/status.h"
+
+namespace salient::cli {
+
+struct EncodeArgs {
+  std::string input;
+  std::string output;
+  int position_bits = 14;         // --qp (Draco's -qp)
+  std::string split = "middle";   // --split
+  std::optional<int> draco_level; // --cl: accepted for Draco users, has no effect
+  bool quiet = false;             // only errors on stderr, nothing on stdout
+  bool json = false;              // summary as one JSON object
+};
+
+struct DecodeArgs {
+  std::string input;
+  std::string output;
+  std::optional<uint64_t> bytes;  // decode this prefix of the stream
+  std::optional<double> bpv;      // or bpv × vertex_count / 8 bytes of it
+  bool ascii = false;
+  bool quiet = false;
+  bool json = false;
+};
+
+struct InfoArgs {
+  std::string input;
+  bool json = false;
+};
+
+struct SampleArgs {
+  std::string kind = "painted";
+  uint64_t vertices = 20000;
+  std::string output;
+  bool ascii = false;
+  bool quiet = false;
+};
+
+struct ConvertArgs {
+  std::string input;
+  std::string output;
+  bool ascii = false;
+  bool positions_only = false;    // drop every attribute (what the codec codes today)
+  bool double_positions = false;  // x y z as double (Draco reads float only)
+  bool quiet = false;
+};
+
+Status run_encode(const EncodeArgs& args);
+Status run_decode(const DecodeArgs& args);
+Status run_info(const InfoArgs& args);
+Status run_sample(const SampleArgs& args);
+Status run_convert(const ConvertArgs& args);
+
+}  // namespace salient::cli
