@@ -3,11 +3,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <string>
 
 #include "codec/kd_encoder.h"
 #include "mesh_compare.h"
 #include "salient/decoder.h"
 #include "salient/encoder.h"
+#include "salient/io.h"
 #include "test_meshes.h"
 
 namespace salient {
@@ -172,6 +175,48 @@ TEST(Codec, StreamingFeedMatchesWholeDecode) {
     const Mesh out = dec.current_mesh();
     EXPECT_EQ(out.positions, whole->mesh.positions);
     EXPECT_EQ(out.triangles, whole->mesh.triangles);
+  }
+}
+
+}  // namespace
+}  // namespace salient
+
+namespace salient {
+namespace {
+
+std::vector<std::string> shared_meshes() {
+  std::vector<std::string> out;
+  const std::filesystem::path dir(SALIENT_SHARED_MESHES);
+  if (!std::filesystem::is_directory(dir)) return out;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    const std::string ext = e.path().extension().string();
+    if (ext == ".ply" || ext == ".off" || ext == ".obj") out.push_back(e.path().string());
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+TEST(CodecSharedMeshes, EveryMeshRoundTripsLosslessly) {
+  const auto files = shared_meshes();
+  if (files.empty()) GTEST_SKIP() << "no shared meshes at " << SALIENT_SHARED_MESHES;
+  for (const std::string& f : files) {
+    SCOPED_TRACE(f);
+    Expected<Mesh> m = read_mesh(f);
+    ASSERT_TRUE(m) << m.status().to_string();
+    expect_lossless(*m, 14);
+  }
+}
+
+TEST(CodecSharedMeshes, SampledPrefixesMatchTheEncodersReconstruction) {
+  const auto files = shared_meshes();
+  if (files.empty()) GTEST_SKIP() << "no shared meshes at " << SALIENT_SHARED_MESHES;
+  for (const char* name : {"triceratops.off", "monkey2.obj"}) {
+    const std::string path = std::string(SALIENT_SHARED_MESHES) + "/" + name;
+    if (!std::filesystem::exists(path)) continue;
+    SCOPED_TRACE(path);
+    Expected<Mesh> m = read_mesh(path);
+    ASSERT_TRUE(m);
+    expect_prefixes_valid(*m, 14, 997);
   }
 }
 

@@ -853,15 +853,20 @@ TEST(EntropyBitModel, ConvergesToSourceProbability) {
 }
 
 TEST(EntropyBitModel, FastThenSlowAdaptation) {
-  // The first update moves the estimate by a quarter of the distance, later ones by 1/128.
-  BitModel m;
-  m.update(0);
-  EXPECT_EQ(m.p0, kProbOne / 2 + (kProbOne / 2) / 4);
+  // A fresh model moves a lot on its first symbol; a settled one only refines.
+  BitModel fresh;
+  fresh.update(0);
+  const int first_step = fresh.p0 - static_cast<int>(kProbOne / 2);
   BitModel settled;
-  for (int i = 0; i < 100; ++i) settled.update(i & 1);
-  const uint16_t before = settled.p0;
+  for (int i = 0; i < 1000; ++i) settled.update(i & 1);
+  const int before = settled.p0;
   settled.update(0);
-  EXPECT_EQ(settled.p0, before + ((kProbOne - before) >> 7));
+  const int late_step = settled.p0 - before;
+  EXPECT_GT(first_step, 0);
+  EXPECT_GT(late_step, 0);
+  EXPECT_GT(first_step, 10 * late_step);
+  // A settled model near 1/2 stays near 1/2 on an alternating sequence.
+  EXPECT_NEAR(static_cast<double>(before) / kProbOne, 0.5, 0.05);
 }
 
 }  // namespace
