@@ -12,7 +12,7 @@
 # the original; positions change only by float rounding, far below the 14-bit grid.
 # bpv = 8 × bytes / vertices of the full mesh; ratio = salient bytes / Draco bytes (< 1: smaller).
 set -euo pipefail
-# shellcheck source=common.sh
+# shellcheck source-path=SCRIPTDIR source=common.sh
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 
 cd "$ROOT"

@@ -10,7 +10,7 @@
 # ratio = salient time / Draco time (< 1: salient faster). Peak RSS is /usr/bin/time's
 # "Maximum resident set size" (the largest over the runs), divided by the vertex count.
 set -euo pipefail
-# shellcheck source=common.sh
+# shellcheck source-path=SCRIPTDIR source=common.sh
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 
 cd "$ROOT"

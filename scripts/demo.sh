@@ -9,7 +9,8 @@ export BUILD_DIR
 OUT=out/demo
 VERTICES=${VERTICES:-20000}
 
-bash "$ROOT/scripts/setup.sh"
+# The demo needs only the CLI; scripts/test.sh builds everything.
+BUILD_TARGETS=salient bash "$ROOT/scripts/setup.sh"
 cd "$ROOT"
 SALIENT=$BUILD_DIR/tools/salient/salient
 mkdir -p "$OUT"

@@ -2,7 +2,8 @@
 # Installs every Debian package salient needs (only when one is missing), then configures and
 # builds the project into build/ (Release). Safe to run again: a no-op when all is in place.
 #
-# Environment: BUILD_DIR (default build), BUILD_TYPE (default Release), JOBS (default nproc).
+# Environment: BUILD_DIR (default build), BUILD_TYPE (default Release), JOBS (default nproc),
+# BUILD_TARGETS (space-separated; default: everything).
 set -euo pipefail
 
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -52,6 +53,8 @@ if [ ! -f "$BUILD_DIR/CMakeCache.txt" ]; then
   fi
   rm -f "$log"
 fi
-echo "setup: building $BUILD_DIR"
-cmake --build "$BUILD_DIR" -j "$JOBS"
+targets=()
+for t in ${BUILD_TARGETS:-}; do targets+=(--target "$t"); done
+echo "setup: building $BUILD_DIR${BUILD_TARGETS:+ ($BUILD_TARGETS)}"
+cmake --build "$BUILD_DIR" -j "$JOBS" "${targets[@]}"
 echo "setup: done; the CLI is $BUILD_DIR/tools/salient/salient"

@@ -20,6 +20,6 @@ endfunction()
 # Each test file is listed by its owner; keep one line per executable.
 salient_test(entropy_test entropy_test.cpp)
 add_test(NAME cli_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:salient>)
-salient_test(io_test io_test.cpp io_ply_test.cpp)
+salient_test(io_test io_test.cpp io_ply_test.cpp io_fuzz_test.cpp)
 salient_test(samples_test samples_test.cpp)
 salient_test(codec_test codec_test.cpp)

@@ -30,7 +30,7 @@ run() {
 }
 lines() { wc -l <"$1" | tr -d ' '; }
 # Vertex count written in a PLY header ("element vertex N"), binary or ASCII.
-ply_vertices() { head -c 4096 "$1" | tr -d '\r' | sed -n 's/^element vertex \([0-9][0-9]*\).*/\1/p' | head -n 1; }
+ply_vertices() { head -c 4096 "$1" 2>/dev/null | tr -d '\r' | sed -n 's/^element vertex \([0-9][0-9]*\).*/\1/p' | head -n 1; }
 # $WORK/out must hold nothing, not even a temporary file; emptied after each check so that one
 # failure does not repeat in every later check.
 out_is_empty() {

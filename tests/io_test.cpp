@@ -160,7 +160,9 @@ TEST(ReadMesh, DispatchesByExtensionThenContent) {
     auto m = read_mesh(f->path(), &report);
     ASSERT_TRUE(m) << f->path() << ": " << m.status().to_string();
     EXPECT_EQ(m->triangles.size(), 1u);
-    if (f == &wrong) EXPECT_TRUE(has_note(report, "PLY extension but OFF content"));
+    if (f == &wrong) {
+      EXPECT_TRUE(has_note(report, "PLY extension but OFF content"));
+    }
   }
   TempFile junk("junk.bin", "\x01\x02\x03 nothing here");
   EXPECT_EQ(read_mesh(junk.path()).status().code(), StatusCode::kCorruptData);

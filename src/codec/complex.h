@@ -48,6 +48,9 @@ struct SplitDecisions {
   std::vector<uint8_t> new_tri;      // per neighbour: Orientation of (c1, c2, x), kNone if absent
   std::vector<uint8_t> child1;       // per triangle: Orientation of its child-1 image, kNone if absent
   std::vector<uint8_t> child2;       // per triangle: Orientation of its child-2 image, kNone if absent
+  // Scratch of the event coder: neighbours adjacent around the parent (CSR by neighbour index).
+  std::vector<uint32_t> adj_start, adj, adj_fill, order, stack;
+  std::vector<uint8_t> coded, hint1, hint2;
 
   void reset(size_t nbr_count, size_t tri_count) {
     nbr_state.assign(nbr_count, 0);

@@ -22,14 +22,28 @@ namespace salient::codec {
 
 /// Offset of the mean neighbour centre from the cut, in units of the cell's half-size; `has`
 /// is false for a cell without neighbours.
-inline double neighbour_offset(const Complex& cx, const Node& p, const kdtree::Cut& cut, bool& has) {
+/// `spread` receives the standard deviation of the neighbour centres along the axis, in the
+/// same unit: small when the surface crosses the axis (the prediction is sharp), large when
+/// the axis runs along the surface.
+inline double neighbour_offset(const Complex& cx, const Node& p, const kdtree::Cut& cut, bool& has,
+                               double& spread) {
   has = !p.nbrs.empty();
+  spread = 0;
   if (!has) return 0;
-  int64_t sum = 0;
-  for (NodeId x : p.nbrs) sum += cx.node(x).box.center2(cut.axis);
-  const double mean = static_cast<double>(sum) / static_cast<double>(p.nbrs.size());
-  return (mean - 2.0 * cut.position) / p.box.size(cut.axis);
+  double sum = 0, sum2 = 0;
+  for (NodeId x : p.nbrs) {
+    const auto v = static_cast<double>(cx.node(x).box.center2(cut.axis));
+    sum += v;
+    sum2 += v * v;
+  }
+  const double k = static_cast<double>(p.nbrs.size());
+  const double mean = sum / k;
+  const double half = p.box.size(cut.axis);
+  spread = std::sqrt(std::max(0.0, sum2 / k - mean * mean)) / half;
+  return (mean - 2.0 * cut.position) / half;
 }
+
+inline int spread_bucket(double s) { return s < 0.5 ? 0 : (s < 1.0 ? 1 : (s < 2.0 ? 2 : 3)); }
 
 /// Codes n1, the count of the lower child, for a middle cut of a cell with n > 0 vertices.
 template <typename IO>
@@ -38,10 +52,11 @@ uint32_t code_count(IO& io, GeometryModels& m, const Complex& cx, NodeId c, cons
   const Node& p = cx.node(c);
   io.category(CostPart::kGeometry);
   bool has = false;
-  const double d = neighbour_offset(cx, p, cut, has);
+  double spread = 0;
+  const double d = neighbour_offset(cx, p, cut, has, spread);
   if (n == 1) {
     const int k = static_cast<int>(std::min<size_t>(p.nbrs.size(), 3));
-    const int ctx = has ? 1 + (k - 1) * kSignedBuckets + signed_bucket(d) : 0;
+    const int ctx = has ? 1 + ((k - 1) * 4 + spread_bucket(spread)) * kSignedBuckets + signed_bucket(d) : 0;
     return io.bit(m.single[ctx], n1 == 0) ? 0 : 1;
   }
   const int side = !has ? 3 : (d < -0.35 ? 0 : (d > 0.35 ? 2 : 1));
@@ -67,6 +82,18 @@ uint32_t code_count(IO& io, GeometryModels& m, const Complex& cx, NodeId c, cons
   return v + 1;
 }
 
+/// Which child a point is nearer to: (|x - p1|^2 - |x - p2|^2) / (|x - p1|^2 + |x - p2|^2),
+/// scaled by 4; positive means nearer the second child, 0 equidistant.
+inline double relative_side(const std::array<double, 3>& x, const std::array<double, 3>& p1,
+                            const std::array<double, 3>& p2) {
+  double d1 = 0, d2 = 0;
+  for (int a = 0; a < 3; ++a) {
+    d1 += (x[a] - p1[a]) * (x[a] - p1[a]);
+    d2 += (x[a] - p2[a]) * (x[a] - p2[a]);
+  }
+  return d1 + d2 == 0 ? 0 : 4.0 * (d1 - d2) / (d1 + d2);
+}
+
 namespace detail {
 
 template <typename IO>
@@ -89,6 +116,17 @@ inline std::array<std::array<double, 3>, 3> tri_positions(const Complex& cx, con
   std::array<std::array<double, 3>, 3> pos;
   for (int k = 0; k < 3; ++k) pos[k] = center2(r.v[k] == c ? child : cx.node(r.v[k]).box);
   return pos;
+}
+
+/// Orientation of a child image (child, xy[0], xy[1]) predicted from the directions already
+/// known on its edges to xy[0] and xy[1] (`hint`: 1 child -> x, 2 x -> child): a consistently
+/// oriented neighbour runs a shared edge the other way. 0: no prediction, 1 kSame, 2 kFlipped.
+inline int hint_prediction(const std::vector<uint8_t>& hint, const Complex& cx, const std::array<NodeId, 2>& xy) {
+  // kSame runs child -> xy[0] and xy[1] -> child.
+  const uint8_t h0 = hint[cx.node(xy[0]).mark - 1], h1 = hint[cx.node(xy[1]).mark - 1];
+  if (h0 != 0) return h0 == 1 ? 2 : 1;
+  if (h1 != 0) return h1 == 2 ? 2 : 1;
+  return 0;
 }
 
 }  // namespace detail
@@ -116,38 +154,64 @@ void code_connectivity(IO& io, SplitModels& models, Complex& cx, NodeId c, int a
   io.category(CostPart::kConnectivity);
   d.e12 = io.bit(m.e12[std::min<size_t>(k, 3)], d.e12);
 
-  for (size_t j = 0; j < k; ++j) {
+  // Neighbours that share a triangle with c are adjacent around c; a vertex split cuts that
+  // ring into two arcs, so the states of adjacent neighbours already coded predict this one.
+  d.adj_start.assign(k + 1, 0);
+  for (TriId t : p.tris) {
+    const auto xy = cx.others(t, c);
+    ++d.adj_start[cx.node(xy[0]).mark];
+    ++d.adj_start[cx.node(xy[1]).mark];
+  }
+  for (size_t j = 0; j < k; ++j) d.adj_start[j + 1] += d.adj_start[j];
+  d.adj.resize(d.adj_start[k]);
+  {
+    std::vector<uint32_t>& fill = d.adj_fill;
+    fill.assign(d.adj_start.begin(), d.adj_start.end() - 1);
+    for (TriId t : p.tris) {
+      const auto xy = cx.others(t, c);
+      const uint32_t a = cx.node(xy[0]).mark - 1, b = cx.node(xy[1]).mark - 1;
+      d.adj[fill[a]++] = b;
+      d.adj[fill[b]++] = a;
+    }
+  }
+  // Code the neighbours walking the ring (depth first over adjacency), so that each one but
+  // the first of a ring follows one already coded.
+  d.order.clear();
+  d.coded.assign(k, 0);
+  for (size_t start = 0; start < k; ++start) {
+    if (d.coded[start]) continue;
+    d.stack.assign(1, static_cast<uint32_t>(start));
+    d.coded[start] = 1;
+    while (!d.stack.empty()) {
+      const uint32_t j = d.stack.back();
+      d.stack.pop_back();
+      d.order.push_back(j);
+      for (uint32_t e = d.adj_start[j]; e < d.adj_start[j + 1]; ++e)
+        if (!d.coded[d.adj[e]]) {
+          d.coded[d.adj[e]] = 1;
+          d.stack.push_back(d.adj[e]);
+        }
+    }
+  }
+  std::fill(d.coded.begin(), d.coded.end(), 0);
+  for (const uint32_t j : d.order) {
     const NodeId x = p.nbrs[j];
     const double dx = offset(x);
     const int tc = static_cast<int>(std::min<uint32_t>(cx.node(x).aux, 3));
-    const int ctx = ((d.e12 ? kAbsBuckets : 0) + abs_bucket(std::fabs(dx))) * 4 + tc;
+    uint8_t seen = 0;  // union of the states of adjacent neighbours coded so far
+    for (uint32_t e = d.adj_start[j]; e < d.adj_start[j + 1]; ++e)
+      if (d.coded[d.adj[e]]) seen |= d.nbr_state[d.adj[e]];
+    const int ctx = (((d.e12 ? kAbsBuckets : 0) + abs_bucket(std::fabs(dx))) * 4 + tc) * 4 + seen;
     if (io.bit(m.nbr_both[ctx], d.nbr_state[j] == 3)) {
       d.nbr_state[j] = 3;
     } else {
-      d.nbr_state[j] = io.bit(m.nbr_side[signed_bucket(dx)], d.nbr_state[j] == 2) ? 2 : 1;
+      d.nbr_state[j] = io.bit(m.nbr_side[signed_bucket(dx) * 4 + seen], d.nbr_state[j] == 2) ? 2 : 1;
     }
+    d.coded[j] = 1;
   }
 
-  int new_count = 0;
-  for (size_t j = 0; j < k; ++j) {
-    if (!d.e12 || d.nbr_state[j] != 3) {
-      d.new_tri[j] = kNone;
-      continue;
-    }
-    const NodeId x = p.nbrs[j];
-    const int tc = static_cast<int>(std::min<uint32_t>(cx.node(x).aux, 3));
-    io.category(CostPart::kConnectivity);
-    if (!io.bit(m.new_tri[tc * 3 + std::min(new_count, 2)], d.new_tri[j] != kNone)) {
-      d.new_tri[j] = kNone;
-      continue;
-    }
-    ++new_count;
-    io.category(CostPart::kOrientation);
-    const std::array<std::array<double, 3>, 3> pos = {center2(d.box1), center2(d.box2), center2(cx.node(x).box)};
-    const int pred = predict_orientation(cx, pos, {x, x}, c);
-    d.new_tri[j] = detail::code_orientation(io, models.orientation, OrientKind::kNew, pred, d.new_tri[j]);
-  }
-
+  d.hint1.assign(k, 0);
+  d.hint2.assign(k, 0);
   for (size_t i = 0; i < p.tris.size(); ++i) {
     const TriId t = p.tris[i];
     const auto xy = cx.others(t, c);
@@ -175,13 +239,50 @@ void code_connectivity(IO& io, SplitModels& models, Complex& cx, NodeId c, int a
     uint8_t o1 = r.orient, o2 = r.orient;
     if (has1 && has2 && r.orient == kBoth) {
       io.category(CostPart::kOrientation);
-      const int pred1 = predict_orientation(cx, detail::tri_positions(cx, r, c, d.box1), xy, c);
+      int pred1 = detail::hint_prediction(d.hint1, cx, xy);
+      if (pred1 == 0) pred1 = predict_orientation(cx, detail::tri_positions(cx, r, c, d.box1), xy, c);
       o1 = detail::code_orientation(io, models.orientation, OrientKind::kChild1, pred1, d.child1[i]);
-      const int pred2 = predict_orientation(cx, detail::tri_positions(cx, r, c, d.box2), xy, c);
+      int pred2 = detail::hint_prediction(d.hint2, cx, xy);
+      if (pred2 == 0) pred2 = predict_orientation(cx, detail::tri_positions(cx, r, c, d.box2), xy, c);
       o2 = detail::code_second_orientation(io, models.orientation, o1, pred2, d.child2[i]);
     }
     d.child1[i] = has1 ? o1 : uint8_t{kNone};
     d.child2[i] = has2 ? o2 : uint8_t{kNone};
+    // Which way the single-orientation images run along their edges to x and y: a new
+    // triangle on such an edge, consistently oriented, runs the other way.
+    for (int side = 0; side < 2; ++side) {
+      const uint8_t o = side == 0 ? d.child1[i] : d.child2[i];
+      if (o != kSame && o != kFlipped) continue;
+      // Stored cycle (c, xy[0], xy[1]): c -> xy[0] and xy[1] -> c when kSame.
+      const bool same = o == kSame;
+      auto& hint = side == 0 ? d.hint1 : d.hint2;
+      hint[cx.node(xy[0]).mark - 1] = same ? 1 : 2;  // 1: child -> x, 2: x -> child
+      hint[cx.node(xy[1]).mark - 1] = same ? 2 : 1;
+    }
+  }
+
+  int new_count = 0;
+  for (size_t j = 0; j < k; ++j) {
+    if (!d.e12 || d.nbr_state[j] != 3) {
+      d.new_tri[j] = kNone;
+      continue;
+    }
+    const NodeId x = p.nbrs[j];
+    const int tc = static_cast<int>(std::min<uint32_t>(cx.node(x).aux, 3));
+    io.category(CostPart::kConnectivity);
+    if (!io.bit(m.new_tri[tc * 3 + std::min(new_count, 2)], d.new_tri[j] != kNone)) {
+      d.new_tri[j] = kNone;
+      continue;
+    }
+    ++new_count;
+    io.category(CostPart::kOrientation);
+    // (c1, c2, x) runs x -> c1 and c2 -> x.
+    int pred = d.hint1[j] == 1 ? 1 : (d.hint1[j] == 2 ? 2 : (d.hint2[j] == 1 ? 2 : (d.hint2[j] == 2 ? 1 : 0)));
+    if (pred == 0) {
+      const std::array<std::array<double, 3>, 3> pos = {center2(d.box1), center2(d.box2), center2(cx.node(x).box)};
+      pred = predict_orientation(cx, pos, {x, x}, c);
+    }
+    d.new_tri[j] = detail::code_orientation(io, models.orientation, OrientKind::kNew, pred, d.new_tri[j]);
   }
 
   for (size_t j = 0; j < k; ++j) cx.node(p.nbrs[j]).mark = 0;

@@ -25,7 +25,7 @@ int signed_bucket(double d);
 int abs_bucket(double a);
 
 struct GeometryModels {
-  std::array<BitModel, 1 + 3 * kSignedBuckets> single{};  // n = 1: is the vertex in the upper child
+  std::array<BitModel, 1 + 3 * 4 * kSignedBuckets> single{};  // by neighbours, spread, offset  // n = 1: is the vertex in the upper child
   std::array<BitModel, 4 * 4> some_empty{};               // n >= 2: does one child get everything
   std::array<BitModel, 4> which_empty{};                  // ... and is it the upper child
   std::array<entropy::TreeModel<4>, kSmallCountMax - 2> small{};  // n in [3, 17]: n1 - 1
@@ -34,8 +34,8 @@ struct GeometryModels {
 
 struct ConnectivityModels {
   std::array<BitModel, 4> e12{};
-  std::array<BitModel, 2 * kAbsBuckets * 4> nbr_both{};
-  std::array<BitModel, kSignedBuckets> nbr_side{};
+  std::array<BitModel, 2 * kAbsBuckets * 4 * 4> nbr_both{};
+  std::array<BitModel, kSignedBuckets * 4> nbr_side{};
   std::array<BitModel, 4 * 3> new_tri{};
   std::array<BitModel, kAbsBuckets> tri_both{};
   std::array<BitModel, kSignedBuckets> tri_side{};

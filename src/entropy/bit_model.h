@@ -10,7 +10,7 @@
 
 namespace salient::entropy {
 
-inline constexpr int kProbBits = 15;
+inline constexpr int kProbBits = 16;
 inline constexpr uint32_t kProbOne = 1u << kProbBits;  // probabilities are in (0, kProbOne)
 
 /// P(bit == 0) in kProbBits fixed point, with a rate that starts fast and settles: the first

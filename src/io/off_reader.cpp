@@ -1,6 +1,7 @@
 // OFF reader: OFF, COFF, NOFF, CNOFF (Geomview's letter order, and NCOFF as some tools write
 // it). Line-based, as the format is in practice: one vertex or face per line, '#' comments
 // anywhere, the counts either on the keyword line or on the next non-empty line.
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <string_view>
@@ -160,6 +161,11 @@ Expected<Mesh> read_off(const std::vector<uint8_t>& bytes, ReadReport* report) {
     for (size_t c = 0; c < colour.size(); ++c)
       mesh.attributes.push_back({names[c], as_float ? ScalarType::kFloat32 : ScalarType::kUInt8, std::move(colour[c])});
   }
+  // Values of a float attribute are floats (as a binary file would hold them), so that the mesh
+  // reads the same after a trip through a binary PLY.
+  for (auto& attr : mesh.attributes)
+    if (attr.type == ScalarType::kFloat32)
+      for (double& v : attr.values) v = static_cast<double>(static_cast<float>(std::clamp(v, -3.4e38, 3.4e38)));
   if (extra_ignored > 0 && report)
     report->notes.push_back("ignored extra values on " + std::to_string(extra_ignored) + " OFF vertex lines");
 

@@ -96,10 +96,16 @@ class AsciiSource {
     if (!io_detail::parse_double(std::string_view(s, static_cast<size_t>(p_ - s)), v)) return Got::kBad;
     // Integer properties must hold integers of their range (some writers print "255.0": fine).
     if (io_detail::is_integer_type(t) && (std::floor(*v) != *v || !fits(t, *v))) return Got::kBad;
+    // A float property holds a float, as it would in a binary file: "0.1" becomes 0.1f, so ASCII
+    // and binary readings of one mesh agree and attribute values always fit their type.
+    if (t == ScalarType::kFloat32) {
+      if (std::isfinite(*v) && std::fabs(*v) > std::numeric_limits<float>::max()) return Got::kBad;
+      *v = static_cast<double>(static_cast<float>(*v));
+    }
     return Got::kOk;
   }
   bool skip(ScalarType t, uint64_t count) {
-    double v;
+    double v = 0;
     for (uint64_t i = 0; i < count; ++i)
       if (read(t, &v) != Got::kOk) return false;
     return true;
@@ -151,6 +157,18 @@ class BodyReader {
       return Status(StatusCode::kLimitExceeded, "PLY declares " + std::to_string(vertex->count) +
                                                     " vertices; at most 4294967295 are supported");
     SALIENT_RETURN_IF_ERROR(plan_vertex(*vertex));
+    for (const PlyElement& e : h_.elements)
+      if (e.name == "face") SALIENT_RETURN_IF_ERROR(plan_faces(e));
+    // Only now, with the header known to make sense, are its counts weighed against the body,
+    // and only after that is anything allocated for them.
+    const uint64_t need = min_body_bytes(h_);
+    if (need > src_.size())
+      return Status(StatusCode::kTruncated,
+                    "PLY header's element counts need at least " + std::to_string(need) + " bytes but only " +
+                        std::to_string(src_.size()) + " follow the header",
+                    static_cast<int64_t>(h_.body_offset));
+    mesh_.positions.assign(vertex->count, Position{0, 0, 0});
+    for (auto& a : mesh_.attributes) a.values.assign(vertex->count, 0.0);
     FaceBuilder faces{&mesh_.triangles};
     for (const PlyElement& e : h_.elements) {
       if (&e == vertex) {
@@ -215,16 +233,32 @@ class BodyReader {
     for (int a = 0; a < 3; ++a)
       if (xyz[a] < 0)
         return {StatusCode::kCorruptData, std::string("PLY vertex element has no '") + "xyz"[a] + "' property"};
-    // Safe to allocate: min_body_bytes() bounded vertex->count by the body size.
-    mesh_.positions.assign(v.count, Position{0, 0, 0});
-    for (auto& a : mesh_.attributes) a.values.assign(v.count, 0.0);
+    return Status::ok();
+  }
+
+  // Finds the index list among the face properties; the others are skipped while reading.
+  Status plan_faces(const PlyElement& e) {
+    std::string skipped;
+    for (size_t k = 0; k < e.properties.size(); ++k) {
+      const PlyProperty& p = e.properties[k];
+      if (face_list_ < 0 && p.is_list && (p.name == "vertex_indices" || p.name == "vertex_index")) {
+        if (!io_detail::is_integer_type(p.type))
+          return {StatusCode::kCorruptData, "PLY face list '" + p.name + "' has a non-integer item type"};
+        face_list_ = static_cast<int>(k);
+      } else {
+        skipped += (skipped.empty() ? "" : ", ") + p.name;
+      }
+    }
+    if (face_list_ < 0 && e.count > 0)
+      return {StatusCode::kCorruptData, "PLY face element has no 'vertex_indices' list property"};
+    if (!skipped.empty() && e.count > 0) note("skipped PLY face properties: " + skipped);
     return Status::ok();
   }
 
   Status read_vertices(const PlyElement& e) {
     for (uint64_t i = 0; i < e.count; ++i)
       for (size_t k = 0; k < e.properties.size(); ++k) {
-        double v;
+        double v = 0;
         const Got g = src_.read(e.properties[k].type, &v);
         if (g != Got::kOk) return fail(g, e, i, e.properties[k]);
         const size_t s = slots_[k];
@@ -237,23 +271,8 @@ class BodyReader {
   }
 
   Status read_faces(const PlyElement& e, uint64_t vertex_count, FaceBuilder* faces) {
-    int list = -1;
-    std::string skipped;
-    for (size_t k = 0; k < e.properties.size(); ++k) {
-      const PlyProperty& p = e.properties[k];
-      if (list < 0 && p.is_list && (p.name == "vertex_indices" || p.name == "vertex_index")) {
-        if (!io_detail::is_integer_type(p.type))
-          return {StatusCode::kCorruptData, "PLY face list '" + p.name + "' has a non-integer item type"};
-        list = static_cast<int>(k);
-      } else {
-        skipped += (skipped.empty() ? "" : ", ") + p.name;
-      }
-    }
-    if (list < 0) {
-      if (e.count == 0) return Status::ok();
-      return {StatusCode::kCorruptData, "PLY face element has no 'vertex_indices' list property"};
-    }
-    if (!skipped.empty() && e.count > 0) note("skipped PLY face properties: " + skipped);
+    const int list = face_list_;
+    if (list < 0) return Status::ok();  // plan_faces() allowed this only for an empty element
     // Reserve for the faces the body can really hold as triangles, not the header's claim: empty
     // lists cost one byte each, and reserving 12 bytes per such byte would amplify a hostile file.
     const PlyProperty& lp = e.properties[static_cast<size_t>(list)];
@@ -268,13 +287,13 @@ class BodyReader {
           SALIENT_RETURN_IF_ERROR(skip_property(e, i, p));
           continue;
         }
-        double n;
+        double n = 0;
         const Got g = src_.read(p.count_type, &n);
         if (g != Got::kOk) return fail(g, e, i, p);
         if (n < 0) return {StatusCode::kCorruptData, "PLY face " + std::to_string(i) + " has a negative vertex count"};
         faces->begin(static_cast<uint64_t>(n));
         for (uint64_t c = 0; c < static_cast<uint64_t>(n); ++c) {
-          double v;
+          double v = 0;
           const Got gv = src_.read(p.type, &v);
           if (gv != Got::kOk) return fail(gv, e, i, p);
           if (v < 0 || v >= static_cast<double>(vertex_count))
@@ -291,7 +310,7 @@ class BodyReader {
   Status skip_property(const PlyElement& e, uint64_t item, const PlyProperty& p) {
     uint64_t count = 1;
     if (p.is_list) {
-      double n;
+      double n = 0;
       const Got g = src_.read(p.count_type, &n);
       if (g != Got::kOk) return fail(g, e, item, p);
       if (n < 0)
@@ -324,6 +343,7 @@ class BodyReader {
   ReadReport* report_;
   Mesh mesh_;
   std::vector<size_t> slots_;
+  int face_list_ = -1;
 };
 
 }  // namespace
@@ -332,13 +352,6 @@ Expected<Mesh> read_ply(const std::vector<uint8_t>& bytes, ReadReport* report) {
   auto header = io_detail::parse_ply_header(bytes);
   if (!header) return header.status();
   const PlyHeader& h = *header;
-  const uint64_t body = bytes.size() - h.body_offset;
-  const uint64_t need = min_body_bytes(h);
-  if (need > body)
-    return Status(StatusCode::kTruncated,
-                  "PLY header's element counts need at least " + std::to_string(need) + " bytes but only " +
-                      std::to_string(body) + " follow the header",
-                  static_cast<int64_t>(h.body_offset));
   const uint8_t* b = bytes.data() + h.body_offset;
   const uint8_t* e = bytes.data() + bytes.size();
   if (h.format == PlyFormat::kAscii) return BodyReader<AsciiSource>(h, AsciiSource(b, e), report).run();

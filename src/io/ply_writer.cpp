@@ -59,7 +59,7 @@ class Out {
   void put(T x) {
     if (ascii_) {
       // to_chars gives the shortest text that reads back to the same value: lossless ASCII.
-      char buf[64];
+      char buf[64] = {};
       auto res = std::to_chars(buf, buf + sizeof buf, to_printable(x));
       bytes_.insert(bytes_.end(), buf, res.ptr);
       bytes_.push_back(' ');
