@@ -19,6 +19,9 @@ if(SALIENT_SANITIZE)
 endif()
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+# Contexts are derived in IEEE double arithmetic (docs/FORMAT.md §5): encoder and decoder must
+# round identically, so no fused multiply-add contraction and no fast-math, on any compiler.
+add_compile_options(-ffp-contract=off -fno-fast-math)
 
 find_package(fmt REQUIRED)
 find_package(CLI11 REQUIRED)

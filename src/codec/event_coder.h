@@ -82,18 +82,6 @@ uint32_t code_count(IO& io, GeometryModels& m, const Complex& cx, NodeId c, cons
   return v + 1;
 }
 
-/// Which child a point is nearer to: (|x - p1|^2 - |x - p2|^2) / (|x - p1|^2 + |x - p2|^2),
-/// scaled by 4; positive means nearer the second child, 0 equidistant.
-inline double relative_side(const std::array<double, 3>& x, const std::array<double, 3>& p1,
-                            const std::array<double, 3>& p2) {
-  double d1 = 0, d2 = 0;
-  for (int a = 0; a < 3; ++a) {
-    d1 += (x[a] - p1[a]) * (x[a] - p1[a]);
-    d2 += (x[a] - p2[a]) * (x[a] - p2[a]);
-  }
-  return d1 + d2 == 0 ? 0 : 4.0 * (d1 - d2) / (d1 + d2);
-}
-
 namespace detail {
 
 template <typename IO>
