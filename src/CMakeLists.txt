@@ -42,5 +42,5 @@ add_library(salient_salient
 target_include_directories(salient_salient
   PUBLIC ${PROJECT_SOURCE_DIR}/include
   PRIVATE ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(salient_salient PUBLIC salient_encoder PRIVATE tinyobjloader::tinyobjloader)
+target_link_libraries(salient_salient PUBLIC salient_encoder PRIVATE tinyobjloader::tinyobjloader_double)
 add_library(salient::salient ALIAS salient_salient)

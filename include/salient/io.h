@@ -17,11 +17,28 @@ struct ReadReport {
   std::vector<std::string> notes;  // e.g. "triangulated 129 quads into 258 triangles"
 };
 
-/// Reads PLY, OFF/COFF or OBJ, chosen by extension (case-insensitive), then by content.
+/// Common to every reader: polygons are fan-triangulated (v0, vi, vi+1) and faces with fewer than
+/// three corners dropped, each noted in `report`; unreferenced vertices and point clouds are kept;
+/// faces keep their orientation and repeated indices as read; coordinates must be finite; values
+/// of kFloat32 attributes are rounded to float. Errors: kTruncated when the input ends early (or
+/// its header's counts need more bytes than follow), kCorruptData for contradictions (an index
+/// out of range names its face), kLimitExceeded for sizes above the limits.
+///
+/// Reads PLY, OFF/COFF or OBJ, chosen by extension (case-insensitive), then by content: an
+/// unknown extension, or a 'ply' / OFF signature contradicting it. Messages start with the path.
 Expected<Mesh> read_mesh(const std::string& path, ReadReport* report = nullptr);
 
+/// ASCII and binary (both byte orders). Non-x/y/z vertex properties become attributes of their
+/// own name and type; faces come from a `vertex_indices` (or `vertex_index`) list; other face
+/// properties and other elements are skipped with a note.
 Expected<Mesh> read_ply(const std::vector<uint8_t>& bytes, ReadReport* report = nullptr);
+/// OFF, COFF, NOFF, CNOFF. Colours become red, green, blue (and alpha): kUInt8 when written as
+/// integers above 1, else kFloat32 as written (0..1). Normals become nx, ny, nz. Per-face values
+/// after a face's indices are ignored with a note.
 Expected<Mesh> read_off(const std::vector<uint8_t>& bytes, ReadReport* report = nullptr);
+/// Via tinyobjloader. `v x y z r g b` colours (on every vertex) become kFloat32 red, green, blue.
+/// Only v/vt/vn/f statements are read; vertex order is the file's. Coordinates have float
+/// precision while the float build of tinyobjloader is linked (tinyobjloader::tinyobjloader).
 Expected<Mesh> read_obj(const std::string& path, ReadReport* report = nullptr);
 /// OBJ from bytes already in memory (read_obj and read_mesh use it after read_file).
 Expected<Mesh> read_obj_bytes(const std::vector<uint8_t>& bytes, ReadReport* report = nullptr);
@@ -29,7 +46,9 @@ Expected<Mesh> read_obj_bytes(const std::vector<uint8_t>& bytes, ReadReport* rep
 enum class PlyEncoding : uint8_t { kBinaryLittleEndian, kAscii };
 
 /// PLY bytes for a mesh: x y z as float (double if `double_positions`), then every attribute
-/// with its own name and type, then faces as "uchar uint vertex_indices".
+/// with its own name and type, then faces as "uchar uint vertex_indices". Integer attribute
+/// values are rounded and clamped to their type (NaN as 0); ASCII numbers are the shortest text
+/// that reads back to the same float or double, so both encodings round-trip exactly.
 std::vector<uint8_t> write_ply(const Mesh& mesh, PlyEncoding encoding = PlyEncoding::kBinaryLittleEndian,
                                bool double_positions = false);
 

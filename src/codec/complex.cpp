@@ -48,7 +48,10 @@ NodeId Complex::apply_split(NodeId c, const SplitDecisions& d) {
   q.count = d.n2;
 
   // Edges: cx becomes c1x, c2x or both.
-  std::vector<NodeId> old_nbrs = std::move(p.nbrs);
+  // Work on copies in reused scratch buffers: the node's own lists keep their capacity, so a
+  // split allocates only for growth (allocation dominated the decoder's profile otherwise).
+  std::vector<NodeId>& old_nbrs = scratch_nbrs_;
+  old_nbrs.assign(p.nbrs.begin(), p.nbrs.end());
   p.nbrs.clear();
   for (size_t j = 0; j < old_nbrs.size(); ++j) {
     const NodeId x = old_nbrs[j];
@@ -68,7 +71,8 @@ NodeId Complex::apply_split(NodeId c, const SplitDecisions& d) {
   }
 
   // Triangles cxy become c1xy, c2xy or both; the child-1 image keeps the record.
-  std::vector<TriId> old_tris = std::move(p.tris);
+  std::vector<TriId>& old_tris = scratch_tris_;
+  old_tris.assign(p.tris.begin(), p.tris.end());
   p.tris.clear();
   for (size_t i = 0; i < old_tris.size(); ++i) {
     const TriId t = old_tris[i];

@@ -90,6 +90,8 @@ class Complex {
   std::vector<Node> nodes_;
   std::vector<Tri> tris_;
   uint64_t edges_ = 0;
+  std::vector<NodeId> scratch_nbrs_;
+  std::vector<TriId> scratch_tris_;
 };
 
 }  // namespace salient::codec

@@ -10,6 +10,8 @@
 // Faces are fan-triangulated by us (tinyobjloader's own triangulation splits quads along the
 // shorter diagonal, which would make OBJ behave unlike PLY and OFF). Vertices stay in file
 // order: we use attrib.vertices and each corner's vertex_index, never the per-corner arrays.
+// Precision: we link tinyobjloader::tinyobjloader_double (real_t = double), so coordinates
+// keep the precision of the file's text.
 #include <tiny_obj_loader.h>
 
 #include <sstream>

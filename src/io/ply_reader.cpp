@@ -59,12 +59,12 @@ class BinarySource {
     }
     return Got::kOk;
   }
-  // Skips `count` values of type t; false (and nothing consumed) when the body is too short.
-  bool skip(ScalarType t, uint64_t count) {
+  // Skips `count` values of type t in one checked jump (nothing consumed when too short).
+  Got skip(ScalarType t, uint64_t count) {
     const uint64_t n = io_detail::mul_sat(count, io_detail::scalar_size(t));
-    if (n > static_cast<uint64_t>(end_ - p_)) return false;
+    if (n > static_cast<uint64_t>(end_ - p_)) return Got::kEnd;
     p_ += n;
-    return true;
+    return Got::kOk;
   }
   size_t offset() const { return static_cast<size_t>(p_ - begin_); }
   size_t remaining() const { return static_cast<size_t>(end_ - p_); }
@@ -104,11 +104,12 @@ class AsciiSource {
     }
     return Got::kOk;
   }
-  bool skip(ScalarType t, uint64_t count) {
+  // Skipped values are still checked against their type: a bad token is bad wherever it is.
+  Got skip(ScalarType t, uint64_t count) {
     double v = 0;
     for (uint64_t i = 0; i < count; ++i)
-      if (read(t, &v) != Got::kOk) return false;
-    return true;
+      if (const Got g = read(t, &v); g != Got::kOk) return g;
+    return Got::kOk;
   }
   size_t offset() const { return static_cast<size_t>(p_ - begin_); }
   size_t size() const { return static_cast<size_t>(end_ - begin_); }
@@ -194,7 +195,6 @@ class BodyReader {
   using FaceBuilder = io_detail::FaceBuilder;
 
   uint64_t body_bytes() const { return src_.size(); }
-
   void note(std::string s) {
     if (report_) report_->notes.push_back(std::move(s));
   }
@@ -318,7 +318,7 @@ class BodyReader {
                                               p.name + "'"};
       count = static_cast<uint64_t>(n);
     }
-    if (!src_.skip(p.type, count)) return truncated(e, item);
+    if (const Got g = src_.skip(p.type, count); g != Got::kOk) return fail(g, e, item, p);
     return Status::ok();
   }
 
@@ -328,8 +328,10 @@ class BodyReader {
     if (e.properties.empty()) return Status::ok();  // no bytes at all; nothing to loop over
     if constexpr (std::is_same_v<Source, BinarySource>) {
       if (fixed) {  // one bounds-checked jump instead of a loop over items
-        for (const PlyProperty& p : e.properties)
-          if (!src_.skip(p.type, e.count)) return truncated(e, 0);
+        uint64_t item_size = 0;
+        for (const PlyProperty& p : e.properties) item_size += io_detail::scalar_size(p.type);
+        if (src_.skip(ScalarType::kUInt8, io_detail::mul_sat(e.count, item_size)) != Got::kOk)
+          return truncated(e, src_.remaining() / item_size);
         return Status::ok();
       }
     }
