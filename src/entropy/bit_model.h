@@ -34,7 +34,9 @@ struct BitModel {
   }
 };
 
-/// Information content, -log2(p), of coding a symbol whose probability is p (fixed point).
-double cost_bits(uint32_t p);
+/// Information content, -log2(p), of a symbol whose probability is p (fixed point): a table
+/// over the top 10 bits of p (costs are for reporting only, so 0.1% is plenty).
+extern const std::array<float, 1024> kCostTable;
+inline double cost_bits(uint32_t p) { return kCostTable[p >> (kProbBits - 10)]; }
 
 }  // namespace salient::entropy

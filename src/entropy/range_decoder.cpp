@@ -20,25 +20,6 @@ void RangeDecoder::normalize() {
   }
 }
 
-int RangeDecoder::decode(BitModel& m) {
-  if (undo_) undo_->record(&m);
-  const uint32_t bound = (range_ >> kProbBits) * m.p0;
-  int bit;
-  if (code_ < bound) {
-    cost_[category_] += cost_bits(m.p0);
-    range_ = bound;
-    bit = 0;
-  } else {
-    cost_[category_] += cost_bits(kProbOne - m.p0);
-    code_ -= bound;
-    range_ -= bound;
-    bit = 1;
-  }
-  m.update(bit);
-  normalize();
-  return bit;
-}
-
 uint32_t RangeDecoder::decode_bypass(int nbits) {
   cost_[category_] += nbits;
   uint32_t v = 0;

@@ -44,7 +44,28 @@ class RangeDecoder {
   /// Reads the initial code bytes; call once after the first set_input().
   void start();
 
-  int decode(BitModel& m);
+  /// Inline: this is the decoder's innermost operation.
+  int decode(BitModel& m) {
+    if (undo_) undo_->record(&m);
+    const uint32_t bound = (range_ >> kProbBits) * m.p0;
+    int bit;
+    if (code_ < bound) {
+      cost_[category_] += cost_bits(m.p0);
+      range_ = bound;
+      bit = 0;
+    } else {
+      cost_[category_] += cost_bits(kProbOne - m.p0);
+      code_ -= bound;
+      range_ -= bound;
+      bit = 1;
+    }
+    m.update(bit);
+    while (range_ < (1u << 24)) {
+      range_ <<= 8;
+      code_ = (code_ << 8) | next_byte();
+    }
+    return bit;
+  }
   uint32_t decode_bypass(int nbits);
 
   /// True once a byte beyond the available input was needed.
