@@ -26,6 +26,7 @@ add_compile_options(-ffp-contract=off -fno-fast-math)
 find_package(fmt REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(tinyobjloader REQUIRED)
+find_package(nlohmann_json REQUIRED)
 
 add_subdirectory(src)
 add_subdirectory(tools/salient)

@@ -13,7 +13,7 @@ JOBS=${JOBS:-$(nproc 2>/dev/null || echo 2)}
 
 PACKAGES=(
   build-essential cmake ninja-build
-  libcli11-dev libfmt-dev libtinyobjloader-dev
+  libcli11-dev libfmt-dev libtinyobjloader-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   draco time
 )
