@@ -110,10 +110,4 @@ NodeId Complex::apply_split(NodeId c, const SplitDecisions& d) {
   return c2;
 }
 
-size_t Complex::memory_bytes() const {
-  size_t b = nodes_.capacity() * sizeof(Node) + tris_.capacity() * sizeof(Tri);
-  for (const auto& n : nodes_) b += n.nbrs.capacity() * sizeof(NodeId) + n.tris.capacity() * sizeof(TriId);
-  return b;
-}
-
 }  // namespace salient::codec

@@ -81,9 +81,6 @@ class Complex {
   /// Applies a two-child split of `c`; returns the new node (the second child).
   NodeId apply_split(NodeId c, const SplitDecisions& d);
 
-  /// Bytes held, for the memory benchmark.
-  size_t memory_bytes() const;
-
  private:
   TriId add_tri(NodeId a, NodeId b, NodeId c, uint8_t orient);
 

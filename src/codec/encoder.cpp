@@ -180,8 +180,7 @@ void KdEncoder::split_connectivity(entropy::RangeEncoder& enc, NodeId c, int axi
   derive_truth(c, c2, b, b + n);
   EncodeIO io{enc};
   code_connectivity(io, models_, cx_, c, axis, d_);
-  const NodeId made = cx_.apply_split(c, d_);
-  (void)made;  // equals c2: the complex appends the second child
+  cx_.apply_split(c, d_);  // appends the second child as node c2
   begin_.push_back(b + n1);
   order_.done(c, c2);
 }
@@ -241,13 +240,7 @@ void KdEncoder::derive_truth(NodeId c, NodeId c2, uint32_t begin, uint32_t end) 
 }
 
 Mesh KdEncoder::image_mesh() const {
-  Mesh m;
-  m.positions.reserve(cx_.node_count());
-  for (const Node& nd : cx_.nodes()) {
-    Position pos;
-    for (int a = 0; a < 3; ++a) pos[a] = world_coordinate(header_, a, static_cast<double>(nd.box.center2(a)));
-    m.positions.push_back(pos);
-  }
+  Mesh m = lod_mesh(cx_, header_);  // for its vertices: the triangles are recomputed below
   std::vector<std::array<uint32_t, 3>> faces;
   for (const Triangle& f : tris_) {
     std::array<uint32_t, 3> t = {vnode_[f[0]].value, vnode_[f[1]].value, vnode_[f[2]].value};
