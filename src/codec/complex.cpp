@@ -7,13 +7,12 @@ namespace salient::codec {
 
 void Complex::reset(const kdtree::Box& root, uint32_t count) {
   nodes_.clear();
+  cells_.clear();
   tris_.clear();
   edges_ = 0;
   if (count == 0) return;
-  Node n;
-  n.box = root;
-  n.count = count;
-  nodes_.push_back(std::move(n));
+  nodes_.emplace_back();
+  cells_.push_back({root, count});
 }
 
 std::array<NodeId, 2> Complex::others(TriId t, NodeId c) const {
@@ -40,12 +39,10 @@ void replace_in(std::vector<NodeId>& list, NodeId from, NodeId to) {
 NodeId Complex::apply_split(NodeId c, const SplitDecisions& d) {
   const NodeId c2(static_cast<uint32_t>(nodes_.size()));
   nodes_.emplace_back();
+  cells_[c.value] = {d.box1, d.n1};
+  cells_.push_back({d.box2, d.n2});
   Node& p = nodes_[c.value];
   Node& q = nodes_.back();
-  p.box = d.box1;
-  p.count = d.n1;
-  q.box = d.box2;
-  q.count = d.n2;
 
   // Edges: cx becomes c1x, c2x or both.
   // Work on copies in reused scratch buffers: the node's own lists keep their capacity, so a
@@ -53,6 +50,13 @@ NodeId Complex::apply_split(NodeId c, const SplitDecisions& d) {
   std::vector<NodeId>& old_nbrs = scratch_nbrs_;
   old_nbrs.assign(p.nbrs.begin(), p.nbrs.end());
   p.nbrs.clear();
+  // The new node's lists are sized once, with room for the splits of its neighbours to come.
+  size_t q_nbrs = d.e12 ? 1 : 0, q_tris = 0;
+  for (uint8_t s : d.nbr_state) q_nbrs += (s & 2) != 0;
+  for (size_t j = 0; j < d.new_tri.size(); ++j) q_tris += d.new_tri[j] != kNone;
+  for (uint8_t o : d.child2) q_tris += o != kNone;
+  q.nbrs.reserve(q_nbrs + 2);
+  q.tris.reserve(q_tris + 2);
   for (size_t j = 0; j < old_nbrs.size(); ++j) {
     const NodeId x = old_nbrs[j];
     const uint8_t s = d.nbr_state[j];

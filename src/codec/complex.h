@@ -24,9 +24,15 @@ using TriId = StrongId<struct TriTag>;
 /// kSame: some preimage runs a->b->c; kFlipped: some runs a->c->b; both bits: both occur.
 enum Orientation : uint8_t { kNone = 0, kSame = 1, kFlipped = 2, kBoth = 3 };
 
-struct Node {
+/// Where a node is and how many vertices it holds. Kept apart from the adjacency lists in a
+/// compact array: the geometry contexts read the cells of all neighbours at every level, and
+/// 28-byte records miss the cache far less than whole nodes.
+struct Cell {
   kdtree::Box box;
-  uint32_t count = 0;         // input vertices in the cell
+  uint32_t count = 0;  // input vertices in the cell
+};
+
+struct Node {
   std::vector<NodeId> nbrs;   // edges, each stored at both ends
   std::vector<TriId> tris;    // incident triangles
   uint32_t mark = 0;          // scratch for the event being coded; 0 outside events
@@ -71,9 +77,25 @@ class Complex {
   uint64_t edge_count() const { return edges_; }
   Node& node(NodeId id) { return nodes_[id.value]; }
   const Node& node(NodeId id) const { return nodes_[id.value]; }
+  Cell& cell(NodeId id) { return cells_[id.value]; }
+  const Cell& cell(NodeId id) const { return cells_[id.value]; }
+  const std::vector<Cell>& cells() const { return cells_; }
   const Tri& tri(TriId id) const { return tris_[id.value]; }
   const std::vector<Node>& nodes() const { return nodes_; }
   const std::vector<Tri>& tris() const { return tris_; }
+
+  /// Cache hints for an event a few places ahead, in three stages (node, then its neighbour
+  /// list, then the neighbours' cells) so that no stage waits on memory. Events follow the
+  /// kd-tree order but neighbours sit anywhere in memory: without this the decoder spends
+  /// much of its time waiting for neighbour cells.
+  void prefetch_node(NodeId c) const {
+    __builtin_prefetch(&nodes_[c.value]);
+    __builtin_prefetch(&cells_[c.value]);
+  }
+  void prefetch_neighbour_list(NodeId c) const { __builtin_prefetch(nodes_[c.value].nbrs.data()); }
+  void prefetch_neighbour_cells(NodeId c) const {
+    for (NodeId x : nodes_[c.value].nbrs) __builtin_prefetch(&cells_[x.value]);
+  }
 
   /// The two vertices of triangle t other than c, in the stored cyclic order after c.
   std::array<NodeId, 2> others(TriId t, NodeId c) const;
@@ -85,6 +107,7 @@ class Complex {
   TriId add_tri(NodeId a, NodeId b, NodeId c, uint8_t orient);
 
   std::vector<Node> nodes_;
+  std::vector<Cell> cells_;
   std::vector<Tri> tris_;
   uint64_t edges_ = 0;
   std::vector<NodeId> scratch_nbrs_;

@@ -36,7 +36,7 @@ struct DecodeIO {
 Mesh codec::lod_mesh(const Complex& cx, const StreamHeader& header) {
   Mesh mesh;
   mesh.positions.reserve(cx.node_count());
-  for (const Node& n : cx.nodes()) {
+  for (const Cell& n : cx.cells()) {
     Position p;
     for (int a = 0; a < 3; ++a) p[a] = world_coordinate(header, a, static_cast<double>(n.box.center2(a)));
     mesh.positions.push_back(p);
@@ -154,6 +154,9 @@ Status ProgressiveDecoder::State::run() {
       complete = true;
       break;
     }
+    if (const codec::NodeId a = order.ahead(12); a.valid()) cx.prefetch_node(a);
+    if (const codec::NodeId a = order.ahead(6); a.valid()) cx.prefetch_neighbour_list(a);
+    if (const codec::NodeId a = order.ahead(3); a.valid()) cx.prefetch_neighbour_cells(a);
     const entropy::RangeDecoder::Checkpoint checkpoint = dec.save();
     undo.clear();
     io.error = nullptr;
@@ -173,7 +176,7 @@ Status ProgressiveDecoder::State::run() {
 
 Status ProgressiveDecoder::State::decode_event(codec::NodeId c, DecodeIO& io) {
   // Decisions are collected first and applied only when the event is whole and valid.
-  codec::Node& p = cx.node(c);
+  codec::Cell& p = cx.cell(c);
   const uint32_t n = p.count;
   uint32_t n1;
   kdtree::Cut cut{-1, 0};
@@ -195,7 +198,7 @@ Status ProgressiveDecoder::State::decode_event(codec::NodeId c, DecodeIO& io) {
   }
   d.n1 = n1;
   d.n2 = n - n1;
-  d.reset(p.nbrs.size(), p.tris.size());
+  d.reset(cx.node(c).nbrs.size(), cx.node(c).tris.size());
   codec::code_connectivity(io, models, cx, c, cut.axis, d);
   if (dec.overrun()) return Status::ok();
   if (io.error) return fail_corrupt(io.error);

@@ -140,7 +140,7 @@ uint64_t KdEncoder::run(entropy::RangeEncoder& enc, uint64_t max_events, bool pr
                    3 * header_.params.position_bits, cx_.node_count(), qpos_.size());
     }
     ++events;
-    Node& p = cx_.node(c);
+    Cell& p = cx_.cell(c);
     const uint32_t n = p.count, b = begin_[c.value];
     if (p.box.is_unit()) {
       split_connectivity(enc, c, -1, 1);  // virtual split: peel one vertex off the grid point
@@ -163,7 +163,7 @@ uint64_t KdEncoder::run(entropy::RangeEncoder& enc, uint64_t max_events, bool pr
 }
 
 void KdEncoder::split_connectivity(entropy::RangeEncoder& enc, NodeId c, int axis, uint32_t n1) {
-  const Node& p = cx_.node(c);
+  const Cell& p = cx_.cell(c);
   const uint32_t b = begin_[c.value], n = p.count;
   if (axis < 0) {
     d_.box1 = d_.box2 = p.box;
@@ -174,7 +174,7 @@ void KdEncoder::split_connectivity(entropy::RangeEncoder& enc, NodeId c, int axi
   }
   d_.n1 = n1;
   d_.n2 = n - n1;
-  d_.reset(p.nbrs.size(), p.tris.size());
+  d_.reset(cx_.node(c).nbrs.size(), cx_.node(c).tris.size());
   const NodeId c2(static_cast<uint32_t>(cx_.node_count()));
   for (uint32_t i = b + n1; i < b + n; ++i) vnode_[perm_[i]] = c2;
   derive_truth(c, c2, b, b + n);

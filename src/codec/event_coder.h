@@ -25,20 +25,21 @@ namespace salient::codec {
 /// `spread` receives the standard deviation of the neighbour centres along the axis, in the
 /// same unit: small when the surface crosses the axis (the prediction is sharp), large when
 /// the axis runs along the surface.
-inline double neighbour_offset(const Complex& cx, const Node& p, const kdtree::Cut& cut, bool& has,
+inline double neighbour_offset(const Complex& cx, NodeId c, const kdtree::Cut& cut, bool& has,
                                double& spread) {
+  const Node& p = cx.node(c);
   has = !p.nbrs.empty();
   spread = 0;
   if (!has) return 0;
   double sum = 0, sum2 = 0;
   for (NodeId x : p.nbrs) {
-    const auto v = static_cast<double>(cx.node(x).box.center2(cut.axis));
+    const auto v = static_cast<double>(cx.cell(x).box.center2(cut.axis));
     sum += v;
     sum2 += v * v;
   }
   const double k = static_cast<double>(p.nbrs.size());
   const double mean = sum / k;
-  const double half = p.box.size(cut.axis);
+  const double half = cx.cell(c).box.size(cut.axis);
   spread = std::sqrt(std::max(0.0, sum2 / k - mean * mean)) / half;
   return (mean - 2.0 * cut.position) / half;
 }
@@ -53,7 +54,7 @@ uint32_t code_count(IO& io, GeometryModels& m, const Complex& cx, NodeId c, cons
   io.category(CostPart::kGeometry);
   bool has = false;
   double spread = 0;
-  const double d = neighbour_offset(cx, p, cut, has, spread);
+  const double d = neighbour_offset(cx, c, cut, has, spread);
   if (n == 1) {
     const int k = static_cast<int>(std::min<size_t>(p.nbrs.size(), 3));
     const int ctx = has ? 1 + ((k - 1) * 4 + spread_bucket(spread)) * kSignedBuckets + signed_bucket(d) : 0;
@@ -102,7 +103,7 @@ uint8_t code_second_orientation(IO& io, OrientationModels& m, uint8_t first, int
 inline std::array<std::array<double, 3>, 3> tri_positions(const Complex& cx, const Tri& r, NodeId c,
                                                           const kdtree::Box& child) {
   std::array<std::array<double, 3>, 3> pos;
-  for (int k = 0; k < 3; ++k) pos[k] = center2(r.v[k] == c ? child : cx.node(r.v[k]).box);
+  for (int k = 0; k < 3; ++k) pos[k] = center2(r.v[k] == c ? child : cx.cell(r.v[k]).box);
   return pos;
 }
 
@@ -133,10 +134,11 @@ void code_connectivity(IO& io, SplitModels& models, Complex& cx, NodeId c, int a
   for (TriId t : p.tris)
     for (NodeId x : cx.others(t, c)) ++cx.node(x).aux;
 
-  const double half = axis < 0 ? 1.0 : static_cast<double>(p.box.size(axis));
-  const int64_t mid2 = axis < 0 ? 0 : p.box.center2(axis);
+  const kdtree::Box& box = cx.cell(c).box;
+  const double half = axis < 0 ? 1.0 : static_cast<double>(box.size(axis));
+  const int64_t mid2 = axis < 0 ? 0 : box.center2(axis);
   auto offset = [&](NodeId x) {
-    return axis < 0 ? 0.0 : static_cast<double>(cx.node(x).box.center2(axis) - mid2) / half;
+    return axis < 0 ? 0.0 : static_cast<double>(cx.cell(x).box.center2(axis) - mid2) / half;
   };
 
   io.category(CostPart::kConnectivity);
@@ -267,7 +269,7 @@ void code_connectivity(IO& io, SplitModels& models, Complex& cx, NodeId c, int a
     // (c1, c2, x) runs x -> c1 and c2 -> x.
     int pred = d.hint1[j] == 1 ? 1 : (d.hint1[j] == 2 ? 2 : (d.hint2[j] == 1 ? 2 : (d.hint2[j] == 2 ? 1 : 0)));
     if (pred == 0) {
-      const std::array<std::array<double, 3>, 3> pos = {center2(d.box1), center2(d.box2), center2(cx.node(x).box)};
+      const std::array<std::array<double, 3>, 3> pos = {center2(d.box1), center2(d.box2), center2(cx.cell(x).box)};
       pred = predict_orientation(cx, pos, {x, x}, c);
     }
     d.new_tri[j] = detail::code_orientation(io, models.orientation, OrientKind::kNew, pred, d.new_tri[j]);

@@ -37,7 +37,7 @@ int predict_orientation(const Complex& cx, const std::array<V3, 3>& tri, const s
       const Tri& r = cx.tri(t);
       if (r.orient == kBoth || r.v[0] == skip || r.v[1] == skip || r.v[2] == skip) continue;
       if (++scanned > kMaxScan) break;
-      V3 n = normal_of(center2(cx.node(r.v[0]).box), center2(cx.node(r.v[1]).box), center2(cx.node(r.v[2]).box));
+      V3 n = normal_of(center2(cx.cell(r.v[0]).box), center2(cx.cell(r.v[1]).box), center2(cx.cell(r.v[2]).box));
       const double len = length_of(n);
       if (len == 0) continue;
       const double s = (r.orient == kSame ? 1.0 : -1.0) / len;

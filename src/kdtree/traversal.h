@@ -31,7 +31,7 @@ class Traversal {
         ++level_;
         continue;
       }
-      const codec::Node& n = cx.node(cur_[pos_]);
+      const codec::Cell& n = cx.cell(cur_[pos_]);
       if (n.count == 1 && n.box.is_unit()) {
         ++pos_;
         continue;
@@ -46,6 +46,9 @@ class Traversal {
     if (second.valid()) next_.push_back(second);
     ++pos_;
   }
+
+  /// The node `k` places after the front in this level (possibly finished), or invalid.
+  codec::NodeId ahead(size_t k) const { return pos_ + k < cur_.size() ? cur_[pos_ + k] : codec::NodeId(); }
 
   int level() const { return level_; }
 
