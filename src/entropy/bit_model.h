@@ -16,21 +16,28 @@ inline constexpr uint32_t kProbOne = 1u << kProbBits;  // probabilities are in (
 /// P(bit == 0) in kProbBits fixed point, with a rate that starts fast and settles: the first
 /// few symbols move the estimate a lot, later ones refine it (a count-based two-speed scheme).
 struct BitModel {
-  uint16_t p0 = kProbOne / 2;
+  uint16_t p0 = kProbOne / 2;     // the estimate the engine codes with
+  uint16_t fast = kProbOne / 2;   // quick to follow changes
+  uint16_t slow = kProbOne / 2;   // precise once settled
   uint8_t count = 0;
 
   void update(int bit) {
     static constexpr std::array<uint8_t, 16> kShift = {2, 3, 3, 4, 4, 4, 5, 5, 5, 5, 5, 6, 6, 6, 6, 7};
-    const int shift = kShift[count];
+    const int slow_shift = kShift[count];
     if (count < kShift.size() - 1) ++count;
+    const int fast_shift = slow_shift < 4 ? slow_shift : 4;
     if (bit) {
-      p0 -= p0 >> shift;
+      fast -= fast >> fast_shift;
+      slow -= slow >> slow_shift;
     } else {
-      p0 += (kProbOne - p0) >> shift;
+      fast += (kProbOne - fast) >> fast_shift;
+      slow += (kProbOne - slow) >> slow_shift;
     }
+    uint32_t p = (uint32_t{fast} + slow) >> 1;
     // Keep both symbols codable: the engine needs 0 < p0 < kProbOne with margin.
-    if (p0 < 31) p0 = 31;
-    if (p0 > kProbOne - 31) p0 = kProbOne - 31;
+    if (p < 31) p = 31;
+    if (p > kProbOne - 31) p = kProbOne - 31;
+    p0 = static_cast<uint16_t>(p);
   }
 };
 
