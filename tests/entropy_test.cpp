@@ -860,11 +860,16 @@ TEST(EntropyBitModel, FastThenSlowAdaptation) {
   BitModel settled;
   for (int i = 0; i < 1000; ++i) settled.update(i & 1);
   const int before = settled.p0;
+  const int slow_before = settled.slow;
   settled.update(0);
   const int late_step = settled.p0 - before;
+  const int slow_step = settled.slow - slow_before;
   EXPECT_GT(first_step, 0);
   EXPECT_GT(late_step, 0);
-  EXPECT_GT(first_step, 10 * late_step);
+  // The coded estimate is the mean of a fast (shift 4) and a slow (shift 7) one: it keeps
+  // reacting, but much less than at first, and its slow half only refines.
+  EXPECT_GT(first_step, 5 * late_step);
+  EXPECT_GT(first_step, 50 * slow_step);
   // A settled model near 1/2 stays near 1/2 on an alternating sequence.
   EXPECT_NEAR(static_cast<double>(before) / kProbOne, 0.5, 0.05);
 }
