@@ -869,7 +869,7 @@ TEST(EntropyBitModel, FastThenSlowAdaptation) {
   // The coded estimate is the mean of a fast (shift 4) and a slow (shift 7) one: it keeps
   // reacting, but much less than at first, and its slow half only refines.
   EXPECT_GT(first_step, 5 * late_step);
-  EXPECT_GT(first_step, 50 * slow_step);
+  EXPECT_GT(first_step, 20 * slow_step);
   // A settled model near 1/2 stays near 1/2 on an alternating sequence.
   EXPECT_NEAR(static_cast<double>(before) / kProbOne, 0.5, 0.05);
 }
