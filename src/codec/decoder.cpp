@@ -157,16 +157,19 @@ Status ProgressiveDecoder::State::run() {
     if (const codec::NodeId a = order.ahead(12); a.valid()) cx.prefetch_node(a);
     if (const codec::NodeId a = order.ahead(6); a.valid()) cx.prefetch_neighbour_list(a);
     if (const codec::NodeId a = order.ahead(3); a.valid()) cx.prefetch_neighbour_cells(a);
-    const entropy::RangeDecoder::Checkpoint checkpoint = dec.save();
-    undo.clear();
-    io.error = nullptr;
-    SALIENT_RETURN_IF_ERROR(decode_event(c, io));
-    if (dec.overrun()) {
-      if (final_data) return fail_corrupt("stream ends inside an event");
-      // The event needs bytes that have not arrived: undo it and wait (transactional events).
-      dec.restore(checkpoint);
-      undo.rollback();
-      break;
+    if (final_data) {
+      SALIENT_RETURN_IF_ERROR(decode_event(c, io));
+      if (dec.overrun()) return fail_corrupt("stream ends inside an event");
+    } else {
+      const entropy::RangeDecoder::Checkpoint checkpoint = dec.save();
+      undo.clear();
+      SALIENT_RETURN_IF_ERROR(decode_event(c, io));
+      if (dec.overrun()) {
+        // The event needs bytes that have not arrived: undo it and wait (transactional events).
+        dec.restore(checkpoint);
+        undo.rollback();
+        break;
+      }
     }
     ++events;
   }

@@ -6,14 +6,15 @@
 namespace salient::codec {
 
 int signed_bucket(double d) {
-  static constexpr std::array<double, kSignedBuckets - 1> kEdges = {-1.5, -0.75, -0.35, -0.12, 0.0,
-                                                                     0.12, 0.35,  0.75,  1.5};
-  return static_cast<int>(std::upper_bound(kEdges.begin(), kEdges.end(), d) - kEdges.begin());
+  // The number of edges {-1.5, -0.75, -0.35, -0.12, 0, 0.12, 0.35, 0.75, 1.5} that are <= d,
+  // counted branch-free: this runs once per event.
+  return (d >= -1.5) + (d >= -0.75) + (d >= -0.35) + (d >= -0.12) + (d >= 0.0) + (d >= 0.12) + (d >= 0.35) +
+         (d >= 0.75) + (d >= 1.5);
 }
 
 int abs_bucket(double a) {
-  static constexpr std::array<double, kAbsBuckets - 1> kEdges = {0.5, 1.0, 1.5, 2.5, 4.0};
-  return static_cast<int>(std::upper_bound(kEdges.begin(), kEdges.end(), a) - kEdges.begin());
+  // The number of edges {0.5, 1, 1.5, 2.5, 4} that are <= a.
+  return (a >= 0.5) + (a >= 1.0) + (a >= 1.5) + (a >= 2.5) + (a >= 4.0);
 }
 
 namespace {
