@@ -27,6 +27,11 @@ find_package(fmt REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(tinyobjloader REQUIRED)
 find_package(nlohmann_json REQUIRED)
+# Metrics (src/metrics): Embree 3 for closest points and ray casting, TBB for parallel loops,
+# stb_image_write (header only) for PNG views.
+find_package(embree 3 REQUIRED)
+find_package(TBB REQUIRED)
+find_path(STB_INCLUDE_DIR stb/stb_image_write.h REQUIRED)
 
 add_subdirectory(src)
 add_subdirectory(tools/salient)

@@ -12,6 +12,11 @@ add_library(salient_decoder
   codec/complex.cpp
   codec/split_models.cpp
   codec/decoder.cpp
+  codec/lod_mesh.cpp
+  properties/property_types.cpp
+  properties/color.cpp
+  properties/normal.cpp
+  properties/scalar.cpp
 )
 target_include_directories(salient_decoder
   PUBLIC ${PROJECT_SOURCE_DIR}/include
@@ -37,10 +42,35 @@ add_library(salient_salient
   io/ply_writer.cpp
   io/off_reader.cpp
   io/obj_reader.cpp
+  io/vtk_reader.cpp
+  io/vtp_reader.cpp
   mesh/samples.cpp
 )
 target_include_directories(salient_salient
   PUBLIC ${PROJECT_SOURCE_DIR}/include
   PRIVATE ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(salient_salient PUBLIC salient_encoder PRIVATE tinyobjloader::tinyobjloader_double)
+# The VTK XML reader parses XML with tinyxml2 and inflates zlib-compressed arrays with zlib (both
+# Debian-packaged: libtinyxml2-dev, zlib1g-dev). Their imported targets are made global because a
+# static library's private dependencies are linked again by every target that links it.
+find_package(tinyxml2 REQUIRED)
+find_package(ZLIB REQUIRED)
+set_target_properties(tinyxml2::tinyxml2 ZLIB::ZLIB PROPERTIES IMPORTED_GLOBAL TRUE)
+target_link_libraries(salient_salient PUBLIC salient_encoder
+  PRIVATE tinyobjloader::tinyobjloader_double tinyxml2::tinyxml2 ZLIB::ZLIB)
 add_library(salient::salient ALIAS salient_salient)
+
+# --- salient_metrics: surface distance, colour error and rendered views (include/salient/metrics.h),
+# part of salient::salient. Embree, TBB and stb stay private to it.
+add_library(salient_metrics
+  metrics/surface_sampling.cpp
+  metrics/distance.cpp
+  metrics/color_error.cpp
+  metrics/render.cpp
+  metrics/png.cpp
+  metrics/eval.cpp
+)
+target_include_directories(salient_metrics
+  PUBLIC ${PROJECT_SOURCE_DIR}/include
+  PRIVATE ${PROJECT_SOURCE_DIR}/src ${STB_INCLUDE_DIR})
+target_link_libraries(salient_metrics PUBLIC salient_decoder PRIVATE embree TBB::tbb fmt::fmt)
+target_link_libraries(salient_salient PUBLIC salient_metrics)

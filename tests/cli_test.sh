@@ -97,8 +97,8 @@ expect "sample has vertices ($sample_vertices)" test "${sample_vertices:-0}" -gt
 run encode encode "$WORK/painted.ply" -o "$WORK/painted.spm" --qp 14
 expect "encode exits 0 (got $rc)" test "$rc" -eq 0
 expect "encode wrote a stream" test -s "$WORK/painted.spm"
-expect "encode names the dropped colour attributes" grep -q 'red, green, blue' "$WORK/encode.err"
-expect "encode prints one summary line" test "$(lines "$WORK/encode.out")" -eq 1
+expect "encode codes the colour attributes" grep -q 'color(red,green,blue)' "$WORK/encode.out"
+expect "encode prints a summary line and one per property" test "$(lines "$WORK/encode.out")" -eq 2
 
 run draco_style encode -i "$WORK/painted.ply" -o "$WORK/painted_draco.spm" -qp 14 -cl 10
 expect "Draco-style flags (-i, -qp, -cl) accepted (got $rc)" test "$rc" -eq 0

@@ -64,7 +64,7 @@ int64_t decode_symbol(RangeDecoder& dec, Models& m, const Symbol& s) {
   return -1;
 }
 
-std::vector<uint8_t> encode_all(const std::vector<Symbol>& syms, std::array<double, 8>* cost = nullptr) {
+std::vector<uint8_t> encode_all(const std::vector<Symbol>& syms, std::array<double, 16>* cost = nullptr) {
   RangeEncoder enc;
   Models m;
   for (const Symbol& s : syms) encode_symbol(enc, m, s);
@@ -574,7 +574,7 @@ std::vector<Event> split_events(size_t n, uint32_t seed) {
 // event back and retrying it whenever it ran out of input. Returns the number of retries.
 size_t transactional_decode(const std::vector<Symbol>& syms, const std::vector<Event>& events,
                             const std::vector<uint8_t>& bytes, size_t chunk, std::vector<int64_t>& out,
-                            std::array<double, 8>& cost_out) {
+                            std::array<double, 16>& cost_out) {
   RangeDecoder dec;
   ModelUndoLog log;
   dec.set_undo_log(&log);
@@ -624,12 +624,12 @@ TEST(EntropyTransactions, ChunkedInputWithRollback) {
   for (uint32_t seed = 7; seed < 10; ++seed) {
     const auto syms = mixed_script(seed, 20000, 8);
     const auto events = split_events(syms.size(), seed * 3);
-    std::array<double, 8> ecost{};
+    std::array<double, 16> ecost{};
     const auto bytes = encode_all(syms, &ecost);
     for (size_t chunk : {size_t{1}, size_t{7}, size_t{100}}) {
       SCOPED_TRACE(testing::Message() << "seed " << seed << " chunk " << chunk);
       std::vector<int64_t> out;
-      std::array<double, 8> dcost{};
+      std::array<double, 16> dcost{};
       const size_t retries = transactional_decode(syms, events, bytes, chunk, out, dcost);
       ASSERT_EQ(out.size(), syms.size());
       for (size_t i = 0; i < syms.size(); ++i) ASSERT_EQ(out[i], syms[i].value) << i;

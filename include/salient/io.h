@@ -24,8 +24,9 @@ struct ReadReport {
 /// its header's counts need more bytes than follow), kCorruptData for contradictions (an index
 /// out of range names its face), kLimitExceeded for sizes above the limits.
 ///
-/// Reads PLY, OFF/COFF or OBJ, chosen by extension (case-insensitive), then by content: an
-/// unknown extension, or a 'ply' / OFF signature contradicting it. Messages start with the path.
+/// Reads PLY, OFF/COFF, OBJ, legacy VTK or VTK XML PolyData (.vtp), chosen by extension
+/// (case-insensitive), then by content: an unknown extension, or a signature contradicting it
+/// ('ply', an OFF keyword, '# vtk DataFile', '<VTKFile'). Messages start with the path.
 Expected<Mesh> read_mesh(const std::string& path, ReadReport* report = nullptr);
 
 /// ASCII and binary (both byte orders). Non-x/y/z vertex properties become attributes of their
@@ -42,6 +43,23 @@ Expected<Mesh> read_off(const std::vector<uint8_t>& bytes, ReadReport* report = 
 Expected<Mesh> read_obj(const std::string& path, ReadReport* report = nullptr);
 /// OBJ from bytes already in memory (read_obj and read_mesh use it after read_file).
 Expected<Mesh> read_obj_bytes(const std::vector<uint8_t>& bytes, ReadReport* report = nullptr);
+
+/// VTK surfaces with their point data, as ParaView writes them (read_vtk: legacy .vtk, ASCII or
+/// binary, POLYDATA or UNSTRUCTURED_GRID, classic or version-5 cell layout; read_vtp: XML
+/// PolyData, arrays inline ascii/base64 or appended raw/base64, optionally zlib-compressed, one
+/// Piece). Points become positions. Triangles, quads, pixels and polygons (VTK cell types 5, 9,
+/// 8, 7; PolyData polys) are fan-triangulated; triangle strips (type 6, strips) become triangles of
+/// alternating order so all keep the first one's orientation; each conversion is noted. Other cells
+/// (vertices, lines, volume cells, higher-order cells) are skipped with a note naming their counts;
+/// an unstructured grid whose cells are all volume or higher-order cells is an error, as it has no
+/// surface to read. Each point array becomes attributes named after it: one component -> NAME;
+/// three (vectors, normals) -> NAME_x, NAME_y, NAME_z; otherwise NAME_0, NAME_1, ... Types follow
+/// the array's (float -> kFloat32, double -> kFloat64, int -> kInt32, unsigned_char -> kUInt8, ...;
+/// 64-bit integers -> kInt32/kUInt32 when every value fits, else kFloat64 with a note). A name
+/// already taken gets a _2 suffix, with a note. Cell data, field data, lookup tables and string
+/// arrays are ignored with a note.
+Expected<Mesh> read_vtk(const std::vector<uint8_t>& bytes, ReadReport* report = nullptr);
+Expected<Mesh> read_vtp(const std::vector<uint8_t>& bytes, ReadReport* report = nullptr);
 
 enum class PlyEncoding : uint8_t { kBinaryLittleEndian, kAscii };
 

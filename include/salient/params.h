@@ -1,7 +1,9 @@
 // Typed options: what is written to the stream (StreamParams) apart from encoder-only choices.
 #pragma once
 
+#include <array>
 #include <cstdint>
+#include <map>
 #include <string>
 
 #include "salient/status.h"
@@ -15,10 +17,31 @@ enum class SplitMode : uint8_t {
 const char* split_mode_name(SplitMode mode);
 Expected<SplitMode> parse_split_mode(const std::string& name);
 
+/// How colours are quantized (docs/FORMAT.md §2.1).
+enum class ColorSpace : uint8_t {
+  kRgb8 = 0,  // 8 bits per channel: exact for 8-bit inputs
+  kLuv = 1,   // CIE L*u*v* (sRGB, D65), the paper's 9/6/6 bits by default
+};
+const char* color_space_name(ColorSpace space);
+Expected<ColorSpace> parse_color_space(const std::string& name);
+
+/// How per-vertex properties are quantized; each attribute of the input becomes part of a
+/// colour, a normal or a scalar property (nothing is dropped).
+struct PropertyParams {
+  ColorSpace color = ColorSpace::kLuv;
+  std::array<int, 3> color_bits = {9, 6, 6};  // L, u, v (kLuv only)
+  int normal_bits = 10;                       // per octahedral coordinate
+  int scalar_bits = 16;
+  std::map<std::string, int> scalar_bits_by_name;  // overrides, e.g. temperature=20
+
+  Status validate() const;
+};
+
 /// Parameters that go into the stream header; the decoder needs all of them.
 struct StreamParams {
   int position_bits = 14;  // bits per coordinate over the bounding cube (Draco's -qp)
   SplitMode split = SplitMode::kMiddle;
+  PropertyParams properties;
 
   Status validate() const;
 };

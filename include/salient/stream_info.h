@@ -3,10 +3,33 @@
 
 #include <array>
 #include <cstdint>
+#include <string>
+#include <vector>
 
+#include "salient/mesh.h"
 #include "salient/params.h"
 
 namespace salient {
+
+enum class PropertyKind : uint8_t { kColor = 1, kNormal = 2, kScalar = 3 };
+
+struct SourceAttribute {
+  std::string name;
+  ScalarType type = ScalarType::kFloat32;
+};
+
+/// One coded per-vertex property (docs/FORMAT.md §2.1, field names as there).
+struct PropertyDescriptor {
+  PropertyKind kind = PropertyKind::kScalar;
+  std::vector<SourceAttribute> sources;        // the input attributes, in output order
+  std::vector<uint8_t> bits;                   // per component, 1..24
+  ColorSpace color_space = ColorSpace::kRgb8;  // colour only
+  double scalar_min = 0, scalar_step = 1;      // scalar only: value = min + q * step
+  std::vector<uint64_t> root_sum;              // per component: sum over all vertices
+
+  size_t components() const { return bits.size(); }
+  std::string label() const;  // "color(red,green,blue)", "scalar(quality)"
+};
 
 /// The header of a .spm stream, fields named as in docs/FORMAT.md.
 struct StreamHeader {
@@ -16,6 +39,7 @@ struct StreamHeader {
   uint64_t triangle_count = 0; // distinct oriented faces of the full mesh
   std::array<double, 3> origin{};  // world position of grid point (0,0,0)
   double cube_size = 1;             // world side of the quantization cube
+  std::vector<PropertyDescriptor> properties;
   uint64_t payload_bytes = 0;       // bytes of arithmetic-coded events after the header
   uint32_t header_bytes = 0;        // size of the header itself
 };
@@ -26,11 +50,20 @@ const char* cost_part_name(CostPart part);
 
 struct CostReport {
   std::array<double, static_cast<size_t>(CostPart::kCount)> bits{};  // information content
+  std::vector<double> property_bits;  // per property of the header, in its order
   double total() const {
     double t = 0;
     for (double b : bits) t += b;
+    for (double b : property_bits) t += b;
     return t;
   }
 };
+
+/// Cost categories of the entropy coder: the CostParts, then one per property.
+inline constexpr unsigned kCostCategories = 16;  // properties past the 13th share the last
+inline unsigned property_category(size_t index) {
+  const size_t c = static_cast<size_t>(CostPart::kCount) + index;
+  return static_cast<unsigned>(c < kCostCategories ? c : kCostCategories - 1);
+}
 
 }  // namespace salient

@@ -8,6 +8,89 @@
 
 namespace salient::bitstream {
 
+namespace {
+
+Status bad(const ByteReader& r, const std::string& why) {
+  return Status(StatusCode::kCorruptData, "property descriptor: " + why, static_cast<int64_t>(r.position()));
+}
+
+/// One property descriptor (docs/FORMAT.md §2.1), every field checked.
+Expected<PropertyDescriptor> parse_property(ByteReader& r, uint64_t vertex_count) {
+  PropertyDescriptor d;
+  uint8_t kind = 0, components = 0, sources = 0;
+  if (!r.u8(kind) || !r.u8(components)) return r.status();
+  if (kind < 1 || kind > 3)
+    return Status(StatusCode::kUnsupportedVersion, "unknown property kind " + std::to_string(kind));
+  d.kind = static_cast<PropertyKind>(kind);
+  const int want_components = d.kind == PropertyKind::kNormal ? 2 : (d.kind == PropertyKind::kScalar ? 1 : 0);
+  if (components < 1 || components > 4 || (want_components && components != want_components))
+    return bad(r, "wrong component count");
+  for (int k = 0; k < components; ++k) {
+    uint8_t b = 0;
+    if (!r.u8(b)) return r.status();
+    if (b < 1 || b > kMaxPropertyBits) return bad(r, "component bits out of range");
+    d.bits.push_back(b);
+  }
+  if (!r.u8(sources)) return r.status();
+  const int want_sources = d.kind == PropertyKind::kColor ? components : (d.kind == PropertyKind::kNormal ? 3 : 1);
+  if (sources != want_sources || (d.kind == PropertyKind::kColor && components < 3)) return bad(r, "wrong source count");
+  for (int k = 0; k < sources; ++k) {
+    uint64_t len = 0;
+    if (!r.varint(len)) return r.status();
+    if (len == 0 || len > 255) return bad(r, "source name length out of range");
+    SourceAttribute s;
+    for (uint64_t i = 0; i < len; ++i) {
+      uint8_t ch;
+      if (!r.u8(ch)) return r.status();
+      s.name.push_back(static_cast<char>(ch));
+    }
+    uint8_t type = 0;
+    if (!r.u8(type)) return r.status();
+    if (type > static_cast<uint8_t>(ScalarType::kFloat64)) return bad(r, "unknown source type");
+    s.type = static_cast<ScalarType>(type);
+    d.sources.push_back(std::move(s));
+  }
+  if (d.kind == PropertyKind::kColor) {
+    uint8_t space = 0;
+    if (!r.u8(space)) return r.status();
+    if (space > 1) return bad(r, "unknown colour space");
+    d.color_space = static_cast<ColorSpace>(space);
+  }
+  if (d.kind == PropertyKind::kScalar) {
+    if (!r.f64(d.scalar_min) || !r.f64(d.scalar_step)) return r.status();
+    if (!std::isfinite(d.scalar_min) || !std::isfinite(d.scalar_step) || !(d.scalar_step > 0))
+      return bad(r, "scalar range is not finite");
+  }
+  for (int k = 0; k < components; ++k) {
+    uint64_t sum = 0;
+    if (!r.varint(sum)) return r.status();
+    if (vertex_count > 0 && sum / vertex_count > (1u << d.bits[k]) - 1) return bad(r, "root_sum too large");
+    if (vertex_count == 0 && sum != 0) return bad(r, "root_sum of an empty mesh");
+    d.root_sum.push_back(sum);
+  }
+  return d;
+}
+
+void write_property(ByteWriter& w, const PropertyDescriptor& d) {
+  w.u8(static_cast<uint8_t>(d.kind));
+  w.u8(static_cast<uint8_t>(d.components()));
+  for (uint8_t b : d.bits) w.u8(b);
+  w.u8(static_cast<uint8_t>(d.sources.size()));
+  for (const SourceAttribute& s : d.sources) {
+    w.varint(s.name.size());
+    for (char ch : s.name) w.u8(static_cast<uint8_t>(ch));
+    w.u8(static_cast<uint8_t>(s.type));
+  }
+  if (d.kind == PropertyKind::kColor) w.u8(static_cast<uint8_t>(d.color_space));
+  if (d.kind == PropertyKind::kScalar) {
+    w.f64(d.scalar_min);
+    w.f64(d.scalar_step);
+  }
+  for (uint64_t s : d.root_sum) w.varint(s);
+}
+
+}  // namespace
+
 Expected<StreamHeader> parse_header(std::span<const uint8_t> bytes, const DecoderLimits& limits) {
   ByteReader r(bytes);
   StreamHeader h;
@@ -43,8 +126,11 @@ Expected<StreamHeader> parse_header(std::span<const uint8_t> bytes, const Decode
   if (!std::isfinite(h.cube_size) || h.cube_size <= 0)
     return Status(StatusCode::kCorruptData, "cube_size is not a positive number");
   if (!r.u8(property_count)) return r.status();
-  if (property_count != 0)
-    return Status(StatusCode::kUnsupportedVersion, "property descriptors are not supported by this build");
+  for (int i = 0; i < property_count; ++i) {
+    Expected<PropertyDescriptor> d = parse_property(r, h.vertex_count);
+    if (!d) return d.status();
+    h.properties.push_back(std::move(*d));
+  }
   if (!r.varint(h.payload_bytes)) return r.status();
   if (h.payload_bytes > (uint64_t{1} << 40)) return Status(StatusCode::kLimitExceeded, "payload_bytes too large");
   h.header_bytes = static_cast<uint32_t>(r.position());
@@ -61,7 +147,8 @@ std::vector<uint8_t> write_header(const StreamHeader& h) {
   w.varint(h.triangle_count);
   for (double o : h.origin) w.f64(o);
   w.f64(h.cube_size);
-  w.u8(0);  // property_count: properties are coded from format version 2 on
+  w.u8(static_cast<uint8_t>(h.properties.size()));
+  for (const PropertyDescriptor& d : h.properties) write_property(w, d);
   w.varint(h.payload_bytes);
   return std::move(w.bytes());
 }

@@ -5,14 +5,17 @@
 
 namespace salient::codec {
 
-void Complex::reset(const kdtree::Box& root, uint32_t count) {
+void Complex::reset(const kdtree::Box& root, uint32_t count, const std::vector<uint64_t>& root_sums) {
   nodes_.clear();
   cells_.clear();
   tris_.clear();
+  sums_.clear();
+  stride_ = root_sums.size();
   edges_ = 0;
   if (count == 0) return;
   nodes_.emplace_back();
   cells_.push_back({root, count});
+  sums_ = root_sums;
 }
 
 std::array<NodeId, 2> Complex::others(TriId t, NodeId c) const {
@@ -41,6 +44,12 @@ NodeId Complex::apply_split(NodeId c, const SplitDecisions& d) {
   nodes_.emplace_back();
   cells_[c.value] = {d.box1, d.n1};
   cells_.push_back({d.box2, d.n2});
+  // The second child's sums follow from the parent's (docs/FORMAT.md §5.5).
+  for (size_t k = 0; k < stride_; ++k) {
+    const uint64_t parent = sums_[c.value * stride_ + k];
+    sums_[c.value * stride_ + k] = d.sums1[k];
+    sums_.push_back(parent - d.sums1[k]);
+  }
   Node& p = nodes_[c.value];
   Node& q = nodes_.back();
 

@@ -57,6 +57,7 @@ struct SplitDecisions {
   // Scratch of the event coder: neighbours adjacent around the parent (CSR by neighbour index).
   std::vector<uint32_t> adj_start, adj, adj_fill, order, stack;
   std::vector<uint8_t> coded, hint1, hint2;
+  std::vector<uint64_t> sums1;  // per property component: the sum over the first child
 
   void reset(size_t nbr_count, size_t tri_count) {
     nbr_state.assign(nbr_count, 0);
@@ -69,8 +70,13 @@ struct SplitDecisions {
 
 class Complex {
  public:
-  /// Starts from the root cell holding all `count` vertices (no node if count == 0).
-  void reset(const kdtree::Box& root, uint32_t count);
+  /// Starts from the root cell holding all `count` vertices (no node if count == 0), whose
+  /// property component sums are `root_sums`.
+  void reset(const kdtree::Box& root, uint32_t count, const std::vector<uint64_t>& root_sums = {});
+
+  /// Property component sums of a node's vertices (property_stride() values).
+  const uint64_t* sums(NodeId id) const { return sums_.data() + id.value * stride_; }
+  size_t property_stride() const { return stride_; }
 
   size_t node_count() const { return nodes_.size(); }
   size_t tri_count() const { return tris_.size(); }
@@ -110,6 +116,8 @@ class Complex {
   std::vector<Cell> cells_;
   std::vector<Tri> tris_;
   uint64_t edges_ = 0;
+  std::vector<uint64_t> sums_;
+  size_t stride_ = 0;
   std::vector<NodeId> scratch_nbrs_;
   std::vector<TriId> scratch_tris_;
 };

@@ -12,6 +12,7 @@
 #include "entropy/range_decoder.h"
 #include "kdtree/cell.h"
 #include "kdtree/traversal.h"
+#include "properties/property_coder.h"
 
 namespace salient {
 
@@ -25,30 +26,14 @@ struct DecodeIO {
   int bit(entropy::BitModel& m, int /*truth*/) { return dec.decode(m); }
   uint32_t tree(entropy::TreeModel<4>& t, uint32_t /*truth*/) { return t.decode(dec); }
   int64_t sgolomb(entropy::SignedGolombModel& g, int64_t /*truth*/) { return g.decode(dec); }
-  void category(CostPart p) { dec.set_category(static_cast<unsigned>(p)); }
+  void category(CostPart p) { category(static_cast<unsigned>(p)); }
+  void category(unsigned c) { dec.set_category(c); }
   void fail(const char* why) {
     if (!error) error = why;
   }
 };
 
 }  // namespace
-
-Mesh codec::lod_mesh(const Complex& cx, const StreamHeader& header) {
-  Mesh mesh;
-  mesh.positions.reserve(cx.node_count());
-  for (const Cell& n : cx.cells()) {
-    Position p;
-    for (int a = 0; a < 3; ++a) p[a] = world_coordinate(header, a, static_cast<double>(n.box.center2(a)));
-    mesh.positions.push_back(p);
-  }
-  mesh.triangles.reserve(cx.tri_count());
-  for (const Tri& t : cx.tris()) {
-    const uint32_t a = t.v[0].value, b = t.v[1].value, c = t.v[2].value;
-    if (t.orient & kSame) mesh.triangles.push_back({a, b, c});
-    if (t.orient & kFlipped) mesh.triangles.push_back({a, c, b});
-  }
-  return mesh;
-}
 
 struct ProgressiveDecoder::State {
   DecoderLimits limits;
@@ -64,6 +49,7 @@ struct ProgressiveDecoder::State {
   entropy::RangeDecoder dec;
   entropy::ModelUndoLog undo;
   codec::SplitModels models;
+  properties::PropertyModels property_models;
   codec::Complex cx;
   kdtree::Traversal order;
   codec::SplitDecisions d;
@@ -116,7 +102,11 @@ Status ProgressiveDecoder::feed(std::span<const uint8_t> bytes) {
     const uint32_t root_size = 1u << s.header.params.position_bits;
     kdtree::Box root;
     root.hi = {root_size, root_size, root_size};
-    s.cx.reset(root, static_cast<uint32_t>(s.header.vertex_count));
+    std::vector<uint64_t> root_sums;
+    for (const PropertyDescriptor& p : s.header.properties)
+      root_sums.insert(root_sums.end(), p.root_sum.begin(), p.root_sum.end());
+    s.cx.reset(root, static_cast<uint32_t>(s.header.vertex_count), root_sums);
+    s.property_models.reset(s.header.properties);
     s.order.reset(s.header.vertex_count > 0);
     if (s.header.vertex_count > 0 && s.header.payload_bytes < 4) return s.fail_corrupt("payload too short");
   }
@@ -174,6 +164,8 @@ Status ProgressiveDecoder::State::run() {
     ++events;
   }
   for (size_t i = 0; i < cost.bits.size(); ++i) cost.bits[i] = dec.cost()[i];
+  cost.property_bits.resize(header.properties.size());
+  for (size_t p = 0; p < header.properties.size(); ++p) cost.property_bits[p] = dec.cost()[property_category(p)];
   return Status::ok();
 }
 
@@ -203,6 +195,7 @@ Status ProgressiveDecoder::State::decode_event(codec::NodeId c, DecodeIO& io) {
   d.n2 = n - n1;
   d.reset(cx.node(c).nbrs.size(), cx.node(c).tris.size());
   codec::code_connectivity(io, models, cx, c, cut.axis, d);
+  if (!io.error) properties::code_properties(io, property_models, cx, c, header.properties, d);
   if (dec.overrun()) return Status::ok();
   if (io.error) return fail_corrupt(io.error);
   size_t added_tris = 0;

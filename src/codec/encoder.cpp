@@ -10,6 +10,8 @@
 #include "codec/kd_encoder.h"
 #include "codec/lod_mesh.h"
 #include "kdtree/cell.h"
+#include "properties/property.h"
+#include "properties/property_coder.h"
 
 namespace salient {
 namespace codec {
@@ -31,7 +33,8 @@ struct EncodeIO {
     g.encode(enc, value);
     return value;
   }
-  void category(CostPart p) { enc.set_category(static_cast<unsigned>(p)); }
+  void category(CostPart p) { category(static_cast<unsigned>(p)); }
+  void category(unsigned c) { enc.set_category(c); }
   void fail(const char*) {}  // the truth always satisfies the rules
 };
 
@@ -121,9 +124,32 @@ Status KdEncoder::prepare(const Mesh& mesh, const StreamParams& params) {
   begin_.assign(n > 0 ? 1 : 0, 0);
   kdtree::Box root;
   root.hi = {cells, cells, cells};
-  cx_.reset(root, static_cast<uint32_t>(n));
+  // Properties: each input attribute in one property, quantized; the root holds their sums.
+  Expected<std::vector<PropertyDescriptor>> props = properties::describe_properties(mesh, params.properties);
+  if (!props) return props.status();
+  header_.properties = std::move(*props);
+  stride_ = 0;
+  for (const auto& p : header_.properties) stride_ += p.components();
+  pq_.assign(n * stride_, 0);
+  std::vector<uint64_t> root_sums;
+  size_t offset = 0;
+  std::vector<uint32_t> q;
+  for (PropertyDescriptor& p : header_.properties) {
+    properties::property_type(p.kind)->quantize(mesh, p, q);
+    const size_t c = p.components();
+    p.root_sum.assign(c, 0);
+    for (size_t v = 0; v < n; ++v)
+      for (size_t j = 0; j < c; ++j) {
+        pq_[v * stride_ + offset + j] = q[v * c + j];
+        p.root_sum[j] += q[v * c + j];
+      }
+    root_sums.insert(root_sums.end(), p.root_sum.begin(), p.root_sum.end());
+    offset += c;
+  }
+  cx_.reset(root, static_cast<uint32_t>(n), root_sums);
   order_.reset(n > 0);
   models_ = SplitModels{};
+  property_models_.reset(header_.properties);
   return Status::ok();
 }
 
@@ -180,6 +206,10 @@ void KdEncoder::split_connectivity(entropy::RangeEncoder& enc, NodeId c, int axi
   derive_truth(c, c2, b, b + n);
   EncodeIO io{enc};
   code_connectivity(io, models_, cx_, c, axis, d_);
+  d_.sums1.assign(stride_, 0);
+  for (uint32_t i = b; i < b + n1; ++i)
+    for (size_t k = 0; k < stride_; ++k) d_.sums1[k] += pq_[size_t{perm_[i]} * stride_ + k];
+  properties::code_properties(io, property_models_, cx_, c, header_.properties, d_);
   cx_.apply_split(c, d_);  // appends the second child as node c2
   begin_.push_back(b + n1);
   order_.done(c, c2);
@@ -264,6 +294,8 @@ Expected<EncodeResult> encode(const Mesh& mesh, const StreamParams& params, cons
   EncodeResult r;
   r.event_count = kd.run(enc, UINT64_MAX, options.progress);
   for (size_t i = 0; i < r.cost.bits.size(); ++i) r.cost.bits[i] = enc.cost()[i];
+  for (size_t p = 0; p < kd.header().properties.size(); ++p)
+    r.cost.property_bits.push_back(enc.cost()[property_category(p)]);
   std::vector<uint8_t> payload = kd.header().vertex_count > 0 ? enc.finish() : std::vector<uint8_t>{};
   StreamHeader h = kd.header();
   h.payload_bytes = payload.size();

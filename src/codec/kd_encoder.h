@@ -13,6 +13,7 @@
 #include "codec/split_models.h"
 #include "entropy/range_encoder.h"
 #include "kdtree/traversal.h"
+#include "properties/property_coder.h"
 #include "salient/encoder.h"
 #include "salient/mesh.h"
 #include "salient/stream_info.h"
@@ -30,6 +31,8 @@ class KdEncoder {
   const StreamHeader& header() const { return header_; }
   uint64_t dropped_triangles() const { return dropped_; }
   const Complex& complex() const { return cx_; }
+  /// Per input vertex: the node (cell) holding it after the events run so far.
+  const std::vector<NodeId>& vertex_nodes() const { return vnode_; }
 
   /// The image of the input under the current cells: one vertex per node (cell centre), each
   /// input triangle whose corners lie in three cells once per orientation. Independent of the
@@ -47,10 +50,13 @@ class KdEncoder {
   std::vector<uint32_t> perm_;                 // vertices, grouped by node
   std::vector<uint32_t> begin_;                // per node: first index into perm_
   std::vector<NodeId> vnode_;                  // per vertex: its node
+  std::vector<uint32_t> pq_;                   // per vertex: quantized property components
+  size_t stride_ = 0;                          // property components per vertex
   uint64_t dropped_ = 0;
 
   Complex cx_;
   SplitModels models_;
+  properties::PropertyModels property_models_;
   kdtree::Traversal order_;
   SplitDecisions d_;
   std::unordered_map<uint64_t, uint32_t> tri_index_;  // (x, y) -> index in the parent's tris

@@ -76,7 +76,7 @@ class RangeDecoder {
   struct Checkpoint {
     uint32_t range, code;
     size_t pos;
-    std::array<double, 8> cost;
+    std::array<double, 16> cost;
   };
   Checkpoint save() const { return {range_, code_, pos_, cost_}; }
   void restore(const Checkpoint& c) {
@@ -91,7 +91,7 @@ class RangeDecoder {
   void set_undo_log(ModelUndoLog* log) { undo_ = log; }
 
   void set_category(unsigned category) { category_ = category; }
-  const std::array<double, 8>& cost() const { return cost_; }
+  const std::array<double, 16>& cost() const { return cost_; }
 
  private:
   uint8_t next_byte() {
@@ -110,7 +110,7 @@ class RangeDecoder {
   bool overrun_ = false;
   ModelUndoLog* undo_ = nullptr;
   unsigned category_ = 0;
-  std::array<double, 8> cost_{};
+  std::array<double, 16> cost_{};
 };
 
 }  // namespace salient::entropy

@@ -21,7 +21,7 @@ class RangeEncoder {
 
   /// Information content is added to the current category (a CostPart index).
   void set_category(unsigned category) { category_ = category; }
-  const std::array<double, 8>& cost() const { return cost_; }
+  const std::array<double, 16>& cost() const { return cost_; }
 
   /// Flushes and returns the coded bytes. The encoder must not be used afterwards.
   std::vector<uint8_t> finish();
@@ -38,7 +38,7 @@ class RangeEncoder {
   uint64_t cache_size_ = 1;
   std::vector<uint8_t> out_;
   unsigned category_ = 0;
-  std::array<double, 8> cost_{};
+  std::array<double, 16> cost_{};
 };
 
 }  // namespace salient::entropy

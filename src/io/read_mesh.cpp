@@ -1,5 +1,5 @@
 // read_mesh: picks the reader by extension, and by content when the extension is unknown or
-// contradicted by an unmistakable signature (a 'ply' first line, an OFF keyword).
+// contradicted by an unmistakable signature (a 'ply' first line, an OFF keyword, a VTK header).
 #include <algorithm>
 #include <cctype>
 #include <string>
@@ -11,13 +11,15 @@
 namespace salient {
 namespace {
 
-enum class Format : uint8_t { kUnknown, kPly, kOff, kObj };
+enum class Format : uint8_t { kUnknown, kPly, kOff, kObj, kVtk, kVtp };
 
 const char* format_name(Format f) {
   switch (f) {
     case Format::kPly: return "PLY";
     case Format::kOff: return "OFF";
     case Format::kObj: return "OBJ";
+    case Format::kVtk: return "VTK";
+    case Format::kVtp: return "VTP";
     case Format::kUnknown: break;
   }
   return "unknown";
@@ -32,6 +34,8 @@ Format from_extension(const std::string& path) {
   if (ext == "ply") return Format::kPly;
   if (ext == "off") return Format::kOff;
   if (ext == "obj") return Format::kObj;
+  if (ext == "vtk") return Format::kVtk;
+  if (ext == "vtp") return Format::kVtp;
   return Format::kUnknown;
 }
 
@@ -39,6 +43,10 @@ Format from_extension(const std::string& path) {
 Format from_content(const std::vector<uint8_t>& bytes) {
   const std::string_view all(reinterpret_cast<const char*>(bytes.data()), std::min<size_t>(bytes.size(), 1 << 16));
   if (all.substr(0, 4) == "ply\n" || all.substr(0, 5) == "ply\r\n") return Format::kPly;
+  // Legacy VTK's first line is fixed; XML VTK's root element comes after at most a declaration
+  // and comments, so its tag near the start is evidence enough.
+  if (all.substr(0, 15) == "# vtk DataFile ") return Format::kVtk;
+  if (all.substr(0, 1) == "<" && all.substr(0, 4096).find("<VTKFile") != std::string_view::npos) return Format::kVtp;
   size_t pos = 0;
   bool first = true;
   while (pos < all.size()) {
@@ -69,18 +77,20 @@ Expected<Mesh> read_mesh(const std::string& path, ReadReport* report) {
   Format f = by_ext;
   if (by_ext == Format::kUnknown) {
     f = by_content;
-  } else if ((by_content == Format::kPly || by_content == Format::kOff) && by_content != by_ext) {
+  } else if (by_content != Format::kUnknown && by_content != Format::kObj && by_content != by_ext) {
     f = by_content;
     if (report)
       report->notes.push_back(std::string("'") + path + "' has a " + format_name(by_ext) + " extension but " +
                               format_name(by_content) + " content; read as " + format_name(by_content));
   }
 
-  Expected<Mesh> mesh = Status(StatusCode::kCorruptData, "'" + path + "' is not a PLY, OFF or OBJ file");
+  Expected<Mesh> mesh = Status(StatusCode::kCorruptData, "'" + path + "' is not a PLY, OFF, OBJ, VTK or VTP file");
   switch (f) {
     case Format::kPly: mesh = read_ply(*bytes, report); break;
     case Format::kOff: mesh = read_off(*bytes, report); break;
     case Format::kObj: mesh = read_obj_bytes(*bytes, report); break;
+    case Format::kVtk: mesh = read_vtk(*bytes, report); break;
+    case Format::kVtp: mesh = read_vtp(*bytes, report); break;
     case Format::kUnknown: return mesh.status();
   }
   if (!mesh) {

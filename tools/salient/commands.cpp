@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <limits>
 #include <span>
 #include <string>
 #include <vector>
@@ -12,6 +14,7 @@
 #include "salient/decoder.h"
 #include "salient/encoder.h"
 #include "salient/io.h"
+#include "salient/metrics.h"
 #include "salient/mesh.h"
 #include "salient/params.h"
 #include "salient/samples.h"
@@ -60,12 +63,43 @@ PlyEncoding ply_encoding(bool ascii) { return ascii ? PlyEncoding::kAscii : PlyE
 
 }  // namespace
 
+namespace {
+
+/// --color, --color-bits, --qn and --qs into the stream's property parameters.
+Status parse_property_params(const EncodeArgs& args, PropertyParams& p) {
+  Expected<ColorSpace> space = parse_color_space(args.color);
+  if (!space) return space.status();
+  p.color = *space;
+  int l = 0, u = 0, v = 0;
+  char extra = 0;
+  if (std::sscanf(args.color_bits.c_str(), "%d,%d,%d%c", &l, &u, &v, &extra) != 3)
+    return {StatusCode::kInvalidArgument, "--color-bits takes three numbers L,u,v, got '" + args.color_bits + "'"};
+  p.color_bits = {l, u, v};
+  p.normal_bits = args.normal_bits;
+  for (const std::string& s : args.scalar_bits) {
+    const size_t eq = s.rfind('=');
+    const std::string bits = eq == std::string::npos ? s : s.substr(eq + 1);
+    int b = 0;
+    if (std::sscanf(bits.c_str(), "%d%c", &b, &extra) != 1)
+      return {StatusCode::kInvalidArgument, "--qs takes B or NAME=B, got '" + s + "'"};
+    if (eq == std::string::npos) {
+      p.scalar_bits = b;
+    } else {
+      p.scalar_bits_by_name[s.substr(0, eq)] = b;
+    }
+  }
+  return Status::ok();
+}
+
+}  // namespace
+
 Status run_encode(const EncodeArgs& args) {
   StreamParams params;
   params.position_bits = args.position_bits;
   Expected<SplitMode> split = parse_split_mode(args.split);
   if (!split) return split.status();
   params.split = *split;
+  SALIENT_RETURN_IF_ERROR(parse_property_params(args, params.properties));
   SALIENT_RETURN_IF_ERROR(params.validate());
 
   Expected<Mesh> mesh = read_input_mesh(args.input, args.quiet);
@@ -73,12 +107,6 @@ Status run_encode(const EncodeArgs& args) {
 
   if (!args.quiet) {
     if (args.draco_level) note(fmt::format("-cl {} has no effect: salient has one compression level", *args.draco_level));
-    std::vector<std::string> names = attribute_names(*mesh);
-    if (names.size() == 1) {
-      note(fmt::format("attribute {} is not coded by this version and is dropped", names[0]));
-    } else if (names.size() > 1) {
-      note(fmt::format("attributes {} are not coded by this version and are dropped", join(names)));
-    }
   }
 
   EncoderOptions options;
@@ -114,6 +142,9 @@ Status run_encode(const EncodeArgs& args) {
     j.add("orientation_bpv", bpv(part_bits(cost, CostPart::kOrientation), vertices));
     j.add("events", result->event_count);
     j.add("dropped_triangles", result->dropped_triangles);
+    const StreamHeader header = *read_header(result->bytes);
+    for (size_t p = 0; p < header.properties.size(); ++p)
+      j.add(header.properties[p].label() + "_bpv", bpv(cost.property_bits[p], vertices));
     fmt::print("{}", j.str());
   } else if (!args.quiet) {
     fmt::print("encoded {} vertices, {} faces into {} bytes: {:.3f} bpv (geometry {:.3f}, connectivity {:.3f}, "
@@ -122,6 +153,9 @@ Status run_encode(const EncodeArgs& args) {
                bpv(part_bits(cost, CostPart::kGeometry), vertices),
                bpv(part_bits(cost, CostPart::kConnectivity), vertices),
                bpv(part_bits(cost, CostPart::kOrientation), vertices), args.output);
+    const StreamHeader header = *read_header(result->bytes);
+    for (size_t p = 0; p < header.properties.size(); ++p)
+      fmt::print("  {}: {:.3f} bpv\n", header.properties[p].label(), bpv(cost.property_bits[p], vertices));
   }
   return Status::ok();
 }
@@ -194,6 +228,12 @@ Status run_info(const InfoArgs& args) {
     fmt::print("{:<16}{} {} {}\n", "origin", h.origin[0], h.origin[1], h.origin[2]);
     fmt::print("{:<16}{}\n", "cube_size", h.cube_size);
     fmt::print("{:<16}{}\n", "header_bytes", h.header_bytes);
+    for (const PropertyDescriptor& d : h.properties) {
+      std::string bits;
+      for (uint8_t b : d.bits) bits += (bits.empty() ? "" : ",") + std::to_string(b);
+      fmt::print("{:<16}{} bits {}{}\n", "property", d.label(), bits,
+                 d.kind == PropertyKind::kColor ? std::string(" ") + color_space_name(d.color_space) : "");
+    }
     fmt::print("{:<16}{}\n", "payload_bytes", h.payload_bytes);
     fmt::print("{:<16}{}\n", "file_bytes", bytes->size());
     std::fflush(stdout);
@@ -216,6 +256,9 @@ Status run_info(const InfoArgs& args) {
     j.add_array("origin", {h.origin[0], h.origin[1], h.origin[2]});
     j.add("cube_size", h.cube_size);
     j.add("header_bytes", static_cast<uint64_t>(h.header_bytes));
+    std::vector<std::string> labels;
+    for (const PropertyDescriptor& d : h.properties) labels.push_back(d.label());
+    j.add("properties", labels);
     j.add("payload_bytes", h.payload_bytes);
     j.add("file_bytes", static_cast<uint64_t>(bytes->size()));
     j.add("events", result->events);
@@ -224,6 +267,10 @@ Status run_info(const InfoArgs& args) {
       const auto part = static_cast<CostPart>(p);
       j.add(fmt::format("{}_bits", cost_part_name(part)), part_bits(cost, part));
       j.add(fmt::format("{}_bpv", cost_part_name(part)), bpv(part_bits(cost, part), v));
+    }
+    for (size_t p = 0; p < h.properties.size(); ++p) {
+      j.add(h.properties[p].label() + "_bits", cost.property_bits[p]);
+      j.add(h.properties[p].label() + "_bpv", bpv(cost.property_bits[p], v));
     }
     j.add("total_bits", cost.total());
     j.add("total_bpv", bpv(cost.total(), v));
@@ -239,6 +286,9 @@ Status run_info(const InfoArgs& args) {
     fmt::print("  {:<14}{:>14.1f} bits {:>9.3f} bpv\n", cost_part_name(part), part_bits(cost, part),
                bpv(part_bits(cost, part), v));
   }
+  for (size_t p = 0; p < h.properties.size(); ++p)
+    fmt::print("  {:<14}{:>14.1f} bits {:>9.3f} bpv\n", h.properties[p].label(), cost.property_bits[p],
+               bpv(cost.property_bits[p], v));
   fmt::print("  {:<14}{:>14.1f} bits {:>9.3f} bpv\n", "total", cost.total(), bpv(cost.total(), v));
   fmt::print("  {:<14}{:>14.1f} bits {:>9.3f} bpv\n", "file", file_bits, bpv(file_bits, v));
   return Status::ok();
@@ -267,6 +317,105 @@ Status run_convert(const ConvertArgs& args) {
   if (!args.quiet) {
     fmt::print("converted {} vertices, {} faces{}{} -> {}\n", mesh->vertex_count(), mesh->triangles.size(),
                mesh->attributes.empty() ? "" : ", attributes ", join(attribute_names(*mesh)), args.output);
+  }
+  return Status::ok();
+}
+
+namespace {
+
+// JSON has no infinity: `eval --json` writes this for the PSNR of identical views. Finite PSNRs
+// of 8-bit images stay far below it (one unit of difference in 10 views of 4096² is 135 dB).
+// NaN (not measured) is written as null.
+constexpr double kJsonPsnrIdentical = 999.0;
+
+nlohmann::ordered_json number_or_null(double v) {
+  if (std::isnan(v)) return nullptr;
+  if (std::isinf(v)) return v > 0 ? kJsonPsnrIdentical : -kJsonPsnrIdentical;
+  return v;
+}
+
+}  // namespace
+
+Status run_eval(const EvalArgs& args) {
+  EvalOptions options;
+  options.samples = args.samples;
+  options.seed = args.seed;
+  options.views = args.views;
+  options.image_size = args.image_size;
+  options.keep_images = !args.views_png.empty();
+  options.render_colors = !args.grey_views;
+  SALIENT_RETURN_IF_ERROR(options.validate());
+
+  Expected<Mesh> original = read_input_mesh(args.original, args.quiet);
+  if (!original) return original.status();
+  Expected<Mesh> lod = read_input_mesh(args.lod, args.quiet);
+  if (!lod) return lod.status();
+
+  Expected<EvalResult> result = evaluate(*original, *lod, options);
+  if (!result) return result.status();
+  const EvalResult& r = *result;
+
+  if (!args.views_png.empty()) {
+    if (r.views_rendered == 0) {
+      if (!args.quiet) note(fmt::format("no views rendered (--views 0, or a mesh without faces): nothing written to {}",
+                                        args.views_png));
+    } else {
+      // Every PNG is encoded before the first is written, so a failure leaves no files behind
+      // except when the file system itself fails midway.
+      std::vector<std::pair<std::string, std::vector<uint8_t>>> files;
+      for (int v = 0; v < r.views_rendered; ++v) {
+        for (const auto& [prefix, views] : {std::pair{"orig", &r.views_a}, std::pair{"lod", &r.views_b}}) {
+          Expected<std::vector<uint8_t>> png = encode_png((*views)[static_cast<size_t>(v)]);
+          if (!png) return png.status();
+          const std::string name = fmt::format("{}_view{:02}.png", prefix, v);
+          files.emplace_back((std::filesystem::path(args.views_png) / name).string(), std::move(*png));
+        }
+      }
+      std::error_code ec;
+      std::filesystem::create_directories(args.views_png, ec);
+      if (ec) {
+        return Status(StatusCode::kIo, fmt::format("{}: cannot create the folder: {}", args.views_png, ec.message()));
+      }
+      for (const auto& [path, bytes] : files) SALIENT_RETURN_IF_ERROR(write_file_atomic(path, bytes));
+    }
+  }
+
+  if (args.json) {
+    JsonObject j;
+    j.add("original", args.original);
+    j.add("lod", args.lod);
+    j.add("original_vertices", static_cast<uint64_t>(original->vertex_count()));
+    j.add("original_faces", static_cast<uint64_t>(original->triangles.size()));
+    j.add("lod_vertices", static_cast<uint64_t>(lod->vertex_count()));
+    j.add("lod_faces", static_cast<uint64_t>(lod->triangles.size()));
+    j.add("diagonal", r.diagonal);
+    j.add("hausdorff", r.hausdorff);
+    j.add("rms", r.rms);
+    j.add("hausdorff_abs", r.hausdorff_abs);
+    j.add("rms_abs", r.rms_abs);
+    j.add("hausdorff_forward", r.hausdorff_forward);
+    j.add("hausdorff_backward", r.hausdorff_backward);
+    j.add("rms_forward", r.rms_forward);
+    j.add("rms_backward", r.rms_backward);
+    j.add("color_dE", number_or_null(r.color_dE));
+    j.add("color_dE_forward", number_or_null(r.color_dE_forward));
+    j.add("color_dE_backward", number_or_null(r.color_dE_backward));
+    j.add("psnr", number_or_null(r.psnr));
+    j.add("ssim", number_or_null(r.ssim));
+    j.add("samples", args.samples);
+    j.add("seed", args.seed);
+    j.add("views", r.views_rendered);
+    j.add("image_size", args.image_size);
+    fmt::print("{}", j.str());
+  } else if (!args.quiet) {
+    const std::string psnr = std::isinf(r.psnr) ? std::string("inf (identical)") : fmt::format("{:.2f} dB", r.psnr);
+    const std::string views = r.views_rendered == 0 ? std::string("no views rendered")
+                                                    : fmt::format("psnr {}, ssim {:.5f} over {} views", psnr, r.ssim,
+                                                                  r.views_rendered);
+    fmt::print("{} vs {}: hausdorff {:.6g}, rms {:.6g} of the bounding-box diagonal {:.6g} (absolute {:.6g}, {:.6g}); "
+               "color_dE {}; {}\n",
+               args.lod, args.original, r.hausdorff, r.rms, r.diagonal, r.hausdorff_abs, r.rms_abs,
+               std::isnan(r.color_dE) ? std::string("n/a (no colours)") : fmt::format("{:.4g}", r.color_dE), views);
   }
   return Status::ok();
 }

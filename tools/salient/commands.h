@@ -9,6 +9,7 @@
 #include <optional>
 #include <string>
 
+#include "salient/metrics.h"
 #include "salient/status.h"
 
 namespace salient::cli {
@@ -19,6 +20,10 @@ struct EncodeArgs {
   int position_bits = 14;         // --qp (Draco's -qp)
   std::string split = "middle";   // --split
   std::optional<int> draco_level; // --cl: accepted for Draco users, has no effect
+  std::string color = "luv";      // --color luv|rgb8
+  std::string color_bits = "9,6,6";  // --color-bits L,u,v
+  int normal_bits = 10;           // --qn
+  std::vector<std::string> scalar_bits;  // --qs B and/or --qs NAME=B
   bool quiet = false;             // only errors on stderr, nothing on stdout
   bool json = false;              // summary as one JSON object
 };
@@ -55,10 +60,24 @@ struct ConvertArgs {
   bool quiet = false;
 };
 
+struct EvalArgs {
+  std::string original;                        // ORIG: the reference mesh
+  std::string lod;                             // LOD: the mesh measured against it
+  uint64_t samples = EvalOptions().samples;    // --samples: area samples per surface
+  uint64_t seed = EvalOptions().seed;          // --seed
+  int views = EvalOptions().views;             // --views: rendered views (0: none)
+  int image_size = EvalOptions().image_size;   // --image-size
+  std::string views_png;                       // --views-png DIR: write the views as PNG
+  bool grey_views = false;                     // --grey-views: render both meshes grey
+  bool quiet = false;
+  bool json = false;
+};
+
 Status run_encode(const EncodeArgs& args);
 Status run_decode(const DecodeArgs& args);
 Status run_info(const InfoArgs& args);
 Status run_sample(const SampleArgs& args);
 Status run_convert(const ConvertArgs& args);
+Status run_eval(const EvalArgs& args);
 
 }  // namespace salient::cli

@@ -73,6 +73,11 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   encode->add_option("--cl", enc.draco_level, "Draco's compression level; accepted and ignored")
       ->check(CLI::Range(0, 10));
+  encode->add_option("--color", enc.color, "Colour quantization: luv (CIE L*u*v*, the paper's) or rgb8 (exact for 8-bit)")
+      ->capture_default_str();
+  encode->add_option("--color-bits", enc.color_bits, "Bits of L, u and v with --color luv")->capture_default_str();
+  encode->add_option("--qn", enc.normal_bits, "Bits per octahedral coordinate of normals")->capture_default_str();
+  encode->add_option("--qs", enc.scalar_bits, "Bits of scalar properties: B for all, NAME=B for one (repeatable)");
   encode->add_flag("-q,--quiet", enc.quiet, "Print errors only");
   encode->add_flag("--json", enc.json, "Print the summary as one JSON object");
 
@@ -121,6 +126,28 @@ int main(int argc, char** argv) {
   convert->add_flag("--double", cnv.double_positions, "Write x y z as double (Draco reads float only)");
   convert->add_flag("-q,--quiet", cnv.quiet, "Print errors only");
 
+  // --- eval
+  cli::EvalArgs evl;
+  CLI::App* eval = app.add_subcommand("eval", "Measure a mesh against an original: Hausdorff and RMS distance, "
+                                              "colour ΔE, PSNR and SSIM of rendered views");
+  eval->add_option("original", evl.original, "Original mesh (ORIG; distances are relative to its bounding box)")
+      ->required();
+  eval->add_option("lod", evl.lod, "Mesh to measure (LOD), for example a decoded prefix")->required();
+  eval->add_option("--samples", evl.samples, "Points sampled by area on each surface")
+      ->check(CLI::Range(uint64_t{1}, uint64_t{1000000000}))
+      ->capture_default_str();
+  eval->add_option("--seed", evl.seed, "Seed of the sampling")->capture_default_str();
+  eval->add_option("--views", evl.views, "Rendered views (6 axis views, then 4 diagonals; 0 for none)")
+      ->check(CLI::Range(0, 10))
+      ->capture_default_str();
+  eval->add_option("--image-size", evl.image_size, "Width and height of each view in pixels")
+      ->check(CLI::Range(16, 4096))
+      ->capture_default_str();
+  eval->add_option("--views-png", evl.views_png, "Write the rendered views as PNG files into this folder");
+  eval->add_flag("--grey-views", evl.grey_views, "Render both meshes grey: the views compare shape only");
+  eval->add_flag("-q,--quiet", evl.quiet, "Print errors only");
+  eval->add_flag("--json", evl.json, "Print the results as one JSON object");
+
   std::vector<std::string> args = draco_style_to_long(argc, argv);
   std::vector<char*> cargs;
   cargs.reserve(args.size());
@@ -139,6 +166,7 @@ int main(int argc, char** argv) {
     if (info->parsed()) return report(cli::run_info(inf));
     if (sample->parsed()) return report(cli::run_sample(smp));
     if (convert->parsed()) return report(cli::run_convert(cnv));
+    if (eval->parsed()) return report(cli::run_eval(evl));
   } catch (const std::bad_alloc&) {
     return report(salient::Status(salient::StatusCode::kLimitExceeded, "out of memory"));
   } catch (const std::exception& e) {

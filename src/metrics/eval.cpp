@@ -1,0 +1,189 @@
+// evaluate(): METRO-style two-sided sampling, colour error at the closest points, rendered views.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include <fmt/format.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include "metrics/color_error.h"
+#include "metrics/distance.h"
+#include "metrics/render.h"
+#include "metrics/surface_sampling.h"
+#include "salient/metrics.h"
+
+namespace salient {
+
+Status EvalOptions::validate() const {
+  if (samples < 1 || samples > 1000000000) {
+    return Status(StatusCode::kInvalidArgument, fmt::format("samples must be in 1..1000000000, not {}", samples));
+  }
+  if (views < 0 || views > metrics::kMaxViews) {
+    return Status(StatusCode::kInvalidArgument,
+                  fmt::format("views must be in 0..{}, not {}", metrics::kMaxViews, views));
+  }
+  if (image_size < 16 || image_size > 4096) {
+    return Status(StatusCode::kInvalidArgument, fmt::format("image_size must be in 16..4096, not {}", image_size));
+  }
+  return Status::ok();
+}
+
+namespace metrics {
+namespace {
+
+struct Box {
+  Vec3 lo{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
+          std::numeric_limits<double>::infinity()};
+  Vec3 hi{-std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
+          -std::numeric_limits<double>::infinity()};
+};
+
+Box bounding_box(const Mesh& m) {
+  Box b;
+  for (const Position& p : m.positions)
+    for (int k = 0; k < 3; ++k) {
+      b.lo[k] = std::min(b.lo[k], p[k]);
+      b.hi[k] = std::max(b.hi[k], p[k]);
+    }
+  return b;
+}
+
+// What one direction (samples of one mesh against the other's surface) adds up to.
+struct Direction {
+  double max_distance = 0;
+  double sum_squares = 0;  // over the area samples
+  uint64_t count = 0;      // area samples
+  double mean_delta_e = EvalResult::kNaN;
+};
+
+Direction measure(const SurfaceSamples& samples, const Mesh& from, const std::vector<Rgb>* from_colors,
+                  const MeshScene& to, const std::vector<Rgb>* to_colors) {
+  const size_t n = samples.points.size();
+  std::vector<double> distance(n);
+  std::vector<double> delta_e(from_colors && to_colors ? samples.area_count : 0);
+  const bool colors = !delta_e.empty();
+  // Each sample's answer is written to its own slot and summed below in index order, so the
+  // result does not depend on the number of threads.
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 512), [&](const tbb::blocked_range<size_t>& r) {
+    for (size_t i = r.begin(); i < r.end(); ++i) {
+      const ClosestPoint cp = to.closest(samples.points[i]);
+      distance[i] = cp.distance;
+      if (colors && i < samples.area_count) {
+        const Lab x = srgb_to_lab(color_at(from, *from_colors, samples.where[i], samples.on_triangles));
+        const Lab y = srgb_to_lab(color_at(to.mesh(), *to_colors, cp.where, to.has_triangles()));
+        delta_e[i] = delta_e76(x, y);
+      }
+    }
+  });
+  Direction d;
+  for (size_t i = 0; i < n; ++i) {
+    d.max_distance = std::max(d.max_distance, distance[i]);
+    if (i < samples.area_count) d.sum_squares += distance[i] * distance[i];
+  }
+  d.count = samples.area_count;
+  if (colors) {
+    double sum = 0;
+    for (double e : delta_e) sum += e;
+    d.mean_delta_e = sum / static_cast<double>(delta_e.size());
+  }
+  return d;
+}
+
+Status check_mesh(const Mesh& m, const char* which) {
+  Status s = validate(m);
+  if (!s) return Status(s.code(), fmt::format("{}: {}", which, s.message()));
+  if (m.positions.empty()) return Status(StatusCode::kInvalidArgument, fmt::format("{} has no vertices", which));
+  return Status::ok();
+}
+
+}  // namespace
+}  // namespace metrics
+
+Expected<EvalResult> evaluate(const Mesh& a, const Mesh& b, const EvalOptions& options) {
+  using namespace metrics;
+  SALIENT_RETURN_IF_ERROR(options.validate());
+  SALIENT_RETURN_IF_ERROR(check_mesh(a, "original"));
+  SALIENT_RETURN_IF_ERROR(check_mesh(b, "compared mesh"));
+
+  const Box box_a = bounding_box(a), box_b = bounding_box(b);
+  EvalResult r;
+  r.diagonal = norm(box_a.hi - box_a.lo);
+  if (!(r.diagonal > 0) || !std::isfinite(r.diagonal)) {
+    return Status(StatusCode::kInvalidArgument, "the original's bounding box has no extent: distances have no scale");
+  }
+
+  Expected<std::optional<std::vector<Rgb>>> colors_a = vertex_colors(a);
+  if (!colors_a) return colors_a.status();
+  Expected<std::optional<std::vector<Rgb>>> colors_b = vertex_colors(b);
+  if (!colors_b) return colors_b.status();
+  const std::vector<Rgb>* ca = colors_a->has_value() ? &**colors_a : nullptr;
+  const std::vector<Rgb>* cb = colors_b->has_value() ? &**colors_b : nullptr;
+
+  // Both scenes are centred on a's box, which keeps Embree's float coordinates small.
+  const Vec3 centre = (box_a.lo + box_a.hi) * 0.5;
+  double bound = 0;
+  for (const Box* bx : {&box_a, &box_b})
+    for (int k = 0; k < 3; ++k)
+      bound = std::max({bound, std::abs(bx->lo[k] - centre[k]), std::abs(bx->hi[k] - centre[k])});
+
+  Expected<std::unique_ptr<EmbreeDevice>> device = EmbreeDevice::create();
+  if (!device) return device.status();
+  Expected<std::unique_ptr<MeshScene>> scene_a = MeshScene::build(**device, a, centre, bound);
+  if (!scene_a) return scene_a.status();
+  Expected<std::unique_ptr<MeshScene>> scene_b = MeshScene::build(**device, b, centre, bound);
+  if (!scene_b) return scene_b.status();
+
+  // Different streams for the two meshes (the constant is 2^64 / golden ratio).
+  const SurfaceSamples samples_a = sample_surface(a, options.samples, options.seed);
+  const SurfaceSamples samples_b = sample_surface(b, options.samples, options.seed ^ 0x9E3779B97F4A7C15ull);
+  const Direction fwd = measure(samples_a, a, ca, **scene_b, cb);
+  const Direction bwd = measure(samples_b, b, cb, **scene_a, ca);
+  SALIENT_RETURN_IF_ERROR((*device)->take_error("measuring distances"));
+
+  const double inv = 1.0 / r.diagonal;
+  r.hausdorff_abs = std::max(fwd.max_distance, bwd.max_distance);
+  r.rms_abs = std::sqrt((fwd.sum_squares + bwd.sum_squares) / static_cast<double>(fwd.count + bwd.count));
+  r.hausdorff = r.hausdorff_abs * inv;
+  r.rms = r.rms_abs * inv;
+  r.hausdorff_forward = fwd.max_distance * inv;
+  r.hausdorff_backward = bwd.max_distance * inv;
+  r.rms_forward = std::sqrt(fwd.sum_squares / static_cast<double>(fwd.count)) * inv;
+  r.rms_backward = std::sqrt(bwd.sum_squares / static_cast<double>(bwd.count)) * inv;
+  r.samples_forward = fwd.count;
+  r.samples_backward = bwd.count;
+  if (ca && cb) {
+    r.color_dE_forward = fwd.mean_delta_e;
+    r.color_dE_backward = bwd.mean_delta_e;
+    r.color_dE =
+        (fwd.mean_delta_e * static_cast<double>(fwd.count) + bwd.mean_delta_e * static_cast<double>(bwd.count)) /
+        static_cast<double>(fwd.count + bwd.count);
+  }
+
+  if (options.views > 0 && (*scene_a)->has_triangles() && (*scene_b)->has_triangles()) {
+    Framing framing;
+    framing.radius = 0.5 * r.diagonal;                                 // the sphere around a's box
+    framing.distance = 2.0 * bound * std::sqrt(3.0) + framing.radius;  // beyond both meshes
+    std::vector<RgbImage> views_a, views_b;
+    double ssim_sum = 0;
+    for (int k = 0; k < options.views; ++k) {
+      views_a.push_back(render_view(**scene_a, options.render_colors ? ca : nullptr, framing, k, options.image_size));
+      views_b.push_back(render_view(**scene_b, options.render_colors ? cb : nullptr, framing, k, options.image_size));
+      ssim_sum += image_ssim(views_a.back(), views_b.back());
+    }
+    SALIENT_RETURN_IF_ERROR((*device)->take_error("rendering"));
+    r.psnr = images_psnr(views_a, views_b);
+    r.ssim = ssim_sum / options.views;
+    r.views_rendered = options.views;
+    if (options.keep_images) {
+      r.views_a = std::move(views_a);
+      r.views_b = std::move(views_b);
+    }
+  }
+  return r;
+}
+
+}  // namespace salient

@@ -1,0 +1,20 @@
+// Normal: nx, ny, nz, octahedral quantization (codec brief §5).
+#pragma once
+
+#include "properties/property.h"
+
+namespace salient::properties {
+
+class NormalType final : public PropertyType {
+ public:
+  PropertyKind kind() const override { return PropertyKind::kNormal; }
+  const char* name() const override { return "normal"; }
+  Status claim(const Mesh& mesh, const PropertyParams& params, std::vector<bool>& claimed,
+               std::vector<PropertyDescriptor>& out) const override;
+  void quantize(const Mesh& mesh, const PropertyDescriptor& d, std::vector<uint32_t>& out) const override;
+  void dequantize(const PropertyDescriptor& d, const std::vector<double>& means,
+                  std::vector<VertexAttribute>& out) const override;
+  double distance(const PropertyDescriptor& d, const double* a, const double* b) const override;
+};
+
+}  // namespace salient::properties

@@ -1,0 +1,57 @@
+// Per-vertex properties (paper §3.2, codec brief §5): what each type supplies, in one place.
+//
+// A property is quantized to C non-negative integer components per vertex. The stream carries,
+// for every cell, the SUM of its vertices' quantized components: the parent's value is the
+// count-weighted average of its children by construction, the second child's sum follows
+// exactly from the first (sum2 = sum - sum1), and a single-vertex cell holds the exact value.
+// Each type supplies the rest: which input attributes it takes, quantization, the attribute
+// values for a cell's mean (dequantization), and a distance (for the data-driven cut).
+// Adding a type: one file with a PropertyType, plus a line in property_types.cpp.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "salient/mesh.h"
+#include "salient/params.h"
+#include "salient/status.h"
+#include "salient/stream_info.h"
+
+namespace salient::properties {
+
+
+class PropertyType {
+ public:
+  virtual ~PropertyType() = default;
+  virtual PropertyKind kind() const = 0;
+  virtual const char* name() const = 0;
+
+  /// Encoder: takes the attributes this type codes among those not yet `claimed`, and
+  /// appends their descriptors (root sums are filled in later).
+  virtual Status claim(const Mesh& mesh, const PropertyParams& params, std::vector<bool>& claimed,
+                       std::vector<PropertyDescriptor>& out) const = 0;
+  /// Encoder: the quantized components of every vertex, row-major n x C.
+  virtual void quantize(const Mesh& mesh, const PropertyDescriptor& d, std::vector<uint32_t>& out) const = 0;
+  /// Decoder: attribute values (one vector per source, n entries) for per-vertex mean
+  /// components (n x C, row-major).
+  virtual void dequantize(const PropertyDescriptor& d, const std::vector<double>& means,
+                          std::vector<VertexAttribute>& out) const = 0;
+  /// Distance between two mean component vectors, in the type's own unit (ΔE in L*u*v* for
+  /// colour, radians for normals, fraction of the range for scalars).
+  virtual double distance(const PropertyDescriptor& d, const double* a, const double* b) const = 0;
+};
+
+/// The registered types, in claiming order (colour, normal, then scalar takes the rest).
+const std::vector<const PropertyType*>& property_types();
+const PropertyType* property_type(PropertyKind kind);
+
+/// Encoder: the descriptors of every attribute of `mesh` (each attribute in exactly one).
+Expected<std::vector<PropertyDescriptor>> describe_properties(const Mesh& mesh, const PropertyParams& params);
+
+/// Value of an integer-typed source, read as a double in [0, type max] and its maximum.
+double type_max(ScalarType t);
+bool is_integer(ScalarType t);
+
+}  // namespace salient::properties

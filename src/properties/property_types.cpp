@@ -1,0 +1,69 @@
+#include <algorithm>
+
+#include "properties/color.h"
+#include "properties/normal.h"
+#include "properties/property.h"
+#include "properties/scalar.h"
+
+namespace salient::properties {
+
+const std::vector<const PropertyType*>& property_types() {
+  static const ColorType color;
+  static const NormalType normal;
+  static const ScalarPropertyType scalar;
+  static const std::vector<const PropertyType*> types = {&color, &normal, &scalar};
+  return types;
+}
+
+const PropertyType* property_type(PropertyKind kind) {
+  for (const PropertyType* t : property_types())
+    if (t->kind() == kind) return t;
+  return nullptr;
+}
+
+}  // namespace salient::properties
+
+namespace salient {
+
+std::string PropertyDescriptor::label() const {
+  using namespace properties;
+  const PropertyType* t = property_type(kind);
+  std::string s = t ? t->name() : "unknown";
+  s += "(";
+  for (size_t i = 0; i < sources.size(); ++i) s += (i ? "," : "") + sources[i].name;
+  return s + ")";
+}
+
+}  // namespace salient
+
+namespace salient::properties {
+
+Expected<std::vector<PropertyDescriptor>> describe_properties(const Mesh& mesh, const PropertyParams& params) {
+  SALIENT_RETURN_IF_ERROR(params.validate());
+  std::vector<bool> claimed(mesh.attributes.size(), false);
+  std::vector<PropertyDescriptor> out;
+  for (const PropertyType* t : property_types()) SALIENT_RETURN_IF_ERROR(t->claim(mesh, params, claimed, out));
+  for (size_t i = 0; i < claimed.size(); ++i)
+    if (!claimed[i])
+      return Status(StatusCode::kInvalidArgument, "attribute '" + mesh.attributes[i].name + "' cannot be coded");
+  if (out.size() > 200) return Status(StatusCode::kLimitExceeded, "more than 200 properties");
+  return out;
+}
+
+bool is_integer(ScalarType t) { return t != ScalarType::kFloat32 && t != ScalarType::kFloat64; }
+
+double type_max(ScalarType t) {
+  switch (t) {
+    case ScalarType::kInt8: return 127;
+    case ScalarType::kUInt8: return 255;
+    case ScalarType::kInt16: return 32767;
+    case ScalarType::kUInt16: return 65535;
+    case ScalarType::kInt32: return 2147483647.0;
+    case ScalarType::kUInt32: return 4294967295.0;
+    case ScalarType::kFloat32:
+    case ScalarType::kFloat64: return 1.0;
+  }
+  return 1.0;
+}
+
+}  // namespace salient::properties

@@ -1,0 +1,21 @@
+// Scalar: any other numeric per-vertex attribute (quality, confidence, temperature, ...),
+// quantized linearly over its range; integers whose range fits the grid are kept exactly.
+#pragma once
+
+#include "properties/property.h"
+
+namespace salient::properties {
+
+class ScalarPropertyType final : public PropertyType {
+ public:
+  PropertyKind kind() const override { return PropertyKind::kScalar; }
+  const char* name() const override { return "scalar"; }
+  Status claim(const Mesh& mesh, const PropertyParams& params, std::vector<bool>& claimed,
+               std::vector<PropertyDescriptor>& out) const override;
+  void quantize(const Mesh& mesh, const PropertyDescriptor& d, std::vector<uint32_t>& out) const override;
+  void dequantize(const PropertyDescriptor& d, const std::vector<double>& means,
+                  std::vector<VertexAttribute>& out) const override;
+  double distance(const PropertyDescriptor& d, const double* a, const double* b) const override;
+};
+
+}  // namespace salient::properties

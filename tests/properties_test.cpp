@@ -1,0 +1,288 @@
+// Properties: quantization, exact and bounded round trips, and level-of-detail averages,
+// always compared with the input.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <random>
+
+#include "codec/kd_encoder.h"
+#include "properties/color.h"
+#include "salient/decoder.h"
+#include "salient/encoder.h"
+#include "salient/io.h"
+#include "test_meshes.h"
+
+namespace salient {
+namespace {
+
+using properties::luv_to_srgb;
+using properties::srgb_to_luv;
+
+Mesh with_attribute(Mesh m, const std::string& name, ScalarType type, const std::vector<double>& values) {
+  m.attributes.push_back({name, type, values});
+  return m;
+}
+
+/// A grid whose vertices all have distinct grid points, with random 8-bit colours.
+Mesh coloured_grid(uint32_t seed, ScalarType type = ScalarType::kUInt8) {
+  Mesh m = testing::grid_mesh(20, 15);
+  std::mt19937 rng(seed);
+  for (const char* name : {"red", "green", "blue"}) {
+    std::vector<double> v(m.vertex_count());
+    for (double& x : v) x = type == ScalarType::kUInt8 ? double(rng() % 256) : double(rng() % 256) / 255.0;
+    m = with_attribute(std::move(m), name, type, v);
+  }
+  return m;
+}
+
+/// Decoded vertex index for each input vertex, by position (the test meshes have distinct
+/// grid points, so the match is unique).
+std::vector<size_t> match(const Mesh& in, const Mesh& out) {
+  std::map<std::array<double, 3>, size_t> at;
+  for (size_t i = 0; i < out.positions.size(); ++i) at[out.positions[i]] = i;
+  std::vector<size_t> m(in.positions.size());
+  // The decoded position is the centre of the input's grid cell: find the nearest.
+  for (size_t i = 0; i < in.positions.size(); ++i) {
+    double best = 1e300;
+    for (size_t j = 0; j < out.positions.size(); ++j) {
+      double d = 0;
+      for (int a = 0; a < 3; ++a) d += std::pow(in.positions[i][a] - out.positions[j][a], 2);
+      if (d < best) {
+        best = d;
+        m[i] = j;
+      }
+    }
+  }
+  return m;
+}
+
+Expected<DecodeResult> round_trip(const Mesh& m, const PropertyParams& pp, uint64_t max_bytes = UINT64_MAX) {
+  StreamParams sp;
+  sp.properties = pp;
+  Expected<EncodeResult> enc = encode(m, sp);
+  if (!enc) return enc.status();
+  DecodeOptions opt;
+  opt.max_bytes = max_bytes;
+  return decode(enc->bytes, opt);
+}
+
+TEST(Color, LuvConversionMatchesReferenceValues) {
+  // sRGB red and white under D65 (published CIE L*u*v* values).
+  const auto red = srgb_to_luv({1, 0, 0});
+  EXPECT_NEAR(red[0], 53.24, 0.05);
+  EXPECT_NEAR(red[1], 175.01, 0.1);
+  EXPECT_NEAR(red[2], 37.76, 0.1);
+  const auto white = srgb_to_luv({1, 1, 1});
+  EXPECT_NEAR(white[0], 100.0, 0.01);
+  EXPECT_NEAR(white[1], 0.0, 0.01);
+  EXPECT_NEAR(white[2], 0.0, 0.01);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(0, 1);
+  for (int i = 0; i < 1000; ++i) {
+    const std::array<double, 3> c = {u(rng), u(rng), u(rng)};
+    const auto back = luv_to_srgb(srgb_to_luv(c));
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(back[k], c[k], 1e-9);
+  }
+}
+
+TEST(Properties, Rgb8IsExactForEightBitColours) {
+  const Mesh m = coloured_grid(1);
+  PropertyParams pp;
+  pp.color = ColorSpace::kRgb8;
+  Expected<DecodeResult> r = round_trip(m, pp);
+  ASSERT_TRUE(r) << r.status().to_string();
+  ASSERT_EQ(r->mesh.attributes.size(), 3u);
+  const auto map = match(m, r->mesh);
+  for (size_t a = 0; a < 3; ++a) {
+    const VertexAttribute* out = r->mesh.find_attribute(m.attributes[a].name);
+    ASSERT_NE(out, nullptr);
+    EXPECT_EQ(out->type, ScalarType::kUInt8);
+    for (size_t v = 0; v < m.vertex_count(); ++v) ASSERT_EQ(out->values[map[v]], m.attributes[a].values[v]);
+  }
+}
+
+TEST(Properties, LuvStaysWithinItsGrid) {
+  const Mesh m = coloured_grid(2, ScalarType::kFloat32);
+  Expected<DecodeResult> r = round_trip(m, PropertyParams{});
+  ASSERT_TRUE(r);
+  const auto map = match(m, r->mesh);
+  // Half a grid step per component over the L*u*v* box (L 100 / 511, u 260 / 63, v 243 / 63).
+  const std::array<double, 3> half = {0.5 * 100 / 511, 0.5 * 260 / 63, 0.5 * 243 / 63};
+  const VertexAttribute *R = r->mesh.find_attribute("red"), *G = r->mesh.find_attribute("green"),
+                        *B = r->mesh.find_attribute("blue");
+  ASSERT_TRUE(R && G && B);
+  size_t checked = 0;
+  for (size_t v = 0; v < m.vertex_count(); ++v) {
+    const auto in = srgb_to_luv({m.attributes[0].values[v], m.attributes[1].values[v], m.attributes[2].values[v]});
+    const size_t o = map[v];
+    const std::array<double, 3> rgb = {R->values[o], G->values[o], B->values[o]};
+    // A grid point outside the sRGB gamut is clamped back into it, which moves it further.
+    if (std::any_of(rgb.begin(), rgb.end(), [](double c) { return c <= 0 || c >= 1; })) continue;
+    ++checked;
+    const auto out = srgb_to_luv(rgb);
+    EXPECT_LE(std::fabs(in[0] - out[0]), half[0] + 1e-6) << v;
+    EXPECT_LE(std::fabs(in[1] - out[1]), half[1] + 1e-6) << v;
+    EXPECT_LE(std::fabs(in[2] - out[2]), half[2] + 1e-6) << v;
+  }
+  EXPECT_GT(checked, m.vertex_count() / 2);
+}
+
+TEST(Properties, ScalarsStayWithinTheirGrid) {
+  Mesh m = testing::grid_mesh(12, 12);
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<double> u(-5, 300);
+  std::vector<double> t(m.vertex_count()), label(m.vertex_count());
+  for (double& x : t) x = u(rng);
+  for (double& x : label) x = static_cast<double>(static_cast<int>(rng() % 4) - 1);
+  m = with_attribute(std::move(m), "temperature", ScalarType::kFloat64, t);
+  m = with_attribute(std::move(m), "label", ScalarType::kInt32, label);
+  PropertyParams pp;
+  pp.scalar_bits = 12;
+  Expected<DecodeResult> r = round_trip(m, pp);
+  ASSERT_TRUE(r);
+  const auto map = match(m, r->mesh);
+  const VertexAttribute* T = r->mesh.find_attribute("temperature");
+  const VertexAttribute* L = r->mesh.find_attribute("label");
+  ASSERT_TRUE(T && L);
+  EXPECT_EQ(T->type, ScalarType::kFloat64);
+  EXPECT_EQ(L->type, ScalarType::kInt32);
+  const double step = (*std::max_element(t.begin(), t.end()) - *std::min_element(t.begin(), t.end())) / 4095;
+  for (size_t v = 0; v < m.vertex_count(); ++v) {
+    EXPECT_LE(std::fabs(T->values[map[v]] - t[v]), 0.5 * step * (1 + 1e-9));
+    EXPECT_EQ(L->values[map[v]], label[v]);  // a small integer range is kept exactly
+  }
+}
+
+TEST(Properties, NormalsStayWithinTheOctahedralGrid) {
+  Mesh m = testing::sphere_mesh(3);
+  std::vector<double> nx, ny, nz;
+  for (const Position& p : m.positions) {
+    nx.push_back(p[0]);
+    ny.push_back(p[1]);
+    nz.push_back(p[2]);
+  }
+  m = with_attribute(std::move(m), "nx", ScalarType::kFloat32, nx);
+  m = with_attribute(std::move(m), "ny", ScalarType::kFloat32, ny);
+  m = with_attribute(std::move(m), "nz", ScalarType::kFloat32, nz);
+  Expected<DecodeResult> r = round_trip(m, PropertyParams{});
+  ASSERT_TRUE(r);
+  const auto map = match(m, r->mesh);
+  const VertexAttribute *X = r->mesh.find_attribute("nx"), *Y = r->mesh.find_attribute("ny"),
+                        *Z = r->mesh.find_attribute("nz");
+  ASSERT_TRUE(X && Y && Z);
+  for (size_t v = 0; v < m.vertex_count(); ++v) {
+    const size_t o = map[v];
+    const double dot = X->values[o] * nx[v] + Y->values[o] * ny[v] + Z->values[o] * nz[v];
+    EXPECT_LT(std::acos(std::min(1.0, dot)), 0.005) << v;  // 10 bits: a step of 2/1023 on the octahedron
+  }
+}
+
+TEST(Properties, LevelOfDetailCarriesTheCellAverage) {
+  const Mesh m = coloured_grid(5);
+  StreamParams sp;
+  sp.properties.color = ColorSpace::kRgb8;
+  Expected<EncodeResult> enc = encode(m, sp);
+  ASSERT_TRUE(enc);
+  for (uint64_t events : {5, 40, 200, 800}) {
+    DecodeOptions opt;
+    opt.max_events = events;
+    Expected<DecodeResult> r = decode(enc->bytes, opt);
+    ASSERT_TRUE(r);
+    // Which input vertices each decoded vertex stands for, from the encoder's cells.
+    codec::KdEncoder kd;
+    ASSERT_TRUE(kd.prepare(m, sp));
+    entropy::RangeEncoder sink;
+    ASSERT_EQ(kd.run(sink, events, false), events);
+    const auto& node_of = kd.vertex_nodes();
+    const size_t nodes = r->mesh.vertex_count();
+    for (size_t a = 0; a < 3; ++a) {
+      std::vector<double> sum(nodes, 0), count(nodes, 0);
+      for (size_t v = 0; v < m.vertex_count(); ++v) {
+        sum[node_of[v].value] += m.attributes[a].values[v];
+        count[node_of[v].value] += 1;
+      }
+      const VertexAttribute* out = r->mesh.find_attribute(m.attributes[a].name);
+      ASSERT_NE(out, nullptr);
+      for (size_t i = 0; i < nodes; ++i) {
+        ASSERT_GT(count[i], 0);
+        EXPECT_LE(std::fabs(out->values[i] - sum[i] / count[i]), 0.5 + 1e-9) << "node " << i << " after " << events;
+      }
+    }
+  }
+}
+
+TEST(Properties, PrefixesWithPropertiesAreValid) {
+  const Mesh m = coloured_grid(6);
+  StreamParams sp;
+  Expected<EncodeResult> enc = encode(m, sp);
+  ASSERT_TRUE(enc);
+  const Expected<StreamHeader> h = read_header(enc->bytes);
+  ASSERT_TRUE(h);
+  for (size_t len = h->header_bytes; len <= enc->bytes.size(); len += 7) {
+    DecodeOptions opt;
+    opt.max_bytes = len;
+    Expected<DecodeResult> r = decode(enc->bytes, opt);
+    ASSERT_TRUE(r) << len;
+    ASSERT_TRUE(validate(r->mesh));
+    ASSERT_EQ(r->mesh.attributes.size(), 3u);
+  }
+}
+
+TEST(Properties, CorruptedStreamsWithPropertiesNeverCrash) {
+  const Mesh m = coloured_grid(7);
+  Expected<EncodeResult> enc = encode(m, StreamParams{});
+  ASSERT_TRUE(enc);
+  std::mt19937 rng(9);
+  for (int trial = 0; trial < 300; ++trial) {
+    std::vector<uint8_t> bad = enc->bytes;
+    const size_t at = rng() % bad.size();
+    bad[at] ^= static_cast<uint8_t>(1 + rng() % 255);
+    Expected<DecodeResult> r = decode(bad);
+    if (r) EXPECT_TRUE(validate(r->mesh));
+  }
+}
+
+std::string shared(const char* name) { return std::string(SALIENT_SHARED_MESHES) + "/" + name; }
+
+TEST(PropertiesSharedMeshes, EveryAttributeRoundTrips) {
+  if (!std::filesystem::is_directory(SALIENT_SHARED_MESHES)) GTEST_SKIP() << "no shared meshes";
+  for (const char* name : {"monkey2.obj", "color.ply", "frag_115.ply", "swirl_colorgradient.off", "colored_airplane.ply",
+                           "reference.obj", "bun_zipper.ply", "monkey_points_with_color_and_normal.ply",
+                           "b9_training.ply"}) {
+    SCOPED_TRACE(name);
+    Expected<Mesh> m = read_mesh(shared(name));
+    ASSERT_TRUE(m);
+    PropertyParams pp;
+    pp.color = ColorSpace::kRgb8;
+    StreamParams sp;
+    sp.properties = pp;
+    Expected<EncodeResult> enc = encode(*m, sp);
+    ASSERT_TRUE(enc) << enc.status().to_string();
+    Expected<DecodeResult> r = decode(enc->bytes);
+    ASSERT_TRUE(r) << r.status().to_string();
+    ASSERT_EQ(r->mesh.attributes.size(), m->attributes.size());
+    // Compare value multisets per attribute: the codec reorders vertices, not values.
+    for (const VertexAttribute& a : m->attributes) {
+      const VertexAttribute* out = r->mesh.find_attribute(a.name);
+      ASSERT_NE(out, nullptr) << a.name;
+      ASSERT_EQ(out->values.size(), a.values.size());
+      std::vector<double> want = a.values, got = out->values;
+      std::sort(want.begin(), want.end());
+      std::sort(got.begin(), got.end());
+      const bool colour = a.name == "red" || a.name == "green" || a.name == "blue" || a.name == "alpha";
+      const bool normal = a.name == "nx" || a.name == "ny" || a.name == "nz";
+      const double lo = want.front(), hi = want.back();
+      // 8-bit colours exactly, float colours to 1/255, unit normals to the 10-bit octahedral
+      // grid (a step of 2/1023 there), scalars (and non-unit normals) within half their step.
+      const double scalar_tol = properties::is_integer(a.type) && hi - lo < 65536 ? 0 : 0.5 * (hi - lo) / 65535 * (1 + 1e-6) + 1e-12;
+      const double tol = colour ? (a.type == ScalarType::kUInt8 ? 0 : 0.5 / 255 + 1e-6)
+                                : (normal ? std::max(scalar_tol, 0.005) : scalar_tol);
+      for (size_t i = 0; i < want.size(); ++i) ASSERT_NEAR(got[i], want[i], tol) << a.name << " value " << i;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace salient
