@@ -35,7 +35,7 @@ struct EvalOptions {
   /// Keep the rendered images in EvalResult (views_a, views_b), for example to write them as PNG.
   bool keep_images = false;
 
-  /// samples in 1..1e9, views in 0..10, image_size in 16..4096 (and at least 11, the SSIM window).
+  /// kInvalidArgument unless samples is in 1..1e9, views in 0..10 and image_size in 16..4096.
   Status validate() const;
 };
 

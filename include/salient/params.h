@@ -33,6 +33,9 @@ struct PropertyParams {
   int normal_bits = 10;                       // per octahedral coordinate
   int scalar_bits = 16;
   std::map<std::string, int> scalar_bits_by_name;  // overrides, e.g. temperature=20
+  // nx ny nz that are not unit vectors are kept as three scalars unless this says to code
+  // their directions (lengths are then lost, as in Draco). Encoder-only: not in the stream.
+  bool normals_as_directions = false;
 
   Status validate() const;
 };

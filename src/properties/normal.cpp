@@ -60,8 +60,8 @@ Status NormalType::claim(const Mesh& mesh, const PropertyParams& params, std::ve
     // Octahedral coding keeps directions only: vectors that are not unit length (some files
     // store unnormalised or scaled normals) are left to the scalar type, which keeps them.
     const auto &ax = mesh.attributes[x].values, &ay = mesh.attributes[y].values, &az = mesh.attributes[z].values;
-    bool unit = true;
-    for (size_t v = 0; v < ax.size() && unit; ++v) {
+    bool unit = true;  // or the caller accepts losing the lengths
+    for (size_t v = 0; v < ax.size() && unit && !params.normals_as_directions; ++v) {
       const double len2 = ax[v] * ax[v] + ay[v] * ay[v] + az[v] * az[v];
       unit = len2 == 0 || std::fabs(len2 - 1) < 2e-3;
     }

@@ -1,5 +1,6 @@
 #include "commands.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -76,6 +77,7 @@ Status parse_property_params(const EncodeArgs& args, PropertyParams& p) {
     return {StatusCode::kInvalidArgument, "--color-bits takes three numbers L,u,v, got '" + args.color_bits + "'"};
   p.color_bits = {l, u, v};
   p.normal_bits = args.normal_bits;
+  p.normals_as_directions = args.normals_as_directions;
   for (const std::string& s : args.scalar_bits) {
     const size_t eq = s.rfind('=');
     const std::string bits = eq == std::string::npos ? s : s.substr(eq + 1);
@@ -154,8 +156,12 @@ Status run_encode(const EncodeArgs& args) {
                bpv(part_bits(cost, CostPart::kConnectivity), vertices),
                bpv(part_bits(cost, CostPart::kOrientation), vertices), args.output);
     const StreamHeader header = *read_header(result->bytes);
-    for (size_t p = 0; p < header.properties.size(); ++p)
-      fmt::print("  {}: {:.3f} bpv\n", header.properties[p].label(), bpv(cost.property_bits[p], vertices));
+    for (size_t p = 0; p < header.properties.size(); ++p) {
+      const PropertyDescriptor& d = header.properties[p];
+      fmt::print("  {}: {:.3f} bpv\n", d.label(), bpv(cost.property_bits[p], vertices));
+      if (d.kind == PropertyKind::kScalar && d.sources[0].name == "nx")
+        note("nx ny nz are not unit vectors: kept as three scalars (--normals-as-directions codes their directions)");
+    }
   }
   return Status::ok();
 }
@@ -312,6 +318,21 @@ Status run_convert(const ConvertArgs& args) {
   Expected<Mesh> mesh = read_input_mesh(args.input, args.quiet);
   if (!mesh) return mesh.status();
   if (args.positions_only) mesh->attributes.clear();
+  if (args.draco_compatible) {
+    // Draco's PLY reader takes nx ny nz and red green blue alpha (uchar); it drops the rest.
+    std::vector<VertexAttribute> kept;
+    for (VertexAttribute& a : mesh->attributes) {
+      const bool normal = a.name == "nx" || a.name == "ny" || a.name == "nz";
+      const bool colour = a.name == "red" || a.name == "green" || a.name == "blue" || a.name == "alpha";
+      if (!normal && !colour) continue;
+      if (colour && a.type != ScalarType::kUInt8) {
+        for (double& v : a.values) v = std::round(std::clamp(v, 0.0, 1.0) * 255.0);
+        a.type = ScalarType::kUInt8;
+      }
+      kept.push_back(std::move(a));
+    }
+    mesh->attributes = std::move(kept);
+  }
   SALIENT_RETURN_IF_ERROR(
       write_file_atomic(args.output, write_ply(*mesh, ply_encoding(args.ascii), args.double_positions)));
   if (!args.quiet) {

@@ -24,6 +24,7 @@ struct EncodeArgs {
   std::string color_bits = "9,6,6";  // --color-bits L,u,v
   int normal_bits = 10;           // --qn
   std::vector<std::string> scalar_bits;  // --qs B and/or --qs NAME=B
+  bool normals_as_directions = false;    // --normals-as-directions
   bool quiet = false;             // only errors on stderr, nothing on stdout
   bool json = false;              // summary as one JSON object
 };
@@ -55,7 +56,8 @@ struct ConvertArgs {
   std::string input;
   std::string output;
   bool ascii = false;
-  bool positions_only = false;    // drop every attribute (what the codec codes today)
+  bool positions_only = false;    // drop every attribute
+  bool draco_compatible = false;  // keep only what Draco's PLY reader takes, colours as uchar
   bool double_positions = false;  // x y z as double (Draco reads float only)
   bool quiet = false;
 };

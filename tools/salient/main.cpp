@@ -78,6 +78,8 @@ int main(int argc, char** argv) {
   encode->add_option("--color-bits", enc.color_bits, "Bits of L, u and v with --color luv")->capture_default_str();
   encode->add_option("--qn", enc.normal_bits, "Bits per octahedral coordinate of normals")->capture_default_str();
   encode->add_option("--qs", enc.scalar_bits, "Bits of scalar properties: B for all, NAME=B for one (repeatable)");
+  encode->add_flag("--normals-as-directions", enc.normals_as_directions,
+                   "Code nx ny nz as unit normals even when they are not unit length (their lengths are lost)");
   encode->add_flag("-q,--quiet", enc.quiet, "Print errors only");
   encode->add_flag("--json", enc.json, "Print the summary as one JSON object");
 
@@ -123,6 +125,8 @@ int main(int argc, char** argv) {
   convert->add_option("-o,--output", cnv.output, "Output mesh (.ply)")->required();
   convert->add_flag("--ascii", cnv.ascii, "Write ASCII PLY instead of binary");
   convert->add_flag("--positions-only", cnv.positions_only, "Drop every vertex attribute");
+  convert->add_flag("--draco-compatible", cnv.draco_compatible,
+                    "Keep only normals and colours, colours as uchar (what draco_encoder reads from PLY)");
   convert->add_flag("--double", cnv.double_positions, "Write x y z as double (Draco reads float only)");
   convert->add_flag("-q,--quiet", cnv.quiet, "Print errors only");
 
