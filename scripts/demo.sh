@@ -52,8 +52,28 @@ echo "== stream"
 "$SALIENT" info "$OUT/painted.spm"
 
 echo
+# Every split mode this build knows: "data" joins "middle" once the library accepts it (probed on a
+# tiny painted sample: the data-driven cut needs colours to drive it).
+splits=middle
+"$SALIENT" sample --kind painted --vertices 100 -o "$OUT/probe.ply" -q
+if "$SALIENT" encode "$OUT/probe.ply" -o "$OUT/probe.spm" --split data -q 2>/dev/null; then splits=middle,data; fi
+rm -f "$OUT/probe.ply" "$OUT/probe.spm"
+echo "== rate-distortion: split modes $splits at 1, 2, 4, 8 bpv and in full, measured against the sample"
+"$SALIENT" rd "$OUT/painted.ply" -o "$OUT/rd" --split "$splits" --rates 1,2,4,8 --qp 14
+echo
+# rd.csv as an aligned table: text columns to the left, numbers to the right.
+awk -F, '{ for (i = 1; i <= NF; ++i) { cell[NR, i] = $i; if (length($i) > w[i]) w[i] = length($i) } n = NF }
+  END { for (r = 1; r <= NR; ++r) { line = ""
+          for (i = 1; i <= n; ++i) line = line sprintf(i <= 2 ? "%-*s  " : "%*s  ", w[i], cell[r, i])
+          sub(/ +$/, "", line); print line } }' "$OUT/rd/rd.csv"
+echo "(hausdorff and rms relative to the bounding-box diagonal; color_dE in CIE76 units; psnr in dB)"
+
+echo
 echo "Files are in $ROOT/$OUT:"
 echo "  painted.ply            the generated sample (colours red, green, blue; not coded yet)"
 echo "  painted.spm            the progressive stream"
 echo "  painted_<level>.ply    the decoded levels of detail (open them in MeshLab or Blender)"
 echo "  decode_<level>.json    what each decode reported"
+echo "  rd/rd.csv, rd/rd.json  the rate-distortion table above (and Draco's size, when draco_encoder is here)"
+echo "  rd/rd_*.png            Hausdorff, colour error and SSIM against rate, one line per split mode"
+echo "  rd/side_by_side_*.png  the original and each split mode's level at each rate, same viewpoint"

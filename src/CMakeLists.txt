@@ -27,6 +27,7 @@ add_library(salient::decoder ALIAS salient_decoder)
 add_library(salient_encoder
   entropy/range_encoder.cpp
   codec/encoder.cpp
+  kdtree/saliency.cpp
 )
 target_include_directories(salient_encoder
   PUBLIC ${PROJECT_SOURCE_DIR}/include
@@ -74,3 +75,15 @@ target_include_directories(salient_metrics
   PRIVATE ${PROJECT_SOURCE_DIR}/src ${STB_INCLUDE_DIR})
 target_link_libraries(salient_metrics PUBLIC salient_decoder PRIVATE embree TBB::tbb fmt::fmt)
 target_link_libraries(salient_salient PUBLIC salient_metrics)
+
+# --- rate–distortion sweeps, plots and pictures (include/salient/rd.h), part of salient::salient.
+# They render through src/metrics (whose headers include Embree's) and write JSON with nlohmann-json.
+set(SALIENT_RD_SOURCES
+  rd/canvas.cpp
+  rd/plot.cpp
+  rd/report.cpp
+  rd/sweep.cpp
+)
+target_sources(salient_salient PRIVATE ${SALIENT_RD_SOURCES})
+target_include_directories(salient_salient PRIVATE ${STB_INCLUDE_DIR})
+target_link_libraries(salient_salient PRIVATE embree fmt::fmt nlohmann_json::nlohmann_json)

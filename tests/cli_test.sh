@@ -139,6 +139,28 @@ expect "3-byte stream exits non-zero, not 1 (got $rc)" test "$rc" -ne 0 -a "$rc"
 expect "3-byte stream: one line on stderr" test "$(lines "$WORK/truncated.err")" -eq 1
 expect "3-byte stream: no output file" out_is_empty
 
+# ---- rd: argument errors leave no folder; a small sweep writes its table and pictures
+run rd_bad_rate rd "$WORK/painted.ply" -o "$WORK/out/rd" --rates 1,x --no-draco
+expect "rd --rates 1,x is a usage error, exit 1 (got $rc)" test "$rc" -eq 1
+expect "rd --rates 1,x: one line on stderr" test "$(lines "$WORK/rd_bad_rate.err")" -eq 1
+expect "rd --rates 1,x: no output folder" out_is_empty
+run rd_zero_rate rd "$WORK/painted.ply" -o "$WORK/out/rd" --rates 0,2 --no-draco
+expect "rd --rates 0,2 exits non-zero (got $rc)" test "$rc" -ne 0
+expect "rd --rates 0,2: no output folder" out_is_empty
+run rd_bad_split rd "$WORK/painted.ply" -o "$WORK/out/rd" --split middle,no_such_mode --no-draco
+expect "rd with an unknown split mode is an invalid argument, exit 2 (got $rc)" test "$rc" -eq 2
+expect "rd with an unknown split mode: one line on stderr" test "$(lines "$WORK/rd_bad_split.err")" -eq 1
+expect "rd with an unknown split mode: no output folder" out_is_empty
+run rd_small rd "$WORK/painted.ply" -o "$WORK/rd" --rates 1,4 --samples 2000 --no-draco --quiet
+expect "rd on the painted sample exits 0 (got $rc)" test "$rc" -eq 0
+expect "rd --quiet prints nothing" test ! -s "$WORK/rd_small.out" -a ! -s "$WORK/rd_small.err"
+expect "rd.csv has a header and rows 1, 4, full" test "$(cut -d, -f1,2 "$WORK/rd/rd.csv" 2>/dev/null | tr '\n' ' ')" = \
+  "split,rate_bpv middle,1 middle,4 middle,full "
+for f in rd.json rd_hausdorff.png rd_color_dE.png rd_ssim.png side_by_side_1.png side_by_side_4.png \
+  side_by_side_full.png; do
+  expect "rd wrote $f" test -s "$WORK/rd/$f"
+done
+
 echo "$((checks - failures)) of $checks checks passed"
 if [ "$failures" -ne 0 ]; then
   for f in "$WORK"/*.err; do

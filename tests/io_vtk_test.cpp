@@ -102,14 +102,14 @@ const char* kMixedGrid =
     "POINTS 6 double\n"
     "0 0 0 1 0 0 1 1 0 0 1 0 0.5 2 0 0.5 0.5 1\n"
     "CELLS 8 36\n"
-    "3 0 1 2\n"        // triangle
-    "4 0 1 2 3\n"      // quad
-    "2 0 1\n"          // line: skipped
-    "4 0 1 2 5\n"      // tetra: skipped
-    "5 0 1 2 3 4\n"    // triangle strip: 3 triangles
-    "5 0 1 2 3 4\n"    // polygon: 3 triangles
-    "4 0 1 2 3\n"      // pixel: corners in grid order
-    "1 5\n"            // vertex: skipped
+    "3 0 1 2\n"      // triangle
+    "4 0 1 2 3\n"    // quad
+    "2 0 1\n"        // line: skipped
+    "4 0 1 2 5\n"    // tetra: skipped
+    "5 0 1 2 3 4\n"  // triangle strip: 3 triangles
+    "5 0 1 2 3 4\n"  // polygon: 3 triangles
+    "4 0 1 2 3\n"    // pixel: corners in grid order
+    "1 5\n"          // vertex: skipped
     "CELL_TYPES 8\n"
     "5 9 3 10 6 7 8 1\n"
     "CELL_DATA 8\n"
@@ -139,11 +139,11 @@ TEST(VtkLegacy, UnstructuredGridMixedCellsSkipsLineTetraAndVertex) {
   ASSERT_TRUE(m) << m.status().to_string();
   EXPECT_EQ(m->positions.size(), 6u);
   const std::vector<Triangle> want = {
-      {0, 1, 2},                                 // triangle
-      {0, 1, 2}, {0, 2, 3},                      // quad
-      {0, 1, 2}, {2, 1, 3}, {2, 3, 4},           // strip, alternating
-      {0, 1, 2}, {0, 2, 3}, {0, 3, 4},           // polygon, fan
-      {0, 1, 3}, {0, 3, 2},                      // pixel as the quad 0 1 3 2
+      {0, 1, 2},                        // triangle
+      {0, 1, 2}, {0, 2, 3},             // quad
+      {0, 1, 2}, {2, 1, 3}, {2, 3, 4},  // strip, alternating
+      {0, 1, 2}, {0, 2, 3}, {0, 3, 4},  // polygon, fan
+      {0, 1, 3}, {0, 3, 2},             // pixel as the quad 0 1 3 2
   };
   EXPECT_EQ(m->triangles, want);
   EXPECT_TRUE(has_note(report, "skipped cells that are not linear surface cells: 1 vertex, 1 line, 1 tetra"));
@@ -311,17 +311,21 @@ TEST(VtkLegacyHostile, DistinctErrors) {
        "'STRUCTURED_POINTS' is not supported"},
       {h, StatusCode::kTruncated, "ends before its POINTS"},
       {h + "POINTS 3 float\n0 0 0 1 0", StatusCode::kTruncated, "POINTS declares 9 values but only 10 bytes remain"},
-      {h + "POINTS 3 float\n0 0 0 1 0" + std::string(20, ' '), StatusCode::kTruncated, "POINTS ends after 5 of 9 values"},
+      {h + "POINTS 3 float\n0 0 0 1 0" + std::string(20, ' '), StatusCode::kTruncated,
+       "POINTS ends after 5 of 9 values"},
       {h + "POINTS 1000000000 float\n0 0 0\n", StatusCode::kTruncated, "POINTS declares 3000000000 values"},
       {h + "POINTS 5000000000 float\n0 0 0\n", StatusCode::kLimitExceeded, "at most 4294967295"},
       {h + "POINTS 3 quaternion\n", StatusCode::kCorruptData, "unknown data type 'quaternion'"},
-      {h + "POINTS 3 float\n0 0 0 1 0 0 0 1 abc\n", StatusCode::kCorruptData, "POINTS value 8 'abc' is not a valid Float32"},
+      {h + "POINTS 3 float\n0 0 0 1 0 0 0 1 abc\n", StatusCode::kCorruptData,
+       "POINTS value 8 'abc' is not a valid Float32"},
       {h + "POINTS 3 float\n0 0 0 1 0 0 0 1 1e39\n", StatusCode::kCorruptData, "is not a valid Float32"},
       {h + "POINTS 3 double\n0 0 0 1 0 0 0 1 nan\n", StatusCode::kCorruptData, "non-finite coordinate"},
       {h + pts + "POINTS 3 float\n", StatusCode::kCorruptData, "second POINTS"},
-      {h + pts + "POLYGONS 1 4\n3 0 1 9\n", StatusCode::kCorruptData, "polygon 0 references point 9 but there are 3 points"},
+      {h + pts + "POLYGONS 1 4\n3 0 1 9\n", StatusCode::kCorruptData,
+       "polygon 0 references point 9 but there are 3 points"},
       {h + pts + "POLYGONS 1 4\n3 0 -1 2\n", StatusCode::kCorruptData, "references point -1"},
-      {h + pts + "POLYGONS 1 4\n7 0 1 2\n", StatusCode::kCorruptData, "cell 0 claims 7 points but only 3 values are left"},
+      {h + pts + "POLYGONS 1 4\n7 0 1 2\n", StatusCode::kCorruptData,
+       "cell 0 claims 7 points but only 3 values are left"},
       {h + pts + "POLYGONS 2 4\n3 0 1 2\n", StatusCode::kCorruptData, "lists end after 1 of 2 cells"},
       {h + pts + "POLYGONS 1 5\n3 0 1 2 2\n", StatusCode::kCorruptData, "size 5 does not match"},
       {h + pts + "POLYGONS 5 4\n3 0 1 2\n", StatusCode::kCorruptData, "declares 5 cells in only 4 values"},
@@ -352,8 +356,9 @@ TEST(VtkLegacyHostile, DistinctErrors) {
 }
 
 TEST(VtkLegacyHostile, GridCellTypeErrors) {
-  const std::string h = "# vtk DataFile Version 3.0\nt\nASCII\nDATASET UNSTRUCTURED_GRID\n"
-                        "POINTS 4 float\n0 0 0 1 0 0 0 1 0 0 0 1\n";
+  const std::string h =
+      "# vtk DataFile Version 3.0\nt\nASCII\nDATASET UNSTRUCTURED_GRID\n"
+      "POINTS 4 float\n0 0 0 1 0 0 0 1 0 0 0 1\n";
   Status s = vtk_error(h + "CELLS 1 5\n4 0 1 2 3\nCELL_TYPES 1\n10\n");
   EXPECT_EQ(s.code(), StatusCode::kCorruptData);
   EXPECT_TRUE(message_has(s, "no triangle, quad, polygon or strip cells (it has 1 tetra)")) << s.to_string();
@@ -366,11 +371,13 @@ TEST(VtkLegacyHostile, GridCellTypeErrors) {
   EXPECT_TRUE(message_has(s, "CELL_TYPES lists 1 types for 2 cells")) << s.to_string();
   s = vtk_error(h + "CELLS 1 4\n3 0 1 2\n");
   EXPECT_TRUE(message_has(s, "CELL_TYPES lists 0 types for 1 cells")) << s.to_string();
-  s = vtk_error("# vtk DataFile Version 5.1\nt\nASCII\nDATASET UNSTRUCTURED_GRID\nPOINTS 3 float\n0 0 0 1 0 0 0 1 0\n"
-                "CELLS 2 3\nOFFSETS vtktypeint64\n0 4\nCONNECTIVITY vtktypeint64\n0 1 2\nCELL_TYPES 1\n5\n");
+  s = vtk_error(
+      "# vtk DataFile Version 5.1\nt\nASCII\nDATASET UNSTRUCTURED_GRID\nPOINTS 3 float\n0 0 0 1 0 0 0 1 0\n"
+      "CELLS 2 3\nOFFSETS vtktypeint64\n0 4\nCONNECTIVITY vtktypeint64\n0 1 2\nCELL_TYPES 1\n5\n");
   EXPECT_TRUE(message_has(s, "OFFSETS ends at 4 but CONNECTIVITY has 3 indices")) << s.to_string();
-  s = vtk_error("# vtk DataFile Version 5.1\nt\nASCII\nDATASET UNSTRUCTURED_GRID\nPOINTS 3 float\n0 0 0 1 0 0 0 1 0\n"
-                "CELLS 2 3\n0 3\n0 1 2\n");
+  s = vtk_error(
+      "# vtk DataFile Version 5.1\nt\nASCII\nDATASET UNSTRUCTURED_GRID\nPOINTS 3 float\n0 0 0 1 0 0 0 1 0\n"
+      "CELLS 2 3\n0 3\n0 1 2\n");
   EXPECT_TRUE(message_has(s, "where OFFSETS belongs")) << s.to_string();
   // A grid of lines and vertices only is kept as a point cloud.
   ReadReport report;
@@ -403,10 +410,11 @@ TEST(VtkLegacyHostile, BinaryErrors) {
 TEST(VtkLegacyHostile, HugeClaimsFailFast) {
   const auto t0 = std::chrono::steady_clock::now();
   const std::string h = "# vtk DataFile Version 3.0\nt\nASCII\nDATASET POLYDATA\nPOINTS 3 float\n0 0 0 1 0 0 0 1 0\n";
-  for (const std::string& tail :
-       {std::string("POLYGONS 1 18446744073709551615\n3 0 1 2\n"), std::string("POINT_DATA 3\nFIELD f 1\na 4096 4503599627370496 float\n"),
-        std::string("POINT_DATA 3\nLOOKUP_TABLE t 4611686018427387904\n"), std::string("CELL_DATA 99999999999\nSCALARS s float\n1\n"),
-        std::string("POINT_DATA 3\nFIELD f 18446744073709551615\n")}) {
+  for (const std::string& tail : {std::string("POLYGONS 1 18446744073709551615\n3 0 1 2\n"),
+                                  std::string("POINT_DATA 3\nFIELD f 1\na 4096 4503599627370496 float\n"),
+                                  std::string("POINT_DATA 3\nLOOKUP_TABLE t 4611686018427387904\n"),
+                                  std::string("CELL_DATA 99999999999\nSCALARS s float\n1\n"),
+                                  std::string("POINT_DATA 3\nFIELD f 18446744073709551615\n")}) {
     const Status s = vtk_error(h + tail);
     EXPECT_EQ(s.code(), StatusCode::kTruncated) << tail << s.to_string();
   }
@@ -554,8 +562,8 @@ struct VtpWriter {
                     (header64 ? "UInt64" : "UInt32") + "\"" + (zlib ? " compressor=\"vtkZLibDataCompressor\"" : "") +
                     ">\n<PolyData>\n<Piece " + piece_attrs + ">\n" + body + "</Piece>\n</PolyData>\n";
     if (layout == Layout::kAppendedRaw || layout == Layout::kAppendedBase64)
-      f += std::string("<AppendedData encoding=\"") + (layout == Layout::kAppendedRaw ? "raw" : "base64") + "\">\n   _" +
-           appended + "\n</AppendedData>\n";
+      f += std::string("<AppendedData encoding=\"") + (layout == Layout::kAppendedRaw ? "raw" : "base64") +
+           "\">\n   _" + appended + "\n</AppendedData>\n";
     return f + "</VTKFile>\n";
   }
 
@@ -640,8 +648,9 @@ TEST(Vtp, StripsVertsLinesAndFieldData) {
                      "</Points>\n<Strips>\n" + w.array<int32_t>("Int32", "connectivity", 1, {0, 1, 2, 3}) +
                      w.array<int32_t>("Int32", "offsets", 1, {4}) + "</Strips>\n";
   std::string file = w.file("NumberOfPoints=\"4\" NumberOfVerts=\"2\" NumberOfLines=\"1\" NumberOfStrips=\"1\"", body);
-  file.replace(file.find("<PolyData>\n") + 11, 0,
-               "<FieldData>\n<DataArray type=\"Int8\" Name=\"QA_Records\" format=\"ascii\">1 2</DataArray>\n</FieldData>\n");
+  file.replace(
+      file.find("<PolyData>\n") + 11, 0,
+      "<FieldData>\n<DataArray type=\"Int8\" Name=\"QA_Records\" format=\"ascii\">1 2</DataArray>\n</FieldData>\n");
   ReadReport report;
   auto m = read_vtp(bytes_of(file), &report);
   ASSERT_TRUE(m) << m.status().to_string();
@@ -732,9 +741,11 @@ TEST(VtpHostile, DistinctErrors) {
       {replaced(a, "\n4 7 ", "\n4 3 "), StatusCode::kCorruptData, "entry 1 (3) is below the previous offset"},
       {replaced(a, "\n4 7 ", "\n4 8 "), StatusCode::kTruncated, "'connectivity' has 7 ASCII values; its counts need 8"},
       {replaced(a, "\n-2 0 7", "\n-2 x 7"), StatusCode::kCorruptData, "'id' value 1 'x' is not a valid Int32"},
-      {replaced(a, "NumberOfComponents=\"3\" format=\"ascii\">\n1 0 0", "NumberOfComponents=\"0\" format=\"ascii\">\n1 0 0"),
+      {replaced(a, "NumberOfComponents=\"3\" format=\"ascii\">\n1 0 0",
+                "NumberOfComponents=\"0\" format=\"ascii\">\n1 0 0"),
        StatusCode::kCorruptData, "'V' has 0 components"},
-      {replaced(a, "Name=\"temp\" NumberOfComponents=\"1\" format=\"ascii\"", "Name=\"temp\" NumberOfComponents=\"1\" format=\"hex\""),
+      {replaced(a, "Name=\"temp\" NumberOfComponents=\"1\" format=\"ascii\"",
+                "Name=\"temp\" NumberOfComponents=\"1\" format=\"hex\""),
        StatusCode::kCorruptData, "format 'hex' is not ascii, binary or appended"},
       {replaced(a, "byte_order=\"LittleEndian\"", "byte_order=\"Middle\""), StatusCode::kCorruptData,
        "byte_order 'Middle'"},
@@ -767,7 +778,8 @@ TEST(VtpHostile, DistinctErrors) {
       {replaced(z, "   _", "   x"), StatusCode::kCorruptData, "content does not start with '_'"},
       {replaced(z, "encoding=\"base64\"", "encoding=\"uuencode\""), StatusCode::kCorruptData,
        "encoding 'uuencode' is neither raw nor base64"},
-      {replaced(z, "<DataArray type=\"Float64\" Name=\"temp\" NumberOfComponents=\"1\" format=\"appended\" offset=\"0\"/>",
+      {replaced(z,
+                "<DataArray type=\"Float64\" Name=\"temp\" NumberOfComponents=\"1\" format=\"appended\" offset=\"0\"/>",
                 "<DataArray type=\"Float64\" Name=\"temp\" NumberOfComponents=\"1\" format=\"appended\" offset=\"0\"/>"
                 "<DataArray type=\"Float64\" Name=\"t2\" format=\"appended\"/>"),
        StatusCode::kCorruptData, "<DataArray> has no offset"},
@@ -776,12 +788,12 @@ TEST(VtpHostile, DistinctErrors) {
       {z.substr(0, z.find("<AppendedData") + 5), StatusCode::kTruncated, "ends before </VTKFile>"},
       {z.substr(0, z.find("encoding=\"base64\"")), StatusCode::kTruncated, "ends inside its <AppendedData> tag"},
       // zlib headers
-      {with_temp_header(std::vector<uint8_t>{3, 0, 0, 0, 16, 0, 0, 0, 9, 0, 0, 0}),
-       StatusCode::kCorruptData, "'temp' zlib header describes 41 bytes but its counts need 40"},
-      {with_temp_header(std::vector<uint8_t>{3, 0, 0, 0, 8, 0, 0, 0, 16, 0, 0, 0}),
-       StatusCode::kCorruptData, "last block of 16 bytes, larger than its block size 8"},
-      {with_temp_header(std::vector<uint8_t>{255, 255, 255, 15, 16, 0, 0, 0, 8, 0, 0, 0}),
-       StatusCode::kCorruptData, "zlib header describes"},
+      {with_temp_header(std::vector<uint8_t>{3, 0, 0, 0, 16, 0, 0, 0, 9, 0, 0, 0}), StatusCode::kCorruptData,
+       "'temp' zlib header describes 41 bytes but its counts need 40"},
+      {with_temp_header(std::vector<uint8_t>{3, 0, 0, 0, 8, 0, 0, 0, 16, 0, 0, 0}), StatusCode::kCorruptData,
+       "last block of 16 bytes, larger than its block size 8"},
+      {with_temp_header(std::vector<uint8_t>{255, 255, 255, 15, 16, 0, 0, 0, 8, 0, 0, 0}), StatusCode::kCorruptData,
+       "zlib header describes"},
       // offsets (two Int64, one 16-byte block) is the last appended array: its header can grow.
       {z.substr(0, offsets_at) + base64(std::vector<uint8_t>{1, 0, 0, 0, 16, 0, 0, 0, 0, 0, 0, 0, 255, 255, 255, 127}) +
            z.substr(offsets_at + 24),
@@ -828,12 +840,15 @@ TEST(VtpHostile, ZlibBlocksThatDoNotInflate) {
   ASSERT_EQ(compress(packed.data(), &len, data16.data(), 16), Z_OK);
   VtpWriter one;
   one.layout = Layout::kAppendedRaw;
-  std::string file = one.file("NumberOfPoints=\"1\"", "<PointData><DataArray type=\"UInt8\" Name=\"q\" format=\"appended\" offset=\"0\"/>"
-                                                     "</PointData><Points><DataArray type=\"Float32\" Name=\"P\" NumberOfComponents=\"3\" "
-                                                     "format=\"ascii\">0 0 0</DataArray></Points>");
+  std::string file = one.file("NumberOfPoints=\"1\"",
+                              "<PointData><DataArray type=\"UInt8\" Name=\"q\" format=\"appended\" offset=\"0\"/>"
+                              "</PointData><Points><DataArray type=\"Float32\" Name=\"P\" NumberOfComponents=\"3\" "
+                              "format=\"ascii\">0 0 0</DataArray></Points>");
   file = replaced(file, "header_type=\"UInt32\"", "header_type=\"UInt32\" compressor=\"vtkZLibDataCompressor\"");
   std::vector<uint8_t> hdr = {1, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 0, static_cast<uint8_t>(len), 0, 0, 0};
-  file = replaced(file, "   _\n", "   _" + std::string(hdr.begin(), hdr.end()) + std::string(packed.begin(), packed.begin() + len) + "\n");
+  file =
+      replaced(file, "   _\n",
+               "   _" + std::string(hdr.begin(), hdr.end()) + std::string(packed.begin(), packed.begin() + len) + "\n");
   s = vtp_error(file);
   EXPECT_TRUE(message_has(s, "'q' zlib block 0 inflates to more than 1 bytes or is cut short")) << s.to_string();
 }
@@ -842,9 +857,10 @@ TEST(VtpHostile, ZlibClaimsBeyondDeflateRatioFailBeforeAllocating) {
   // 10,000,000 points claimed (120 MB of Float32) from one 1-byte block.
   VtpWriter w;
   w.layout = Layout::kAppendedRaw;
-  std::string file = w.file("NumberOfPoints=\"10000000\"",
-                            "<Points><DataArray type=\"Float32\" Name=\"P\" NumberOfComponents=\"3\" format=\"appended\" "
-                            "offset=\"0\"/></Points>");
+  std::string file =
+      w.file("NumberOfPoints=\"10000000\"",
+             "<Points><DataArray type=\"Float32\" Name=\"P\" NumberOfComponents=\"3\" format=\"appended\" "
+             "offset=\"0\"/></Points>");
   file = replaced(file, "header_type=\"UInt32\"", "header_type=\"UInt32\" compressor=\"vtkZLibDataCompressor\"");
   BinBody h;
   for (uint32_t v : {1u, 120000000u, 0u, 1u}) h.put(v);
@@ -852,7 +868,8 @@ TEST(VtpHostile, ZlibClaimsBeyondDeflateRatioFailBeforeAllocating) {
   const auto t0 = std::chrono::steady_clock::now();
   const Status s = vtp_error(file);
   EXPECT_EQ(s.code(), StatusCode::kCorruptData);
-  EXPECT_TRUE(message_has(s, "zlib header claims 120000000 bytes from 1 compressed bytes, more than deflate can expand to"))
+  EXPECT_TRUE(
+      message_has(s, "zlib header claims 120000000 bytes from 1 compressed bytes, more than deflate can expand to"))
       << s.to_string();
   EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(2));
 }
@@ -919,8 +936,8 @@ void expect_range(const Mesh& m, const std::string& name, double lo, double hi, 
   EXPECT_NEAR(*mx, hi, tolerance) << name;
 }
 
-#define SKIP_WITHOUT_SHARED()                                            \
-  if (!std::filesystem::is_directory(SALIENT_SHARED_MESHES))             \
+#define SKIP_WITHOUT_SHARED()                                \
+  if (!std::filesystem::is_directory(SALIENT_SHARED_MESHES)) \
   GTEST_SKIP() << "no shared meshes at " << SALIENT_SHARED_MESHES
 
 TEST(VtkSharedMeshes, SurfaceVectors) {
@@ -933,7 +950,8 @@ TEST(VtkSharedMeshes, SurfaceVectors) {
   EXPECT_EQ(m->triangles.size(), 756u);
   expect_range(*m, "Temp", 293.1, 791.7, 0.05);
   EXPECT_EQ(attr(*m, "Temp").type, ScalarType::kFloat64);
-  for (const char* f : {"Pres", "AsH3", "GaMe3", "CH4", "H2", "V_x", "V_y", "V_z"}) EXPECT_NE(m->find_attribute(f), nullptr) << f;
+  for (const char* f : {"Pres", "AsH3", "GaMe3", "CH4", "H2", "V_x", "V_y", "V_z"})
+    EXPECT_NE(m->find_attribute(f), nullptr) << f;
   EXPECT_EQ(m->attributes.size(), 9u);
   // First values, as printed in the file.
   EXPECT_EQ(m->positions[0], (Position{0, double(-3.60667f), double(10.16f)}));
@@ -1004,8 +1022,8 @@ TEST(VtkSharedMeshes, CowHead) {
   expect_range(*m, "Gauss_Curvature", -220, 667, 0.5);
   EXPECT_EQ(attr(*m, "Gauss_Curvature").type, ScalarType::kFloat64);
   // Values decoded independently (Python's base64) from the file.
-  EXPECT_EQ(m->positions[0], (Position{double(3.238943099975586f), double(2.0651047229766846f),
-                                       double(-0.04427187517285347f)}));
+  EXPECT_EQ(m->positions[0],
+            (Position{double(3.238943099975586f), double(2.0651047229766846f), double(-0.04427187517285347f)}));
   EXPECT_EQ(m->triangles[0], (Triangle{0, 1, 2}));
   EXPECT_EQ(m->triangles[1], (Triangle{0, 2, 3}));
   EXPECT_EQ(attr(*m, "Gauss_Curvature").values[0], -0.8535541913109399);

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <map>
 #include <string>
+#include <vector>
 
 #include "salient/status.h"
 
@@ -12,6 +13,7 @@ namespace salient {
 
 enum class SplitMode : uint8_t {
   kMiddle = 0,  // Gandoin–Devillers: middle cut across the longest side, inferred by the decoder
+  kData = 1,    // the paper's data-driven cut (§3.1): the most salient of a cell's voxel planes
 };
 
 const char* split_mode_name(SplitMode mode);
@@ -44,16 +46,31 @@ struct PropertyParams {
 struct StreamParams {
   int position_bits = 14;  // bits per coordinate over the bounding cube (Draco's -qp)
   SplitMode split = SplitMode::kMiddle;
+  int nmax = 8;  // kData: the most voxels per axis, N_max of paper §3.1 (2..16)
   PropertyParams properties;
 
   Status validate() const;
 };
 
 /// Choices that only affect the encoder's work, never the meaning of the stream.
+/// One property driving the data-driven cut, with its weight in equation 1 of the paper.
+struct DriveTerm {
+  enum class Kind : uint8_t { kColor, kNormal, kScalar } kind = Kind::kColor;
+  std::string name;  // kScalar: the attribute's name
+  double weight = 1;
+};
+/// Parses "color[=W],normal[=W],scalar:NAME[=W]".
+Expected<std::vector<DriveTerm>> parse_drive(const std::string& spec);
+
 struct EncoderOptions {
   bool progress = false;  // print a progress indication on stderr
+  // kData: what drives the cut (empty: the colour, when there is one) and the saliency below
+  // which the middle cut is kept (in just-noticeable units: 1 = ΔE 1 in L*u*v*, 1 degree of
+  // normal, 1% of a scalar's range).
+  std::vector<DriveTerm> drive;
+  double saliency_threshold = 2.0;
 
-  Status validate() const { return Status::ok(); }
+  Status validate() const;
 };
 
 /// Limits the decoder enforces before allocating anything (hostile input).

@@ -45,7 +45,7 @@ struct StreamHeader {
 };
 
 /// Cost categories for reporting: what each part of the stream spent.
-enum class CostPart : uint8_t { kGeometry = 0, kConnectivity, kOrientation, kCount };
+enum class CostPart : uint8_t { kGeometry = 0, kConnectivity, kOrientation, kPlanes, kCount };
 const char* cost_part_name(CostPart part);
 
 struct CostReport {

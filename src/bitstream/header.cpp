@@ -108,9 +108,14 @@ Expected<StreamHeader> parse_header(std::span<const uint8_t> bytes, const Decode
   uint8_t position_bits = 0, split = 0, property_count = 0;
   if (!r.u8(position_bits) || !r.u8(split)) return r.status();
   h.params.position_bits = position_bits;
-  if (split != static_cast<uint8_t>(SplitMode::kMiddle))
+  if (split > static_cast<uint8_t>(SplitMode::kData))
     return Status(StatusCode::kUnsupportedVersion, "unknown split mode " + std::to_string(split), 7);
   h.params.split = static_cast<SplitMode>(split);
+  if (h.params.split == SplitMode::kData) {
+    uint8_t nmax = 0;
+    if (!r.u8(nmax)) return r.status();
+    h.params.nmax = nmax;
+  }
   if (Status s = h.params.validate(); !s) return Status(StatusCode::kCorruptData, s.message(), 6);
   if (!r.varint(h.vertex_count) || !r.varint(h.triangle_count)) return r.status();
   if (h.vertex_count > limits.max_vertices)
@@ -143,6 +148,7 @@ std::vector<uint8_t> write_header(const StreamHeader& h) {
   w.u16(kFormatVersion);
   w.u8(static_cast<uint8_t>(h.params.position_bits));
   w.u8(static_cast<uint8_t>(h.params.split));
+  if (h.params.split == SplitMode::kData) w.u8(static_cast<uint8_t>(h.params.nmax));
   w.varint(h.vertex_count);
   w.varint(h.triangle_count);
   for (double o : h.origin) w.f64(o);

@@ -39,11 +39,11 @@ void replace_in(std::vector<NodeId>& list, NodeId from, NodeId to) {
 }
 }  // namespace
 
-NodeId Complex::apply_split(NodeId c, const SplitDecisions& d) {
+NodeId Complex::apply_split(NodeId c, const SplitDecisions& d, uint8_t history) {
   const NodeId c2(static_cast<uint32_t>(nodes_.size()));
   nodes_.emplace_back();
-  cells_[c.value] = {d.box1, d.n1};
-  cells_.push_back({d.box2, d.n2});
+  cells_[c.value] = {d.box1, d.n1, history};
+  cells_.push_back({d.box2, d.n2, history});
   // The second child's sums follow from the parent's (docs/FORMAT.md §5.5).
   for (size_t k = 0; k < stride_; ++k) {
     const uint64_t parent = sums_[c.value * stride_ + k];

@@ -29,7 +29,8 @@ enum Orientation : uint8_t { kNone = 0, kSame = 1, kFlipped = 2, kBoth = 3 };
 /// 28-byte records miss the cache far less than whole nodes.
 struct Cell {
   kdtree::Box box;
-  uint32_t count = 0;  // input vertices in the cell
+  uint32_t count = 0;    // input vertices in the cell
+  uint8_t history = 15;  // axes of the last two cuts (kdtree::next_axis_history), 15 = none
 };
 
 struct Node {
@@ -106,8 +107,9 @@ class Complex {
   /// The two vertices of triangle t other than c, in the stored cyclic order after c.
   std::array<NodeId, 2> others(TriId t, NodeId c) const;
 
-  /// Applies a two-child split of `c`; returns the new node (the second child).
-  NodeId apply_split(NodeId c, const SplitDecisions& d);
+  /// Applies a two-child split of `c`; returns the new node (the second child). Both children
+  /// take `history` as their axis history.
+  NodeId apply_split(NodeId c, const SplitDecisions& d, uint8_t history = 15);
 
  private:
   TriId add_tri(NodeId a, NodeId b, NodeId c, uint8_t orient);

@@ -24,7 +24,10 @@ struct DecodeIO {
   const char* error = nullptr;
 
   int bit(entropy::BitModel& m, int /*truth*/) { return dec.decode(m); }
-  uint32_t tree(entropy::TreeModel<4>& t, uint32_t /*truth*/) { return t.decode(dec); }
+  template <int K>
+  uint32_t tree(entropy::TreeModel<K>& t, uint32_t /*truth*/) {
+    return t.decode(dec);
+  }
   int64_t sgolomb(entropy::SignedGolombModel& g, int64_t /*truth*/) { return g.decode(dec); }
   void category(CostPart p) { category(static_cast<unsigned>(p)); }
   void category(unsigned c) { dec.set_category(c); }
@@ -179,15 +182,17 @@ Status ProgressiveDecoder::State::decode_event(codec::NodeId c, DecodeIO& io) {
     n1 = 1;  // a virtual split peels one vertex off a shared grid point
     d.box1 = d.box2 = p.box;
   } else {
-    cut = kdtree::middle_cut(p.box);
+    cut = codec::code_cut(io, models.cut, header, p, 0, 0);
     n1 = codec::code_count(io, models.geometry, cx, c, cut, n, 0);
     d.box1 = kdtree::lower_child(p.box, cut);
     d.box2 = kdtree::upper_child(p.box, cut);
   }
   if (dec.overrun()) return Status::ok();
   if (io.error) return fail_corrupt(io.error);
+  const uint8_t history = cut.axis < 0 ? p.history : kdtree::next_axis_history(p.history, cut.axis);
   if (n1 == 0 || n1 == n) {
     p.box = n1 == 0 ? d.box2 : d.box1;
+    p.history = history;
     order.done(c);
     return Status::ok();
   }
@@ -207,7 +212,7 @@ Status ProgressiveDecoder::State::decode_event(codec::NodeId c, DecodeIO& io) {
   for (uint8_t st : d.nbr_state) added_edges += st == 3;
   if (cx.edge_count() + added_edges > 3 * header.triangle_count)
     return fail_corrupt("more edges than the triangles allow");
-  const codec::NodeId c2 = cx.apply_split(c, d);
+  const codec::NodeId c2 = cx.apply_split(c, d, history);
   order.done(c, c2);
   return Status::ok();
 }

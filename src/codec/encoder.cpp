@@ -25,7 +25,8 @@ struct EncodeIO {
     enc.encode(value, m);
     return value;
   }
-  uint32_t tree(entropy::TreeModel<4>& t, uint32_t value) {
+  template <int K>
+  uint32_t tree(entropy::TreeModel<K>& t, uint32_t value) {
     t.encode(enc, value);
     return value;
   }
@@ -53,8 +54,9 @@ constexpr uint64_t kMaxVertices = 1ull << 28;
 
 }  // namespace
 
-Status KdEncoder::prepare(const Mesh& mesh, const StreamParams& params) {
+Status KdEncoder::prepare(const Mesh& mesh, const StreamParams& params, const EncoderOptions& options) {
   SALIENT_RETURN_IF_ERROR(params.validate());
+  SALIENT_RETURN_IF_ERROR(options.validate());
   SALIENT_RETURN_IF_ERROR(validate(mesh));
   const size_t n = mesh.positions.size();
   if (n > kMaxVertices) return {StatusCode::kLimitExceeded, "more than 2^28 vertices"};
@@ -150,6 +152,49 @@ Status KdEncoder::prepare(const Mesh& mesh, const StreamParams& params) {
   order_.reset(n > 0);
   models_ = SplitModels{};
   property_models_.reset(header_.properties);
+  if (params.split == SplitMode::kData) SALIENT_RETURN_IF_ERROR(prepare_drive(options));
+  return Status::ok();
+}
+
+Status KdEncoder::prepare_drive(const EncoderOptions& options) {
+  // Which properties drive the cut: the options' list, or the colour (paper §4).
+  std::vector<DriveTerm> terms = options.drive;
+  if (terms.empty()) terms.push_back({DriveTerm::Kind::kColor, "", 1.0});
+  std::vector<std::pair<size_t, double>> chosen;  // property index, weight
+  for (const DriveTerm& t : terms) {
+    const PropertyKind kind = t.kind == DriveTerm::Kind::kColor    ? PropertyKind::kColor
+                              : t.kind == DriveTerm::Kind::kNormal ? PropertyKind::kNormal
+                                                                   : PropertyKind::kScalar;
+    size_t found = header_.properties.size();
+    for (size_t p = 0; p < header_.properties.size() && found == header_.properties.size(); ++p)
+      if (header_.properties[p].kind == kind && (kind != PropertyKind::kScalar || header_.properties[p].sources[0].name == t.name))
+        found = p;
+    if (found == header_.properties.size())
+      return {StatusCode::kInvalidArgument,
+              std::string("--split data: the mesh has no ") +
+                  (kind == PropertyKind::kColor ? "colour" : kind == PropertyKind::kNormal ? "unit normals" : "scalar '" + t.name + "'") +
+                  " to drive the cut"};
+    chosen.push_back({found, t.weight});
+  }
+  const size_t n = qpos_.size();
+  drive_.positions = &qpos_;
+  drive_.weights.clear();
+  drive_.metric.assign(n * 3 * chosen.size(), 0.0f);
+  std::vector<size_t> offset(header_.properties.size(), 0);
+  for (size_t p = 1; p < header_.properties.size(); ++p) offset[p] = offset[p - 1] + header_.properties[p - 1].components();
+  std::vector<double> mean(4);
+  double out[properties::PropertyType::kMetricDims];
+  for (size_t t = 0; t < chosen.size(); ++t) {
+    const PropertyDescriptor& d = header_.properties[chosen[t].first];
+    const properties::PropertyType* type = properties::property_type(d.kind);
+    drive_.weights.push_back(chosen[t].second);
+    for (size_t v = 0; v < n; ++v) {
+      for (size_t j = 0; j < d.components(); ++j) mean[j] = pq_[v * stride_ + offset[chosen[t].first] + j];
+      type->metric(d, mean.data(), out);
+      for (int k = 0; k < 3; ++k) drive_.metric[(v * chosen.size() + t) * 3 + k] = static_cast<float>(out[k]);
+    }
+  }
+  threshold_ = options.saliency_threshold;
   return Status::ok();
 }
 
@@ -169,32 +214,52 @@ uint64_t KdEncoder::run(entropy::RangeEncoder& enc, uint64_t max_events, bool pr
     Cell& p = cx_.cell(c);
     const uint32_t n = p.count, b = begin_[c.value];
     if (p.box.is_unit()) {
-      split_connectivity(enc, c, -1, 1);  // virtual split: peel one vertex off the grid point
+      split_connectivity(enc, c, {-1, 0}, 1, p.history);  // virtual split: peel one vertex off the grid point
       continue;
     }
-    const kdtree::Cut cut = kdtree::middle_cut(p.box);
+    const auto [symbol, index] = choose_plane(c);
+    const kdtree::Cut cut = code_cut(io, models_.cut, header_, p, symbol, index);
+    const uint8_t history = kdtree::next_axis_history(p.history, cut.axis);
     auto* first = perm_.data() + b;
     auto* mid = std::partition(first, first + n, [&](uint32_t v) { return qpos_[v][cut.axis] < cut.position; });
     const auto n1 = static_cast<uint32_t>(mid - first);
     code_count(io, models_.geometry, cx_, c, cut, n, n1);
     if (n1 == 0 || n1 == n) {
       p.box = n1 == 0 ? kdtree::upper_child(p.box, cut) : kdtree::lower_child(p.box, cut);
+      p.history = history;
       order_.done(c);
       continue;
     }
-    split_connectivity(enc, c, cut.axis, n1);
+    split_connectivity(enc, c, cut, n1, history);
   }
   if (progress) std::fprintf(stderr, "\rencoding: done, %llu events%40s\n", static_cast<unsigned long long>(events), "");
   return events;
 }
 
-void KdEncoder::split_connectivity(entropy::RangeEncoder& enc, NodeId c, int axis, uint32_t n1) {
+std::pair<int, int> KdEncoder::choose_plane(NodeId c) {
+  const Cell& p = cx_.cell(c);
+  if (header_.params.split != SplitMode::kData || p.count < kdtree::kDataCutMinCount) return {3, 0};
+  const auto vox = kdtree::voxels_per_axis(p.box, p.count, header_.vertex_count, header_.params.position_bits,
+                                           header_.params.nmax);
+  if (vox[0] < 2 && vox[1] < 2 && vox[2] < 2) return {3, 0};
+  const kdtree::PlaneChoice best =
+      saliency_.most_salient_plane(p.box, vox, perm_.data() + begin_[c.value], p.count, drive_);
+  // Below the threshold no plane is worth its bits: the middle cut, signalled (paper §3.1).
+  if (best.axis < 0 || best.saliency < threshold_) return {3, 0};
+  // Along a smooth ramp every plane across it scores alike: then cut that axis at its centre,
+  // which keeps cells on the dyadic grid where positions share bits (our addition).
+  if (best.saliency < kCentreGain * best.centre_saliency[best.axis]) return {best.axis, best.centre_index[best.axis]};
+  return {best.axis, best.index};
+}
+
+void KdEncoder::split_connectivity(entropy::RangeEncoder& enc, NodeId c, const kdtree::Cut& cut, uint32_t n1,
+                                   uint8_t history) {
+  const int axis = cut.axis;
   const Cell& p = cx_.cell(c);
   const uint32_t b = begin_[c.value], n = p.count;
   if (axis < 0) {
     d_.box1 = d_.box2 = p.box;
   } else {
-    const kdtree::Cut cut = kdtree::middle_cut(p.box);
     d_.box1 = kdtree::lower_child(p.box, cut);
     d_.box2 = kdtree::upper_child(p.box, cut);
   }
@@ -210,7 +275,7 @@ void KdEncoder::split_connectivity(entropy::RangeEncoder& enc, NodeId c, int axi
   for (uint32_t i = b; i < b + n1; ++i)
     for (size_t k = 0; k < stride_; ++k) d_.sums1[k] += pq_[size_t{perm_[i]} * stride_ + k];
   properties::code_properties(io, property_models_, cx_, c, header_.properties, d_);
-  cx_.apply_split(c, d_);  // appends the second child as node c2
+  cx_.apply_split(c, d_, history);  // appends the second child as node c2
   begin_.push_back(b + n1);
   order_.done(c, c2);
 }
@@ -289,7 +354,7 @@ Mesh KdEncoder::image_mesh() const {
 Expected<EncodeResult> encode(const Mesh& mesh, const StreamParams& params, const EncoderOptions& options) {
   SALIENT_RETURN_IF_ERROR(options.validate());
   codec::KdEncoder kd;
-  SALIENT_RETURN_IF_ERROR(kd.prepare(mesh, params));
+  SALIENT_RETURN_IF_ERROR(kd.prepare(mesh, params, options));
   entropy::RangeEncoder enc;
   EncodeResult r;
   r.event_count = kd.run(enc, UINT64_MAX, options.progress);

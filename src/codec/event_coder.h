@@ -1,7 +1,7 @@
 // The symbols of one split event, in stream order (docs/FORMAT.md §5), written once for both
 // sides. `IO` is the encoder's or the decoder's symbol port:
 //   int bit(BitModel&, int value)            encoder codes `value`; decoder returns what it reads
-//   uint32_t tree(TreeModel<4>&, uint32_t)   likewise for a 4-bit tree symbol
+//   uint32_t tree(TreeModel<K>&, uint32_t)   likewise for a K-bit tree symbol
 //   int64_t sgolomb(SignedGolombModel&, int64_t)
 //   void category(CostPart)                  cost accounting
 //   void fail(const char*)                   decoded symbols contradict the stream's rules
@@ -16,6 +16,7 @@
 #include "codec/complex.h"
 #include "codec/split_models.h"
 #include "kdtree/cell.h"
+#include "kdtree/data_cut.h"
 #include "salient/stream_info.h"
 
 namespace salient::codec {
@@ -46,6 +47,30 @@ inline double neighbour_offset(const Complex& cx, NodeId c, const kdtree::Cut& c
 
 inline int spread_bucket(double s) { return s < 0.5 ? 0 : (s < 1.0 ? 1 : (s < 2.0 ? 2 : 3)); }
 
+/// The cut of a cell that is not a unit cell (docs/FORMAT.md §5.1). With data-driven splits,
+/// the encoder's choice is `symbol` (0..2 an axis, 3 the middle cut, when no plane was salient
+/// enough) and `index` (1..voxels-1); the decoder ignores both. Nothing is coded where the
+/// decoder can infer the middle cut: a single vertex, or a single voxel per axis (paper §3.1).
+template <typename IO>
+kdtree::Cut code_cut(IO& io, CutModels& m, const StreamHeader& h, const Cell& cell, int symbol, int index) {
+  if (h.params.split != SplitMode::kData || cell.count < kdtree::kDataCutMinCount) return kdtree::middle_cut(cell.box);
+  const auto vox = kdtree::voxels_per_axis(cell.box, cell.count, h.vertex_count, h.params.position_bits, h.params.nmax);
+  if (vox[0] < 2 && vox[1] < 2 && vox[2] < 2) return kdtree::middle_cut(cell.box);
+  io.category(CostPart::kPlanes);
+  const auto s = static_cast<int>(io.tree(m.axis[cell.history], static_cast<uint32_t>(symbol)));
+  if (s == 3) return kdtree::middle_cut(cell.box);
+  if (vox[s] < 2) {
+    io.fail("a data-driven cut on an axis without planes");
+    return kdtree::middle_cut(cell.box);
+  }
+  const auto k = static_cast<int>(io.tree(m.index[vox[s]], static_cast<uint32_t>(index - 1))) + 1;
+  if (k > vox[s] - 1) {
+    io.fail("a data-driven plane index beyond the cell's planes");
+    return kdtree::middle_cut(cell.box);
+  }
+  return {s, kdtree::plane_position(cell.box, s, vox[s], k)};
+}
+
 /// Codes n1, the count of the lower child, for a middle cut of a cell with n > 0 vertices.
 template <typename IO>
 uint32_t code_count(IO& io, GeometryModels& m, const Complex& cx, NodeId c, const kdtree::Cut& cut,
@@ -62,15 +87,20 @@ uint32_t code_count(IO& io, GeometryModels& m, const Complex& cx, NodeId c, cons
   }
   const int side = !has ? 3 : (d < -0.35 ? 0 : (d > 0.35 ? 2 : 1));
   const int nb = static_cast<int>(std::min<uint32_t>(n, 5)) - 2;
-  if (io.bit(m.some_empty[nb * 4 + side], n1 == 0 || n1 == n))
-    return io.bit(m.which_empty[side], n1 == 0) ? 0 : n;
+  // The lower child's share of the cell: 1/2 for middle cuts; a data-driven plane (paper §3.1)
+  // can sit anywhere, and the counts follow the volumes.
+  const kdtree::Box& box = cx.cell(c).box;
+  const double frac = static_cast<double>(cut.position - box.lo[cut.axis]) / box.size(cut.axis);
+  const int fb = frac < 0.3 ? 0 : (frac < 0.45 ? 1 : (frac <= 0.55 ? 2 : (frac <= 0.7 ? 3 : 4)));
+  if (io.bit(m.some_empty[(fb * 4 + nb) * 4 + side], n1 == 0 || n1 == n))
+    return io.bit(m.which_empty[fb * 4 + side], n1 == 0) ? 0 : n;
   if (n == 2) return 1;
   const uint32_t span = n - 2;  // n1 - 1 lies in [0, span]
   uint32_t v;
   if (n <= kSmallCountMax) {
-    v = io.tree(m.small[n - 3], n1 - 1);
+    v = io.tree(m.small[fb * (kSmallCountMax - 2) + (n - 3)], n1 - 1);
   } else {
-    const uint32_t mid = span / 2;
+    const uint32_t mid = fb == 2 ? span / 2 : static_cast<uint32_t>(std::floor(frac * span + 0.5));
     const int log = std::bit_width(n);
     const int64_t delta = io.sgolomb(m.large[log], int64_t{n1 - 1} - mid);
     const int64_t value = int64_t{mid} + delta;

@@ -12,6 +12,7 @@
 #include "codec/complex.h"
 #include "codec/split_models.h"
 #include "entropy/range_encoder.h"
+#include "kdtree/saliency.h"
 #include "kdtree/traversal.h"
 #include "properties/property_coder.h"
 #include "salient/encoder.h"
@@ -23,7 +24,7 @@ namespace salient::codec {
 class KdEncoder {
  public:
   /// Quantizes `mesh` and prepares the walk; fails on an invalid mesh or one over the limits.
-  Status prepare(const Mesh& mesh, const StreamParams& params);
+  Status prepare(const Mesh& mesh, const StreamParams& params, const EncoderOptions& options = {});
 
   /// Codes up to `max_events` further events; returns the number coded.
   uint64_t run(entropy::RangeEncoder& enc, uint64_t max_events, bool progress);
@@ -40,7 +41,11 @@ class KdEncoder {
   Mesh image_mesh() const;
 
  private:
-  void split_connectivity(entropy::RangeEncoder& enc, NodeId c, int axis, uint32_t n1);
+  /// Codes the connectivity and properties of a split of `c` by `cut` (axis -1: virtual).
+  void split_connectivity(entropy::RangeEncoder& enc, NodeId c, const kdtree::Cut& cut, uint32_t n1, uint8_t history);
+  /// The data-driven choice for a cell: axis symbol (3 = middle) and plane index.
+  std::pair<int, int> choose_plane(NodeId c);
+  Status prepare_drive(const EncoderOptions& options);
   void derive_truth(NodeId c, NodeId c2, uint32_t begin, uint32_t end);
 
   StreamHeader header_;
@@ -56,6 +61,10 @@ class KdEncoder {
 
   Complex cx_;
   SplitModels models_;
+  kdtree::DriveData drive_;
+  kdtree::SaliencySearch saliency_;
+  double threshold_ = 0;
+  static constexpr double kCentreGain = 1.5;
   properties::PropertyModels property_models_;
   kdtree::Traversal order_;
   SplitDecisions d_;

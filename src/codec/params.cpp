@@ -1,5 +1,6 @@
 #include "salient/params.h"
 
+#include <cstdlib>
 #include <string>
 
 #include "bitstream/header.h"
@@ -10,13 +11,15 @@ namespace salient {
 const char* split_mode_name(SplitMode mode) {
   switch (mode) {
     case SplitMode::kMiddle: return "middle";
+    case SplitMode::kData: return "data";
   }
   return "unknown";
 }
 
 Expected<SplitMode> parse_split_mode(const std::string& name) {
   if (name == "middle") return SplitMode::kMiddle;
-  return Status(StatusCode::kInvalidArgument, "unknown split mode '" + name + "' (known: middle)");
+  if (name == "data") return SplitMode::kData;
+  return Status(StatusCode::kInvalidArgument, "unknown split mode '" + name + "' (known: middle, data)");
 }
 
 const char* color_space_name(ColorSpace space) {
@@ -46,8 +49,48 @@ Status PropertyParams::validate() const {
   return Status::ok();
 }
 
+Expected<std::vector<DriveTerm>> parse_drive(const std::string& spec) {
+  std::vector<DriveTerm> out;
+  size_t start = 0;
+  while (start <= spec.size()) {
+    const size_t comma = spec.find(',', start);
+    std::string item = spec.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    start = comma == std::string::npos ? spec.size() + 1 : comma + 1;
+    if (item.empty()) continue;
+    DriveTerm t;
+    if (const size_t eq = item.find('='); eq != std::string::npos) {
+      char* end = nullptr;
+      t.weight = std::strtod(item.c_str() + eq + 1, &end);
+      if (end == item.c_str() + eq + 1 || *end != 0 || !(t.weight > 0))
+        return Status(StatusCode::kInvalidArgument, "drive weight must be a positive number in '" + item + "'");
+      item.resize(eq);
+    }
+    if (item == "color" || item == "colour") {
+      t.kind = DriveTerm::Kind::kColor;
+    } else if (item == "normal") {
+      t.kind = DriveTerm::Kind::kNormal;
+    } else if (item.rfind("scalar:", 0) == 0 && item.size() > 7) {
+      t.kind = DriveTerm::Kind::kScalar;
+      t.name = item.substr(7);
+    } else if (item == "curvature") {
+      return Status(StatusCode::kInvalidArgument, "driving by curvature is not implemented yet");
+    } else {
+      return Status(StatusCode::kInvalidArgument,
+                    "unknown drive '" + item + "' (known: color, normal, scalar:NAME, each with an optional =WEIGHT)");
+    }
+    out.push_back(t);
+  }
+  return out;
+}
+
+Status EncoderOptions::validate() const {
+  if (!(saliency_threshold >= 0)) return {StatusCode::kInvalidArgument, "the saliency threshold must be >= 0"};
+  return Status::ok();
+}
+
 Status StreamParams::validate() const {
   SALIENT_RETURN_IF_ERROR(properties.validate());
+  if (nmax < 2 || nmax > 16) return {StatusCode::kInvalidArgument, "nmax must be in [2, 16], got " + std::to_string(nmax)};
   if (position_bits < 1 || position_bits > bitstream::kMaxPositionBits)
     return {StatusCode::kInvalidArgument,
             "position bits must be in [1, " + std::to_string(bitstream::kMaxPositionBits) + "], got " +
@@ -60,6 +103,7 @@ const char* cost_part_name(CostPart part) {
     case CostPart::kGeometry: return "geometry";
     case CostPart::kConnectivity: return "connectivity";
     case CostPart::kOrientation: return "orientation";
+    case CostPart::kPlanes: return "planes";
     case CostPart::kCount: break;
   }
   return "unknown";

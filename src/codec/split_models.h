@@ -18,6 +18,7 @@ inline constexpr int kSignedBuckets = 10;
 inline constexpr int kAbsBuckets = 6;
 inline constexpr int kMaxCountLog = 32;
 inline constexpr uint32_t kSmallCountMax = 17;  // counts 3..17 use a full distribution
+inline constexpr int kFractionBuckets = 5;
 
 /// Where a signed offset, in units of the parent's half-size along the cut axis, falls.
 int signed_bucket(double d);
@@ -26,10 +27,11 @@ int abs_bucket(double a);
 
 struct GeometryModels {
   std::array<BitModel, 1 + 3 * 4 * kSignedBuckets> single{};  // by neighbours, spread, offset  // n = 1: is the vertex in the upper child
-  std::array<BitModel, 4 * 4> some_empty{};               // n >= 2: does one child get everything
-  std::array<BitModel, 4> which_empty{};                  // ... and is it the upper child
-  std::array<entropy::TreeModel<4>, kSmallCountMax - 2> small{};  // n in [3, 17]: n1 - 1
-  std::array<entropy::SignedGolombModel, kMaxCountLog> large{};   // n > 17: offset from n/2
+  // n >= 2, by where the cut lies in the cell (kFractionBuckets; middle cuts all in one):
+  std::array<BitModel, kFractionBuckets * 4 * 4> some_empty{};  // does one child get everything
+  std::array<BitModel, kFractionBuckets * 4> which_empty{};     // ... and is it the upper child
+  std::array<entropy::TreeModel<4>, kFractionBuckets *(kSmallCountMax - 2)> small{};  // n in [3, 17]: n1 - 1
+  std::array<entropy::SignedGolombModel, kMaxCountLog> large{};  // n > 17: offset from the volume share
 };
 
 struct ConnectivityModels {
@@ -50,7 +52,15 @@ struct OrientationModels {
   std::array<BitModel, 2> second_both{};
 };
 
+/// The data-driven plane (paper §3.3): the axis symbol (x, y, z, or 3 = middle cut) by the
+/// axes of the last two cuts, the plane index by the cell's voxel count on that axis.
+struct CutModels {
+  std::array<entropy::TreeModel<2>, 16> axis{};
+  std::array<entropy::TreeModel<4>, 17> index{};
+};
+
 struct SplitModels {
+  CutModels cut;
   GeometryModels geometry;
   ConnectivityModels connectivity;
   OrientationModels orientation;

@@ -19,7 +19,19 @@
 namespace salient::io_detail {
 
 /// Value types of VTK arrays, under their XML names (the legacy names map onto these).
-enum class VtkType : uint8_t { kBit, kInt8, kUInt8, kInt16, kUInt16, kInt32, kUInt32, kInt64, kUInt64, kFloat32, kFloat64 };
+enum class VtkType : uint8_t {
+  kBit,
+  kInt8,
+  kUInt8,
+  kInt16,
+  kUInt16,
+  kInt32,
+  kUInt32,
+  kInt64,
+  kUInt64,
+  kFloat32,
+  kFloat64
+};
 
 inline const char* vtk_type_name(VtkType t) {
   switch (t) {
@@ -195,7 +207,8 @@ class VtkSurfaceBuilder {
   void add_notes(ReadReport* report) const {
     if (!report) return;
     auto n = [](uint64_t v) { return std::to_string(v); };
-    if (quads_ > 0) report->notes.push_back("triangulated " + n(quads_) + " quads into " + n(2 * quads_) + " triangles");
+    if (quads_ > 0)
+      report->notes.push_back("triangulated " + n(quads_) + " quads into " + n(2 * quads_) + " triangles");
     if (polygons_ > 0)
       report->notes.push_back("triangulated " + n(polygons_) + " polygons of 5 or more corners into " +
                               n(polygon_triangles_) + " triangles");

@@ -42,8 +42,7 @@ std::string upper(std::string_view s) {
 // A token quoted in a message: at most 40 characters, non-printable bytes as '?'.
 std::string quoted(std::string_view s) {
   std::string q = "'";
-  for (size_t i = 0; i < s.size() && i < 40; ++i)
-    q += std::isprint(static_cast<unsigned char>(s[i])) ? s[i] : '?';
+  for (size_t i = 0; i < s.size() && i < 40; ++i) q += std::isprint(static_cast<unsigned char>(s[i])) ? s[i] : '?';
   return q + (s.size() > 40 ? "...'" : "'");
 }
 
@@ -400,8 +399,9 @@ class LegacyReader {
   Status skip_strings(uint64_t count, const std::string& what) {
     if (binary_) return corrupt(what + ": binary string arrays are not supported");
     if (!cur_.at_line_start()) (void)cur_.line();
-    if (count > cur_.remaining()) return truncated(what + " declares " + std::to_string(count) + " strings but only " +
-                                                   std::to_string(cur_.remaining()) + " bytes remain");
+    if (count > cur_.remaining())
+      return truncated(what + " declares " + std::to_string(count) + " strings but only " +
+                       std::to_string(cur_.remaining()) + " bytes remain");
     for (uint64_t i = 0; i < count; ++i) {
       if (cur_.at_end())
         return truncated(what + " ends after " + std::to_string(i) + " of " + std::to_string(count) + " strings");
@@ -432,14 +432,14 @@ class LegacyReader {
       return polydata_cells(kw);
     if (!polydata_ && kw == "CELLS") return grid_cells();
     if (!polydata_ && kw == "CELL_TYPES") return cell_types();
-    if (kw == "SCALARS" || kw == "COLOR_SCALARS" || kw == "VECTORS" || kw == "NORMALS" ||
-        kw == "TEXTURE_COORDINATES" || kw == "TENSORS" || kw == "TENSORS6" || kw == "GLOBAL_IDS" ||
-        kw == "PEDIGREE_IDS" || kw == "EDGE_FLAGS" || kw == "LOOKUP_TABLE") {
+    if (kw == "SCALARS" || kw == "COLOR_SCALARS" || kw == "VECTORS" || kw == "NORMALS" || kw == "TEXTURE_COORDINATES" ||
+        kw == "TENSORS" || kw == "TENSORS6" || kw == "GLOBAL_IDS" || kw == "PEDIGREE_IDS" || kw == "EDGE_FLAGS" ||
+        kw == "LOOKUP_TABLE") {
       if (section_ == Section::kDataset) return corrupt(kw + " appears before POINT_DATA or CELL_DATA");
       return attribute(kw);
     }
-    return corrupt("keyword " + quoted(kw) + " is not known here (" +
-                   (polydata_ ? "POLYDATA" : "UNSTRUCTURED_GRID") + ")");
+    return corrupt("keyword " + quoted(kw) + " is not known here (" + (polydata_ ? "POLYDATA" : "UNSTRUCTURED_GRID") +
+                   ")");
   }
 
   Status points() {
@@ -491,14 +491,16 @@ class LegacyReader {
       cells->offsets.assign(off.begin(), off.end());
       return Status::ok();
     }
-    if (n > size) return corrupt(kw + " declares " + std::to_string(n) + " cells in only " + std::to_string(size) + " values");
+    if (n > size)
+      return corrupt(kw + " declares " + std::to_string(n) + " cells in only " + std::to_string(size) + " values");
     std::vector<int64_t>& raw = cells->connectivity;
     SALIENT_RETURN_IF_ERROR(read_indices(LegacyType{VtkType::kInt32}, size, kw, &raw));
     // Compact "k i1..ik" lists in place into connectivity + offsets (write index <= read index).
     cells->offsets.reserve(n + 1);
     uint64_t r = 0, w = 0;
     for (uint64_t c = 0; c < n; ++c) {
-      if (r >= size) return corrupt(kw + " lists end after " + std::to_string(c) + " of " + std::to_string(n) + " cells");
+      if (r >= size)
+        return corrupt(kw + " lists end after " + std::to_string(c) + " of " + std::to_string(n) + " cells");
       const int64_t k = raw[r++];
       if (k < 0 || static_cast<uint64_t>(k) > size - r)
         return corrupt(kw + " cell " + std::to_string(c) + " claims " + std::to_string(k) + " points but only " +
@@ -558,9 +560,8 @@ class LegacyReader {
                const std::string& what) {
     if (components == 0) return corrupt(what + " has 0 components");
     if (components > kMaxComponents)
-      return error(StatusCode::kLimitExceeded, what + " has " + std::to_string(components) +
-                                                   " components; at most " + std::to_string(kMaxComponents) +
-                                                   " are supported");
+      return error(StatusCode::kLimitExceeded, what + " has " + std::to_string(components) + " components; at most " +
+                                                   std::to_string(kMaxComponents) + " are supported");
     const uint64_t count = io_detail::mul_sat(components, tuples);
     if (t.is_string) {
       SALIENT_RETURN_IF_ERROR(skip_strings(count, what));

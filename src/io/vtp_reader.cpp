@@ -43,9 +43,9 @@ constexpr uint64_t kZlibMaxRatio = 1032;
 
 bool parse_type(std::string_view s, VtkType* t) {
   static constexpr std::pair<const char*, VtkType> kTypes[] = {
-      {"Int8", VtkType::kInt8},       {"UInt8", VtkType::kUInt8},     {"Int16", VtkType::kInt16},
-      {"UInt16", VtkType::kUInt16},   {"Int32", VtkType::kInt32},     {"UInt32", VtkType::kUInt32},
-      {"Int64", VtkType::kInt64},     {"UInt64", VtkType::kUInt64},   {"Float32", VtkType::kFloat32},
+      {"Int8", VtkType::kInt8},       {"UInt8", VtkType::kUInt8},   {"Int16", VtkType::kInt16},
+      {"UInt16", VtkType::kUInt16},   {"Int32", VtkType::kInt32},   {"UInt32", VtkType::kUInt32},
+      {"Int64", VtkType::kInt64},     {"UInt64", VtkType::kUInt64}, {"Float32", VtkType::kFloat32},
       {"Float64", VtkType::kFloat64},
   };
   for (const auto& [name, type] : kTypes)
@@ -112,8 +112,7 @@ class VtpReader {
     if (!piece) return corrupt("<PolyData> has no <Piece>");
     uint64_t pieces = 0;
     for (const XMLElement* p = piece; p; p = p->NextSiblingElement("Piece")) ++pieces;
-    if (pieces > 1)
-      return corrupt("file has " + std::to_string(pieces) + " pieces; only single-piece files are read");
+    if (pieces > 1) return corrupt("file has " + std::to_string(pieces) + " pieces; only single-piece files are read");
     note_names(poly->FirstChildElement("FieldData"), "ignored field data: ");
     note_names(doc_.RootElement()->FirstChildElement("FieldData"), "ignored field data: ");
 
@@ -149,8 +148,12 @@ class VtpReader {
   }
 
  private:
-  Status corrupt(const std::string& what) const { return {StatusCode::kCorruptData, std::string(kFormat) + " " + what}; }
-  Status truncated(const std::string& what) const { return {StatusCode::kTruncated, std::string(kFormat) + " " + what}; }
+  Status corrupt(const std::string& what) const {
+    return {StatusCode::kCorruptData, std::string(kFormat) + " " + what};
+  }
+  Status truncated(const std::string& what) const {
+    return {StatusCode::kTruncated, std::string(kFormat) + " " + what};
+  }
   void note(std::string s) {
     if (report_) report_->notes.push_back(std::move(s));
   }
@@ -194,11 +197,9 @@ class VtpReader {
 
   Status file_attributes() {
     const XMLElement* root = doc_.RootElement();
-    if (!root || std::string_view(root->Name()) != "VTKFile")
-      return corrupt("file's root element is not <VTKFile>");
+    if (!root || std::string_view(root->Name()) != "VTKFile") return corrupt("file's root element is not <VTKFile>");
     const std::string type = trimmed(root->Attribute("type"));
-    if (type != "PolyData")
-      return corrupt("file holds '" + type + "' data; only PolyData (.vtp) is read");
+    if (type != "PolyData") return corrupt("file holds '" + type + "' data; only PolyData (.vtp) is read");
     const std::string order = trimmed(root->Attribute("byte_order"));
     if (order == "BigEndian") {
       swap_ = std::endian::native != std::endian::big;
@@ -241,7 +242,8 @@ class VtpReader {
     const char* a = e->Attribute(name);
     if (!a) return required ? corrupt(std::string("<") + e->Name() + "> has no " + name) : Status::ok();
     if (!io_detail::parse_uint64(trimmed(a), out))
-      return corrupt(std::string("<") + e->Name() + "> " + name + "=\"" + trimmed(a).substr(0, 40) + "\" is not a count");
+      return corrupt(std::string("<") + e->Name() + "> " + name + "=\"" + trimmed(a).substr(0, 40) +
+                     "\" is not a count");
     return Status::ok();
   }
 
@@ -285,7 +287,8 @@ class VtpReader {
     *bytes = io_detail::mul_sat(values, io_detail::vtk_type_size(a.type));
     if (*bytes > kMaxArrayBytes)
       return {StatusCode::kLimitExceeded, std::string(kFormat) + " " + a.what + " needs " + std::to_string(*bytes) +
-                                              " bytes; at most " + std::to_string(kMaxArrayBytes) + " per array are supported"};
+                                              " bytes; at most " + std::to_string(kMaxArrayBytes) +
+                                              " per array are supported"};
     return Status::ok();
   }
 
@@ -325,7 +328,8 @@ class VtpReader {
       uint64_t n = 0;
       SALIENT_RETURN_IF_ERROR(header_int("size header", &n));
       if (n != expected)
-        return corrupt(a.what + " holds " + std::to_string(n) + " bytes but its counts need " + std::to_string(expected));
+        return corrupt(a.what + " holds " + std::to_string(n) + " bytes but its counts need " +
+                       std::to_string(expected));
       if (n > src.max_left())
         return truncated(a.what + " declares " + std::to_string(n) + " bytes but at most " +
                          std::to_string(src.max_left()) + " follow");
@@ -341,8 +345,7 @@ class VtpReader {
       return corrupt(a.what + " zlib header has a last block of " + std::to_string(last_size) +
                      " bytes, larger than its block size " + std::to_string(block_size));
     const uint64_t last = last_size == 0 ? block_size : last_size;
-    const uint64_t total =
-        blocks == 0 ? 0 : io_detail::add_sat(io_detail::mul_sat(blocks - 1, block_size), last);
+    const uint64_t total = blocks == 0 ? 0 : io_detail::add_sat(io_detail::mul_sat(blocks - 1, block_size), last);
     if (total != expected)
       return corrupt(a.what + " zlib header describes " + std::to_string(total) + " bytes but its counts need " +
                      std::to_string(expected));
@@ -389,14 +392,17 @@ class VtpReader {
     uint64_t bytes = 0;
     SALIENT_RETURN_IF_ERROR(check_size(a, values, &bytes));
     if (a.format == ArrayInfo::Format::kAscii) {
-      return ascii(a, values, [&](std::string_view tok, uint64_t i) {
-        double v = 0;
-        if (!io_detail::parse_vtk_value(tok, a.type, &v))
-          return corrupt(a.what + " value " + std::to_string(i) + " '" + std::string(tok.substr(0, 40)) +
-                         "' is not a valid " + io_detail::vtk_type_name(a.type));
-        out->push_back(v);
-        return Status::ok();
-      }, out);
+      return ascii(
+          a, values,
+          [&](std::string_view tok, uint64_t i) {
+            double v = 0;
+            if (!io_detail::parse_vtk_value(tok, a.type, &v))
+              return corrupt(a.what + " value " + std::to_string(i) + " '" + std::string(tok.substr(0, 40)) +
+                             "' is not a valid " + io_detail::vtk_type_name(a.type));
+            out->push_back(v);
+            return Status::ok();
+          },
+          out);
     }
     std::vector<uint8_t> raw;
     SALIENT_RETURN_IF_ERROR(decode(a, bytes, &raw));
@@ -407,19 +413,23 @@ class VtpReader {
   }
 
   Status read_indices(const ArrayInfo& a, uint64_t values, std::vector<int64_t>* out) {
-    if (io_detail::vtk_is_float(a.type)) return corrupt(a.what + " has type " + io_detail::vtk_type_name(a.type) + "; integers are needed");
+    if (io_detail::vtk_is_float(a.type))
+      return corrupt(a.what + " has type " + io_detail::vtk_type_name(a.type) + "; integers are needed");
     if (a.components != 1) return corrupt(a.what + " has " + std::to_string(a.components) + " components instead of 1");
     uint64_t bytes = 0;
     SALIENT_RETURN_IF_ERROR(check_size(a, values, &bytes));
     if (a.format == ArrayInfo::Format::kAscii) {
-      return ascii(a, values, [&](std::string_view tok, uint64_t i) {
-        int64_t v = 0;
-        if (!io_detail::parse_vtk_index(tok, &v))
-          return corrupt(a.what + " value " + std::to_string(i) + " '" + std::string(tok.substr(0, 40)) +
-                         "' is not an integer");
-        out->push_back(v);
-        return Status::ok();
-      }, out);
+      return ascii(
+          a, values,
+          [&](std::string_view tok, uint64_t i) {
+            int64_t v = 0;
+            if (!io_detail::parse_vtk_index(tok, &v))
+              return corrupt(a.what + " value " + std::to_string(i) + " '" + std::string(tok.substr(0, 40)) +
+                             "' is not an integer");
+            out->push_back(v);
+            return Status::ok();
+          },
+          out);
     }
     std::vector<uint8_t> raw;
     SALIENT_RETURN_IF_ERROR(decode(a, bytes, &raw));
@@ -448,13 +458,15 @@ class VtpReader {
       if (i == s.size()) break;
       size_t j = i;
       while (j < s.size() && !io_detail::is_space(s[j])) ++j;
-      if (k == values) return corrupt(a.what + " has more than the " + std::to_string(values) + " values its counts need");
+      if (k == values)
+        return corrupt(a.what + " has more than the " + std::to_string(values) + " values its counts need");
       SALIENT_RETURN_IF_ERROR(each(s.substr(i, j - i), k));
       ++k;
       i = j;
     }
     if (k < values)
-      return truncated(a.what + " has " + std::to_string(k) + " ASCII values; its counts need " + std::to_string(values));
+      return truncated(a.what + " has " + std::to_string(k) + " ASCII values; its counts need " +
+                       std::to_string(values));
     return Status::ok();
   }
 
@@ -475,7 +487,8 @@ class VtpReader {
     ArrayInfo a;
     bool supported = false;
     SALIENT_RETURN_IF_ERROR(array_info(e, "Points array", &a, &supported));
-    if (!supported) return corrupt(a.what + " has unsupported type '" + trimmed(e->Attribute("type")).substr(0, 40) + "'");
+    if (!supported)
+      return corrupt(a.what + " has unsupported type '" + trimmed(e->Attribute("type")).substr(0, 40) + "'");
     if (a.components != 3) return corrupt(a.what + " has " + std::to_string(a.components) + " components instead of 3");
     std::vector<double> v;
     SALIENT_RETURN_IF_ERROR(read_values(a, 3 * points, &v));
@@ -488,10 +501,13 @@ class VtpReader {
   Status read_cells(const XMLElement* piece, const char* section, uint64_t cells, VtkCells* out) {
     if (cells == 0) return Status::ok();
     const XMLElement* sec = piece->FirstChildElement(section);
-    if (!sec) return corrupt("Piece has Number" + std::string(section) + "=" + std::to_string(cells) + " but no <" + section + ">");
+    if (!sec)
+      return corrupt("Piece has Number" + std::string(section) + "=" + std::to_string(cells) + " but no <" + section +
+                     ">");
     const XMLElement* oe = find_array(sec, "offsets");
     const XMLElement* ce = find_array(sec, "connectivity");
-    if (!oe || !ce) return corrupt("<" + std::string(section) + "> lacks its '" + (oe ? "connectivity" : "offsets") + "' array");
+    if (!oe || !ce)
+      return corrupt("<" + std::string(section) + "> lacks its '" + (oe ? "connectivity" : "offsets") + "' array");
     ArrayInfo oa, ca;
     bool ok1 = false, ok2 = false;
     SALIENT_RETURN_IF_ERROR(array_info(oe, std::string(section) + " array", &oa, &ok1));

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
+#include <optional>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -71,6 +73,47 @@ RgbImage render_view(const MeshScene& scene, const std::vector<Rgb>* colors, con
       }
     }
   });
+  return img;
+}
+
+Expected<RgbImage> render_mesh_view(const Mesh& mesh, const Mesh& frame, int k, int size, bool use_colors) {
+  if (k < 0 || k >= kMaxViews) return Status(StatusCode::kInvalidArgument, "render_mesh_view: view out of range");
+  if (size < 16 || size > 4096) return Status(StatusCode::kInvalidArgument, "render_mesh_view: size out of range");
+  SALIENT_RETURN_IF_ERROR(validate(mesh));
+  SALIENT_RETURN_IF_ERROR(validate(frame));
+  // The same framing as evaluate(): centred on frame's box, radius half its diagonal, the
+  // image plane beyond both meshes.
+  Vec3 lo{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
+          std::numeric_limits<double>::infinity()};
+  Vec3 hi = lo * -1.0;
+  for (const Position& p : frame.positions)
+    for (int c = 0; c < 3; ++c) lo[c] = std::min(lo[c], p[c]), hi[c] = std::max(hi[c], p[c]);
+  const double diagonal = norm(hi - lo);
+  if (!(diagonal > 0) || !std::isfinite(diagonal))
+    return Status(StatusCode::kInvalidArgument, "render_mesh_view: the framing mesh has no extent");
+  const Vec3 centre = (lo + hi) * 0.5;
+  double bound = 0;
+  for (const Mesh* m : {&frame, &mesh})
+    for (const Position& p : m->positions)
+      for (int c = 0; c < 3; ++c) bound = std::max(bound, std::abs(p[c] - centre[c]));
+
+  Expected<std::optional<std::vector<Rgb>>> colors = vertex_colors(mesh);
+  if (!colors) return colors.status();
+  if (mesh.triangles.empty()) {  // nothing a ray can hit (evaluate() renders no views then)
+    RgbImage black;
+    black.width = black.height = size;
+    black.rgb.assign(static_cast<size_t>(size) * size * 3, 0);
+    return black;
+  }
+  Expected<std::unique_ptr<EmbreeDevice>> device = EmbreeDevice::create();
+  if (!device) return device.status();
+  Expected<std::unique_ptr<MeshScene>> scene = MeshScene::build(**device, mesh, centre, bound);
+  if (!scene) return scene.status();
+  Framing framing;
+  framing.radius = 0.5 * diagonal;
+  framing.distance = 2.0 * bound * std::sqrt(3.0) + framing.radius;
+  RgbImage img = render_view(**scene, use_colors && colors->has_value() ? &**colors : nullptr, framing, k, size);
+  SALIENT_RETURN_IF_ERROR((*device)->take_error("rendering"));
   return img;
 }
 

@@ -32,6 +32,14 @@ constexpr double kAmbient = 0.15;  // shade = kAmbient + (1 - kAmbient) |n·v|
 /// top to bottom; "up" is +z, or +y for the views along ±z; background black.
 RgbImage render_view(const MeshScene& scene, const std::vector<Rgb>* colors, const Framing& framing, int k, int size);
 
+/// View k (0..9) of `mesh` at size × size pixels, exactly as evaluate(frame, mesh) renders its
+/// second mesh (evaluate(mesh, mesh) its first): framed on the bounding sphere of `frame`'s
+/// bounding box, so meshes rendered with the same `frame` share the viewpoint. Vertex colours
+/// when `use_colors` and the mesh has them, else grey. Errors: kInvalidArgument for a mesh
+/// failing validate(), an empty or flat `frame`, k or size out of range, or colour attributes of
+/// another type; kLimitExceeded when Embree runs out of memory.
+Expected<RgbImage> render_mesh_view(const Mesh& mesh, const Mesh& frame, int k, int size, bool use_colors);
+
 /// 10 log10(255² / MSE) over every byte of every image pair; +inf when all are equal.
 /// Images must pair up with equal sizes.
 double images_psnr(const std::vector<RgbImage>& a, const std::vector<RgbImage>& b);

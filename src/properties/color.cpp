@@ -169,10 +169,16 @@ void ColorType::dequantize(const PropertyDescriptor& d, const std::vector<double
   for (auto& a : attrs) out.push_back(std::move(a));
 }
 
-double ColorType::distance(const PropertyDescriptor& d, const double* a, const double* b) const {
-  const auto la = srgb_to_luv(to_rgb(d, a)), lb = srgb_to_luv(to_rgb(d, b));
-  return std::sqrt((la[0] - lb[0]) * (la[0] - lb[0]) + (la[1] - lb[1]) * (la[1] - lb[1]) +
-                   (la[2] - lb[2]) * (la[2] - lb[2]));
+void ColorType::metric(const PropertyDescriptor& d, const double* mean, double* out) const {
+  // Euclidean distance in L*u*v* (paper §3.2, after Waschbüsch et al.).
+  if (d.color_space == ColorSpace::kLuv) {
+    out[0] = ungrid(mean[0], 0, kLMax, d.bits[0]);
+    out[1] = ungrid(mean[1], kUMin, kUMax, d.bits[1]);
+    out[2] = ungrid(mean[2], kVMin, kVMax, d.bits[2]);
+    return;
+  }
+  const auto luv = srgb_to_luv(to_rgb(d, mean));
+  for (int k = 0; k < 3; ++k) out[k] = luv[k];
 }
 
 }  // namespace salient::properties

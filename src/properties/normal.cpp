@@ -107,9 +107,11 @@ void NormalType::dequantize(const PropertyDescriptor& d, const std::vector<doubl
   for (auto& a : attrs) out.push_back(std::move(a));
 }
 
-double NormalType::distance(const PropertyDescriptor& d, const double* a, const double* b) const {
-  const V3 na = decode(d, a), nb = decode(d, b);
-  return std::acos(std::clamp(na[0] * nb[0] + na[1] * nb[1] + na[2] * nb[2], -1.0, 1.0));
+void NormalType::metric(const PropertyDescriptor& d, const double* mean, double* out) const {
+  // The unit vector scaled to degrees: the chord between two such points is the angle in
+  // degrees to within 1% up to 25 degrees.
+  const V3 n = decode(d, mean);
+  for (int k = 0; k < 3; ++k) out[k] = n[k] * (180.0 / M_PI);
 }
 
 }  // namespace salient::properties

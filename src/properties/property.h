@@ -38,9 +38,15 @@ class PropertyType {
   /// components (n x C, row-major).
   virtual void dequantize(const PropertyDescriptor& d, const std::vector<double>& means,
                           std::vector<VertexAttribute>& out) const = 0;
-  /// Distance between two mean component vectors, in the type's own unit (ΔE in L*u*v* for
-  /// colour, radians for normals, fraction of the range for scalars).
-  virtual double distance(const PropertyDescriptor& d, const double* a, const double* b) const = 0;
+  /// The distance of paper §3.2 as a Euclidean embedding: mean components to kMetricDims
+  /// coordinates whose differences are just-noticeable units (colour: L*u*v*, so 1 = ΔE 1;
+  /// normal: the unit vector in degrees, chord ≈ angle; scalar: percent of its range).
+  /// Voxel averages for the data-driven cut are taken in this space (the paper averages
+  /// colours in L*u*v*).
+  static constexpr int kMetricDims = 3;
+  virtual void metric(const PropertyDescriptor& d, const double* mean, double* out) const = 0;
+  /// |metric(a) - metric(b)|.
+  double distance(const PropertyDescriptor& d, const double* a, const double* b) const;
 };
 
 /// The registered types, in claiming order (colour, normal, then scalar takes the rest).

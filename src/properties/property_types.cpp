@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <cmath>
 
 #include "properties/color.h"
 #include "properties/normal.h"
@@ -48,6 +49,15 @@ Expected<std::vector<PropertyDescriptor>> describe_properties(const Mesh& mesh, 
       return Status(StatusCode::kInvalidArgument, "attribute '" + mesh.attributes[i].name + "' cannot be coded");
   if (out.size() > 200) return Status(StatusCode::kLimitExceeded, "more than 200 properties");
   return out;
+}
+
+double PropertyType::distance(const PropertyDescriptor& d, const double* a, const double* b) const {
+  double ma[kMetricDims] = {}, mb[kMetricDims] = {};
+  metric(d, a, ma);
+  metric(d, b, mb);
+  double s = 0;
+  for (int i = 0; i < kMetricDims; ++i) s += (ma[i] - mb[i]) * (ma[i] - mb[i]);
+  return std::sqrt(s);
 }
 
 bool is_integer(ScalarType t) { return t != ScalarType::kFloat32 && t != ScalarType::kFloat64; }

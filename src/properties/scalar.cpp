@@ -62,10 +62,11 @@ void ScalarPropertyType::dequantize(const PropertyDescriptor& d, const std::vect
   out.push_back(std::move(a));
 }
 
-double ScalarPropertyType::distance(const PropertyDescriptor& d, const double* a, const double* b) const {
-  // Absolute difference over the range (paper §3.2's distance, made unit-free).
+void ScalarPropertyType::metric(const PropertyDescriptor& d, const double* mean, double* out) const {
+  // Absolute difference (paper §3.2) in percent of the range.
   const double range = std::max(1.0, static_cast<double>((1u << d.bits[0]) - 1));
-  return std::fabs(a[0] - b[0]) / range;
+  out[0] = 100.0 * mean[0] / range;
+  out[1] = out[2] = 0;
 }
 
 }  // namespace salient::properties

@@ -15,7 +15,7 @@ class ScalarPropertyType final : public PropertyType {
   void quantize(const Mesh& mesh, const PropertyDescriptor& d, std::vector<uint32_t>& out) const override;
   void dequantize(const PropertyDescriptor& d, const std::vector<double>& means,
                   std::vector<VertexAttribute>& out) const override;
-  double distance(const PropertyDescriptor& d, const double* a, const double* b) const override;
+  void metric(const PropertyDescriptor& d, const double* mean, double* out) const override;
 };
 
 }  // namespace salient::properties

@@ -9,6 +9,11 @@
 #include <string>
 #include <vector>
 
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <fmt/format.h>
 
 #include "json_writer.h"
@@ -18,6 +23,7 @@
 #include "salient/metrics.h"
 #include "salient/mesh.h"
 #include "salient/params.h"
+#include "salient/rd.h"
 #include "salient/samples.h"
 #include "salient/stream_info.h"
 
@@ -101,6 +107,7 @@ Status run_encode(const EncodeArgs& args) {
   Expected<SplitMode> split = parse_split_mode(args.split);
   if (!split) return split.status();
   params.split = *split;
+  params.nmax = args.nmax;
   SALIENT_RETURN_IF_ERROR(parse_property_params(args, params.properties));
   SALIENT_RETURN_IF_ERROR(params.validate());
 
@@ -113,6 +120,10 @@ Status run_encode(const EncodeArgs& args) {
 
   EncoderOptions options;
   options.progress = !args.quiet && mesh->vertex_count() >= kProgressVertices;
+  Expected<std::vector<DriveTerm>> drive = parse_drive(args.drive);
+  if (!drive) return drive.status();
+  options.drive = std::move(*drive);
+  options.saliency_threshold = args.threshold;
   SALIENT_RETURN_IF_ERROR(options.validate());
 
   Expected<EncodeResult> result = encode(*mesh, params, options);
@@ -314,25 +325,32 @@ Status run_sample(const SampleArgs& args) {
   return Status::ok();
 }
 
+namespace {
+
+// What `convert --draco-compatible` does, and what `rd` feeds draco_encoder: Draco's PLY reader
+// takes nx ny nz and red green blue alpha (uchar); it drops the rest.
+void make_draco_compatible(Mesh& mesh) {
+  std::vector<VertexAttribute> kept;
+  for (VertexAttribute& a : mesh.attributes) {
+    const bool normal = a.name == "nx" || a.name == "ny" || a.name == "nz";
+    const bool colour = a.name == "red" || a.name == "green" || a.name == "blue" || a.name == "alpha";
+    if (!normal && !colour) continue;
+    if (colour && a.type != ScalarType::kUInt8) {
+      for (double& v : a.values) v = std::round(std::clamp(v, 0.0, 1.0) * 255.0);
+      a.type = ScalarType::kUInt8;
+    }
+    kept.push_back(std::move(a));
+  }
+  mesh.attributes = std::move(kept);
+}
+
+}  // namespace
+
 Status run_convert(const ConvertArgs& args) {
   Expected<Mesh> mesh = read_input_mesh(args.input, args.quiet);
   if (!mesh) return mesh.status();
   if (args.positions_only) mesh->attributes.clear();
-  if (args.draco_compatible) {
-    // Draco's PLY reader takes nx ny nz and red green blue alpha (uchar); it drops the rest.
-    std::vector<VertexAttribute> kept;
-    for (VertexAttribute& a : mesh->attributes) {
-      const bool normal = a.name == "nx" || a.name == "ny" || a.name == "nz";
-      const bool colour = a.name == "red" || a.name == "green" || a.name == "blue" || a.name == "alpha";
-      if (!normal && !colour) continue;
-      if (colour && a.type != ScalarType::kUInt8) {
-        for (double& v : a.values) v = std::round(std::clamp(v, 0.0, 1.0) * 255.0);
-        a.type = ScalarType::kUInt8;
-      }
-      kept.push_back(std::move(a));
-    }
-    mesh->attributes = std::move(kept);
-  }
+  if (args.draco_compatible) make_draco_compatible(*mesh);
   SALIENT_RETURN_IF_ERROR(
       write_file_atomic(args.output, write_ply(*mesh, ply_encoding(args.ascii), args.double_positions)));
   if (!args.quiet) {
@@ -437,6 +455,121 @@ Status run_eval(const EvalArgs& args) {
                "color_dE {}; {}\n",
                args.lod, args.original, r.hausdorff, r.rms, r.diagonal, r.hausdorff_abs, r.rms_abs,
                std::isnan(r.color_dE) ? std::string("n/a (no colours)") : fmt::format("{:.4g}", r.color_dE), views);
+  }
+  return Status::ok();
+}
+
+namespace {
+
+// Draco's settings for the reference point of `salient rd`: the same -qp, its best level.
+constexpr int kDracoLevel = 10;
+
+// Runs `draco_encoder -i IN.ply -o OUT.drc -qp QP -cl 10` on the draco-compatible conversion of
+// `mesh` in a temporary folder (removed afterwards), its output discarded. nullopt, with a note
+// unless quiet, when draco_encoder is not on PATH or fails: the sweep goes on without it.
+std::optional<DracoReference> run_draco(const Mesh& mesh, int position_bits, uint64_t vertex_count, bool quiet) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  std::string tmpl = (fs::temp_directory_path(ec) / "salient_rd_XXXXXX").string();
+  if (ec || ::mkdtemp(tmpl.data()) == nullptr) {
+    if (!quiet) note("no Draco reference: cannot create a temporary folder");
+    return std::nullopt;
+  }
+  const fs::path dir = tmpl;
+  const std::string in = (dir / "in.ply").string(), out = (dir / "out.drc").string();
+  std::optional<DracoReference> reference;
+  Mesh converted = mesh;
+  make_draco_compatible(converted);
+  if (write_file_atomic(in, write_ply(converted)).is_ok()) {
+    const std::string qp = std::to_string(position_bits), cl = std::to_string(kDracoLevel);
+    std::vector<std::string> argv_s = {"draco_encoder", "-i", in, "-o", out, "-qp", qp, "-cl", cl};
+    std::vector<char*> argv;
+    for (std::string& a : argv_s) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+    posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, "/dev/null", O_WRONLY, 0);
+    pid_t pid = 0;
+    const int spawned = posix_spawnp(&pid, "draco_encoder", &actions, nullptr, argv.data(), environ);
+    posix_spawn_file_actions_destroy(&actions);
+    int wstatus = 0;
+    if (spawned != 0) {
+      if (!quiet) note("no Draco reference: draco_encoder is not on PATH");
+    } else if (waitpid(pid, &wstatus, 0) != pid || !WIFEXITED(wstatus) || WEXITSTATUS(wstatus) != 0) {
+      if (!quiet) note("no Draco reference: draco_encoder failed");
+    } else {
+      const uintmax_t size = fs::file_size(out, ec);
+      if (!ec && size > 0) {
+        reference = DracoReference{size, bpv(8.0 * static_cast<double>(size), vertex_count), position_bits, kDracoLevel};
+      } else if (!quiet) {
+        note("no Draco reference: draco_encoder wrote nothing");
+      }
+    }
+  } else if (!quiet) {
+    note("no Draco reference: cannot write its input");
+  }
+  fs::remove_all(dir, ec);
+  return reference;
+}
+
+// A text bar on stderr, redrawn in place: "rd [#####.....]  3/14 middle: 2 bpv".
+void progress_bar(size_t done, size_t total, const std::string& what) {
+  constexpr size_t kWidth = 30;
+  const size_t filled = total ? std::min(kWidth, kWidth * done / total) : kWidth;
+  fmt::print(stderr, "\rrd [{}{}] {:>3}/{} {:<28}", std::string(filled, '#'), std::string(kWidth - filled, '.'), done,
+             total, what);
+  if (done >= total) fmt::print(stderr, "\n");
+  std::fflush(stderr);
+}
+
+}  // namespace
+
+Status run_rd(const RdArgs& args) {
+  RdOptions options;
+  options.splits.clear();
+  for (const std::string& name : args.splits) {
+    Expected<SplitMode> split = parse_split_mode(name);
+    if (!split) return split.status();
+    options.splits.push_back(*split);
+  }
+  options.rates = args.rates;
+  options.params.position_bits = args.position_bits;
+  Expected<ColorSpace> space = parse_color_space(args.color);
+  if (!space) return space.status();
+  options.params.properties.color = *space;
+  options.eval.samples = args.samples;
+  SALIENT_RETURN_IF_ERROR(options.validate());
+
+  Expected<Mesh> mesh = read_input_mesh(args.input, args.quiet);
+  if (!mesh) return mesh.status();
+
+  bool bar_open = false;
+  if (!args.quiet) {
+    options.progress = [&bar_open](size_t done, size_t total, const std::string& what) {
+      progress_bar(done, total, what);
+      bar_open = done < total;
+    };
+  }
+  Expected<RdResult> result = rd_sweep(*mesh, options);
+  if (bar_open) fmt::print(stderr, "\n");  // the error line starts on a line of its own
+  if (!result) return result.status();
+  if (!args.no_draco) result->draco = run_draco(*mesh, args.position_bits, result->vertex_count, args.quiet);
+  SALIENT_RETURN_IF_ERROR(write_rd_report(*result, args.output_dir));
+
+  if (!args.quiet) {
+    std::vector<std::string> streams;
+    for (size_t s = 0; s < result->splits.size(); ++s)
+      streams.push_back(fmt::format("{} {} bytes ({:.3f} bpv)", split_mode_name(result->splits[s]),
+                                    result->stream_bytes[s],
+                                    bpv(8.0 * static_cast<double>(result->stream_bytes[s]), result->vertex_count)));
+    fmt::print("rd: {} levels measured; streams: {}{} -> {}/rd.csv, rd.json, rd_*.png, side_by_side_*.png\n",
+               result->points.size(), join(streams),
+               result->draco ? fmt::format("; draco -qp {} -cl {} {} bytes ({:.3f} bpv)", args.position_bits,
+                                           kDracoLevel, result->draco->bytes, result->draco->bpv)
+                             : std::string(),
+               args.output_dir);
   }
   return Status::ok();
 }

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "salient/metrics.h"
 #include "salient/status.h"
@@ -25,6 +26,9 @@ struct EncodeArgs {
   int normal_bits = 10;           // --qn
   std::vector<std::string> scalar_bits;  // --qs B and/or --qs NAME=B
   bool normals_as_directions = false;    // --normals-as-directions
+  std::string drive;                     // --drive color[=W],normal[=W],scalar:NAME[=W]
+  int nmax = 8;                          // --nmax
+  double threshold = 2.0;                // --threshold
   bool quiet = false;             // only errors on stderr, nothing on stdout
   bool json = false;              // summary as one JSON object
 };
@@ -75,11 +79,24 @@ struct EvalArgs {
   bool json = false;
 };
 
+struct RdArgs {
+  std::string input;
+  std::string output_dir;                            // -o DIR
+  std::vector<std::string> splits = {"middle"};      // --split a,b: one stream per split mode
+  std::vector<double> rates = {1, 2, 3, 4, 6, 8};    // --rates: bits per vertex of the full mesh
+  int position_bits = 14;                            // --qp
+  std::string color = "luv";                         // --color luv|rgb8
+  uint64_t samples = EvalOptions().samples;          // --samples: area samples per surface
+  bool no_draco = false;                             // --no-draco: skip draco_encoder
+  bool quiet = false;                                // no progress bar, no summary
+};
+
 Status run_encode(const EncodeArgs& args);
 Status run_decode(const DecodeArgs& args);
 Status run_info(const InfoArgs& args);
 Status run_sample(const SampleArgs& args);
 Status run_convert(const ConvertArgs& args);
 Status run_eval(const EvalArgs& args);
+Status run_rd(const RdArgs& args);
 
 }  // namespace salient::cli

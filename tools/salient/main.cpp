@@ -5,7 +5,9 @@
 // salient::exit_code_for(status.code()), distinct for every error code. Every error is one line
 // on stderr: "salient: error: <status>" or "salient: usage error: <what>".
 
+#include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <exception>
 #include <new>
 #include <string>
@@ -69,7 +71,7 @@ int main(int argc, char** argv) {
   encode->add_option("--qp", enc.position_bits, "Bits per coordinate over the bounding cube (Draco's -qp)")
       ->capture_default_str();
   encode->add_option("--split", enc.split, "Split policy of the kd-tree")
-      ->check(CLI::IsMember({"middle"}))
+      ->check(CLI::IsMember({"middle", "data"}))
       ->capture_default_str();
   encode->add_option("--cl", enc.draco_level, "Draco's compression level; accepted and ignored")
       ->check(CLI::Range(0, 10));
@@ -78,6 +80,12 @@ int main(int argc, char** argv) {
   encode->add_option("--color-bits", enc.color_bits, "Bits of L, u and v with --color luv")->capture_default_str();
   encode->add_option("--qn", enc.normal_bits, "Bits per octahedral coordinate of normals")->capture_default_str();
   encode->add_option("--qs", enc.scalar_bits, "Bits of scalar properties: B for all, NAME=B for one (repeatable)");
+  encode->add_option("--drive", enc.drive,
+                     "With --split data: what drives the cut, color[=W],normal[=W],scalar:NAME[=W] (default: color)");
+  encode->add_option("--nmax", enc.nmax, "With --split data: the most voxels per axis (N_max, 2..16)")->capture_default_str();
+  encode->add_option("--threshold", enc.threshold,
+                     "With --split data: saliency below which the middle cut is kept (1 = ΔE 1, 1 degree, 1% of a range)")
+      ->capture_default_str();
   encode->add_flag("--normals-as-directions", enc.normals_as_directions,
                    "Code nx ny nz as unit normals even when they are not unit length (their lengths are lost)");
   encode->add_flag("-q,--quiet", enc.quiet, "Print errors only");
@@ -152,6 +160,38 @@ int main(int argc, char** argv) {
   eval->add_flag("-q,--quiet", evl.quiet, "Print errors only");
   eval->add_flag("--json", evl.json, "Print the results as one JSON object");
 
+  // --- rd
+  cli::RdArgs rda;
+  // CLI11's PositiveNumber would print its range up to DBL_MAX in full; this says it plainly.
+  const CLI::Validator positive_rate(
+      [](std::string& text) -> std::string {
+        char* end = nullptr;
+        const double v = std::strtod(text.c_str(), &end);
+        if (text.empty() || end == nullptr || *end != '\0' || !std::isfinite(v) || v <= 0)
+          return "a rate is a positive number of bits per vertex, not '" + text + "'";
+        return {};
+      },
+      "RATE>0");
+  CLI::App* rd = app.add_subcommand("rd", "Rate–distortion sweep: decode prefixes at several rates per split mode, "
+                                          "measure them, write rd.csv, rd.json, plots and side-by-side pictures");
+  rd->add_option("input,-i,--input", rda.input, "Input mesh (.ply, .off, .obj, .vtk, .vtp)")->required();
+  rd->add_option("-o,--output", rda.output_dir, "Output folder (created if needed)")->required();
+  rd->add_option("--split", rda.splits, "Split modes to compare, comma-separated (one stream each)")
+      ->delimiter(',')
+      ->capture_default_str();
+  rd->add_option("--rates", rda.rates, "Rates in bits per vertex of the full mesh, comma-separated (plus the full stream)")
+      ->delimiter(',')
+      ->check(positive_rate)
+      ->capture_default_str();
+  rd->add_option("--qp", rda.position_bits, "Bits per coordinate over the bounding cube (Draco's -qp)")
+      ->capture_default_str();
+  rd->add_option("--color", rda.color, "Colour quantization: luv or rgb8")->capture_default_str();
+  rd->add_option("--samples", rda.samples, "Points sampled by area on each surface, per level")
+      ->check(CLI::Range(uint64_t{1}, uint64_t{1000000000}))
+      ->capture_default_str();
+  rd->add_flag("--no-draco", rda.no_draco, "Do not run draco_encoder for a reference size");
+  rd->add_flag("-q,--quiet", rda.quiet, "Print errors only (no progress bar)");
+
   std::vector<std::string> args = draco_style_to_long(argc, argv);
   std::vector<char*> cargs;
   cargs.reserve(args.size());
@@ -171,6 +211,7 @@ int main(int argc, char** argv) {
     if (sample->parsed()) return report(cli::run_sample(smp));
     if (convert->parsed()) return report(cli::run_convert(cnv));
     if (eval->parsed()) return report(cli::run_eval(evl));
+    if (rd->parsed()) return report(cli::run_rd(rda));
   } catch (const std::bad_alloc&) {
     return report(salient::Status(salient::StatusCode::kLimitExceeded, "out of memory"));
   } catch (const std::exception& e) {
