@@ -38,10 +38,13 @@ PlaneChoice SaliencySearch::most_salient_plane(const Box& box, const std::array<
 
   PlaneChoice best;
   term_sum_.resize(terms);
+  const uint32_t longest = std::max({box.size(0), box.size(1), box.size(2)});
 
   for (int a = 0; a < 3; ++a) {
     const int n = voxels[a];
-    if (n < 2) continue;
+    // Only axes at least half as long as the longest: cutting a cell across its short side
+    // makes slivers whose centres, the level of detail's vertices, sit far from the surface.
+    if (n < 2 || 2 * box.size(a) < longest) continue;
     const int b = (a + 1) % 3, c = (a + 2) % 3;
     const int centre_k = n / 2;
     best.centre_index[a] = centre_k;
