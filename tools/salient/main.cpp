@@ -65,8 +65,8 @@ int main(int argc, char** argv) {
 
   // --- encode
   cli::EncodeArgs enc;
-  CLI::App* encode = app.add_subcommand("encode", "Encode a PLY, OFF or OBJ mesh into a progressive .spm stream");
-  encode->add_option("input,-i,--input", enc.input, "Input mesh (.ply, .off, .obj)")->required();
+  CLI::App* encode = app.add_subcommand("encode", "Encode a PLY, OFF, OBJ, VTK or VTP mesh into a progressive .spm stream");
+  encode->add_option("input,-i,--input", enc.input, "Input mesh (.ply, .off, .obj, .vtk, .vtp)")->required();
   encode->add_option("-o,--output", enc.output, "Output stream (.spm)")->required();
   encode->add_option("--qp", enc.position_bits, "Bits per coordinate over the bounding cube (Draco's -qp)")
       ->capture_default_str();
@@ -128,8 +128,8 @@ int main(int argc, char** argv) {
 
   // --- convert
   cli::ConvertArgs cnv;
-  CLI::App* convert = app.add_subcommand("convert", "Read a PLY, OFF or OBJ mesh and write it as PLY");
-  convert->add_option("input,-i,--input", cnv.input, "Input mesh (.ply, .off, .obj)")->required();
+  CLI::App* convert = app.add_subcommand("convert", "Read a PLY, OFF, OBJ, VTK or VTP mesh and write it as PLY");
+  convert->add_option("input,-i,--input", cnv.input, "Input mesh (.ply, .off, .obj, .vtk, .vtp)")->required();
   convert->add_option("-o,--output", cnv.output, "Output mesh (.ply)")->required();
   convert->add_flag("--ascii", cnv.ascii, "Write ASCII PLY instead of binary");
   convert->add_flag("--positions-only", cnv.positions_only, "Drop every vertex attribute");
