@@ -18,6 +18,13 @@ void Complex::reset(const kdtree::Box& root, uint32_t count, const std::vector<u
   sums_ = root_sums;
 }
 
+void Complex::reserve(size_t nodes, size_t tris) {
+  nodes_.reserve(nodes);
+  cells_.reserve(nodes);
+  sums_.reserve(nodes * stride_);
+  tris_.reserve(tris);
+}
+
 std::array<NodeId, 2> Complex::others(TriId t, NodeId c) const {
   const auto& v = tris_[t.value].v;
   if (v[0] == c) return {v[1], v[2]};

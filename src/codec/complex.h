@@ -37,7 +37,6 @@ struct Node {
   std::vector<NodeId> nbrs;   // edges, each stored at both ends
   std::vector<TriId> tris;    // incident triangles
   uint32_t mark = 0;          // scratch for the event being coded; 0 outside events
-  uint32_t aux = 0;           // scratch likewise
 };
 
 struct Tri {
@@ -59,6 +58,8 @@ struct SplitDecisions {
   std::vector<uint32_t> adj_start, adj, adj_fill, order, stack;
   std::vector<uint8_t> coded, hint1, hint2;
   std::vector<uint64_t> sums1;  // per property component: the sum over the first child
+  std::vector<std::array<uint32_t, 2>> tri_nb;  // per triangle: its other corners' neighbour indices
+  std::vector<uint32_t> edge_tris;              // per neighbour: triangles on its edge to the parent
 
   void reset(size_t nbr_count, size_t tri_count) {
     nbr_state.assign(nbr_count, 0);
@@ -74,6 +75,9 @@ class Complex {
   /// Starts from the root cell holding all `count` vertices (no node if count == 0), whose
   /// property component sums are `root_sums`.
   void reset(const kdtree::Box& root, uint32_t count, const std::vector<uint64_t>& root_sums = {});
+  /// Reserves room for this many nodes and triangles: growing the big arrays by doubling
+  /// touched every page again and again (page faults were 15% of a 1M-vertex decode).
+  void reserve(size_t nodes, size_t tris);
 
   /// Property component sums of a node's vertices (property_stride() values).
   const uint64_t* sums(NodeId id) const { return sums_.data() + id.value * stride_; }

@@ -110,6 +110,11 @@ Status ProgressiveDecoder::feed(std::span<const uint8_t> bytes) {
       root_sums.insert(root_sums.end(), p.root_sum.begin(), p.root_sum.end());
     s.cx.reset(root, static_cast<uint32_t>(s.header.vertex_count), root_sums);
     s.property_models.reset(s.header.properties);
+    // Room for the whole mesh, but never more than the payload could plausibly describe
+    // (a hostile header must not make us reserve gigabytes): 64 per payload byte.
+    const uint64_t plausible = 64 * s.header.payload_bytes + 1024;
+    s.cx.reserve(static_cast<size_t>(std::min(s.header.vertex_count, plausible)),
+                 static_cast<size_t>(std::min(s.header.triangle_count, plausible)));
     s.order.reset(s.header.vertex_count > 0);
     if (s.header.vertex_count > 0 && s.header.payload_bytes < 4) return s.fail_corrupt("payload too short");
   }

@@ -23,14 +23,14 @@ namespace salient::codec {
 
 /// Offset of the mean neighbour centre from the cut, in units of the cell's half-size; `has`
 /// is false for a cell without neighbours.
-/// `spread` receives the standard deviation of the neighbour centres along the axis, in the
-/// same unit: small when the surface crosses the axis (the prediction is sharp), large when
-/// the axis runs along the surface.
+/// `spread2` receives the variance of the neighbour centres along the axis, in the same unit
+/// squared: small when the surface crosses the axis (the prediction is sharp), large when the
+/// axis runs along the surface. (The variance, not the deviation: no square root per event.)
 inline double neighbour_offset(const Complex& cx, NodeId c, const kdtree::Cut& cut, bool& has,
-                               double& spread) {
+                               double& spread2) {
   const Node& p = cx.node(c);
   has = !p.nbrs.empty();
-  spread = 0;
+  spread2 = 0;
   if (!has) return 0;
   double sum = 0, sum2 = 0;
   for (NodeId x : p.nbrs) {
@@ -41,11 +41,12 @@ inline double neighbour_offset(const Complex& cx, NodeId c, const kdtree::Cut& c
   const double k = static_cast<double>(p.nbrs.size());
   const double mean = sum / k;
   const double half = cx.cell(c).box.size(cut.axis);
-  spread = std::sqrt(std::max(0.0, sum2 / k - mean * mean)) / half;
+  spread2 = std::max(0.0, sum2 / k - mean * mean) / (half * half);
   return (mean - 2.0 * cut.position) / half;
 }
 
-inline int spread_bucket(double s) { return s < 0.5 ? 0 : (s < 1.0 ? 1 : (s < 2.0 ? 2 : 3)); }
+/// The deviation bucketed at {0.5, 1, 2}, from the variance.
+inline int spread_bucket(double s2) { return s2 < 0.25 ? 0 : (s2 < 1.0 ? 1 : (s2 < 4.0 ? 2 : 3)); }
 
 /// The cut of a cell that is not a unit cell (docs/FORMAT.md §5.1). With data-driven splits,
 /// the encoder's choice is `symbol` (0..2 an axis, 3 the middle cut, when no plane was salient
@@ -140,9 +141,9 @@ inline std::array<std::array<double, 3>, 3> tri_positions(const Complex& cx, con
 /// Orientation of a child image (child, xy[0], xy[1]) predicted from the directions already
 /// known on its edges to xy[0] and xy[1] (`hint`: 1 child -> x, 2 x -> child): a consistently
 /// oriented neighbour runs a shared edge the other way. 0: no prediction, 1 kSame, 2 kFlipped.
-inline int hint_prediction(const std::vector<uint8_t>& hint, const Complex& cx, const std::array<NodeId, 2>& xy) {
-  // kSame runs child -> xy[0] and xy[1] -> child.
-  const uint8_t h0 = hint[cx.node(xy[0]).mark - 1], h1 = hint[cx.node(xy[1]).mark - 1];
+inline int hint_prediction(const std::vector<uint8_t>& hint, uint32_t ia, uint32_t ib) {
+  // kSame runs child -> x (neighbour ia) and y (neighbour ib) -> child.
+  const uint8_t h0 = hint[ia], h1 = hint[ib];
   if (h0 != 0) return h0 == 1 ? 2 : 1;
   if (h1 != 0) return h1 == 2 ? 2 : 1;
   return 0;
@@ -159,10 +160,18 @@ void code_connectivity(IO& io, SplitModels& models, Complex& cx, NodeId c, int a
   const Node& p = cx.node(c);
   const size_t k = p.nbrs.size();
 
-  // Scratch: mark = neighbour index + 1, aux = triangles on the edge c-x.
+  // Scratch: mark = neighbour index + 1; per triangle the neighbour indices of its other two
+  // corners (in stored cyclic order after c), and per neighbour the triangles on its edge.
   for (size_t j = 0; j < k; ++j) cx.node(p.nbrs[j]).mark = static_cast<uint32_t>(j + 1);
-  for (TriId t : p.tris)
-    for (NodeId x : cx.others(t, c)) ++cx.node(x).aux;
+  d.tri_nb.resize(p.tris.size());
+  d.edge_tris.assign(k, 0);
+  for (size_t i = 0; i < p.tris.size(); ++i) {
+    const auto xy = cx.others(p.tris[i], c);
+    const uint32_t a = cx.node(xy[0]).mark - 1, b = cx.node(xy[1]).mark - 1;
+    d.tri_nb[i] = {a, b};
+    ++d.edge_tris[a];
+    ++d.edge_tris[b];
+  }
 
   const kdtree::Box& box = cx.cell(c).box;
   const double half = axis < 0 ? 1.0 : static_cast<double>(box.size(axis));
@@ -177,19 +186,16 @@ void code_connectivity(IO& io, SplitModels& models, Complex& cx, NodeId c, int a
   // Neighbours that share a triangle with c are adjacent around c; a vertex split cuts that
   // ring into two arcs, so the states of adjacent neighbours already coded predict this one.
   d.adj_start.assign(k + 1, 0);
-  for (TriId t : p.tris) {
-    const auto xy = cx.others(t, c);
-    ++d.adj_start[cx.node(xy[0]).mark];
-    ++d.adj_start[cx.node(xy[1]).mark];
+  for (const auto& ab : d.tri_nb) {
+    ++d.adj_start[ab[0] + 1];
+    ++d.adj_start[ab[1] + 1];
   }
   for (size_t j = 0; j < k; ++j) d.adj_start[j + 1] += d.adj_start[j];
   d.adj.resize(d.adj_start[k]);
   {
     std::vector<uint32_t>& fill = d.adj_fill;
     fill.assign(d.adj_start.begin(), d.adj_start.end() - 1);
-    for (TriId t : p.tris) {
-      const auto xy = cx.others(t, c);
-      const uint32_t a = cx.node(xy[0]).mark - 1, b = cx.node(xy[1]).mark - 1;
+    for (const auto& [a, b] : d.tri_nb) {
       d.adj[fill[a]++] = b;
       d.adj[fill[b]++] = a;
     }
@@ -217,7 +223,7 @@ void code_connectivity(IO& io, SplitModels& models, Complex& cx, NodeId c, int a
   for (const uint32_t j : d.order) {
     const NodeId x = p.nbrs[j];
     const double dx = offset(x);
-    const int tc = static_cast<int>(std::min<uint32_t>(cx.node(x).aux, 3));
+    const int tc = static_cast<int>(std::min<uint32_t>(d.edge_tris[j], 3));
     uint8_t seen = 0;  // union of the states of adjacent neighbours coded so far
     for (uint32_t e = d.adj_start[j]; e < d.adj_start[j + 1]; ++e)
       if (d.coded[d.adj[e]]) seen |= d.nbr_state[d.adj[e]];
@@ -234,9 +240,10 @@ void code_connectivity(IO& io, SplitModels& models, Complex& cx, NodeId c, int a
   d.hint2.assign(k, 0);
   for (size_t i = 0; i < p.tris.size(); ++i) {
     const TriId t = p.tris[i];
-    const auto xy = cx.others(t, c);
-    const uint8_t sx = d.nbr_state[cx.node(xy[0]).mark - 1];
-    const uint8_t sy = d.nbr_state[cx.node(xy[1]).mark - 1];
+    const auto [ia, ib] = d.tri_nb[i];
+    const std::array<NodeId, 2> xy = {p.nbrs[ia], p.nbrs[ib]};
+    const uint8_t sx = d.nbr_state[ia];
+    const uint8_t sy = d.nbr_state[ib];
     const bool can1 = (sx & 1) && (sy & 1);
     const bool can2 = (sx & 2) && (sy & 2);
     if (!can1 && !can2) {
@@ -259,10 +266,10 @@ void code_connectivity(IO& io, SplitModels& models, Complex& cx, NodeId c, int a
     uint8_t o1 = r.orient, o2 = r.orient;
     if (has1 && has2 && r.orient == kBoth) {
       io.category(CostPart::kOrientation);
-      int pred1 = detail::hint_prediction(d.hint1, cx, xy);
+      int pred1 = detail::hint_prediction(d.hint1, ia, ib);
       if (pred1 == 0) pred1 = predict_orientation(cx, detail::tri_positions(cx, r, c, d.box1), xy, c);
       o1 = detail::code_orientation(io, models.orientation, OrientKind::kChild1, pred1, d.child1[i]);
-      int pred2 = detail::hint_prediction(d.hint2, cx, xy);
+      int pred2 = detail::hint_prediction(d.hint2, ia, ib);
       if (pred2 == 0) pred2 = predict_orientation(cx, detail::tri_positions(cx, r, c, d.box2), xy, c);
       o2 = detail::code_second_orientation(io, models.orientation, o1, pred2, d.child2[i]);
     }
@@ -276,8 +283,8 @@ void code_connectivity(IO& io, SplitModels& models, Complex& cx, NodeId c, int a
       // Stored cycle (c, xy[0], xy[1]): c -> xy[0] and xy[1] -> c when kSame.
       const bool same = o == kSame;
       auto& hint = side == 0 ? d.hint1 : d.hint2;
-      hint[cx.node(xy[0]).mark - 1] = same ? 1 : 2;  // 1: child -> x, 2: x -> child
-      hint[cx.node(xy[1]).mark - 1] = same ? 2 : 1;
+      hint[ia] = same ? 1 : 2;  // 1: child -> x, 2: x -> child
+      hint[ib] = same ? 2 : 1;
     }
   }
 
@@ -288,7 +295,7 @@ void code_connectivity(IO& io, SplitModels& models, Complex& cx, NodeId c, int a
       continue;
     }
     const NodeId x = p.nbrs[j];
-    const int tc = static_cast<int>(std::min<uint32_t>(cx.node(x).aux, 3));
+    const int tc = static_cast<int>(std::min<uint32_t>(d.edge_tris[j], 3));
     io.category(CostPart::kConnectivity);
     if (!io.bit(m.new_tri[tc * 3 + std::min(new_count, 2)], d.new_tri[j] != kNone)) {
       d.new_tri[j] = kNone;
@@ -306,8 +313,6 @@ void code_connectivity(IO& io, SplitModels& models, Complex& cx, NodeId c, int a
   }
 
   for (size_t j = 0; j < k; ++j) cx.node(p.nbrs[j]).mark = 0;
-  for (TriId t : p.tris)
-    for (NodeId x : cx.others(t, c)) cx.node(x).aux = 0;
 }
 
 }  // namespace salient::codec
