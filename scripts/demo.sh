@@ -70,7 +70,7 @@ echo "(hausdorff and rms relative to the bounding-box diagonal; color_dE in CIE7
 
 echo
 echo "Files are in $ROOT/$OUT:"
-echo "  painted.ply            the generated sample (colours red, green, blue; not coded yet)"
+echo "  painted.ply            the generated sample (colours red, green, blue: coded in the stream)"
 echo "  painted.spm            the progressive stream"
 echo "  painted_<level>.ply    the decoded levels of detail (open them in MeshLab or Blender)"
 echo "  decode_<level>.json    what each decode reported"
