@@ -8,21 +8,13 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "metrics/json_number.h"
 #include "salient/io.h"
 #include "salient/rd.h"
 
 namespace salient {
 namespace {
 
-// As `salient eval --json`: JSON has no infinity, so identical views (PSNR +inf) are written as
-// 999 dB, far above any finite PSNR of 8-bit images; NaN (not measured) as null.
-constexpr double kJsonPsnrIdentical = 999.0;
-
-nlohmann::ordered_json number_or_null(double v) {
-  if (std::isnan(v)) return nullptr;
-  if (std::isinf(v)) return v > 0 ? kJsonPsnrIdentical : -kJsonPsnrIdentical;
-  return v;
-}
 
 std::string csv_number(double v) {
   if (std::isnan(v)) return "";

@@ -19,6 +19,7 @@
 #include "json_writer.h"
 #include "salient/decoder.h"
 #include "salient/encoder.h"
+#include "metrics/json_number.h"
 #include "salient/io.h"
 #include "salient/metrics.h"
 #include "salient/mesh.h"
@@ -362,16 +363,6 @@ Status run_convert(const ConvertArgs& args) {
 
 namespace {
 
-// JSON has no infinity: `eval --json` writes this for the PSNR of identical views. Finite PSNRs
-// of 8-bit images stay far below it (one unit of difference in 10 views of 4096² is 135 dB).
-// NaN (not measured) is written as null.
-constexpr double kJsonPsnrIdentical = 999.0;
-
-nlohmann::ordered_json number_or_null(double v) {
-  if (std::isnan(v)) return nullptr;
-  if (std::isinf(v)) return v > 0 ? kJsonPsnrIdentical : -kJsonPsnrIdentical;
-  return v;
-}
 
 }  // namespace
 
