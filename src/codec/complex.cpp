@@ -39,7 +39,8 @@ TriId Complex::add_tri(NodeId a, NodeId b, NodeId c, uint8_t orient) {
 }
 
 namespace {
-void replace_in(std::vector<NodeId>& list, NodeId from, NodeId to) {
+template <typename List>
+void replace_in(List& list, NodeId from, NodeId to) {
   auto it = std::find(list.begin(), list.end(), from);
   assert(it != list.end());
   if (it != list.end()) *it = to;

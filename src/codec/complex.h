@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/small_vector.h"
 #include "core/strong_id.h"
 #include "kdtree/cell.h"
 
@@ -34,8 +35,8 @@ struct Cell {
 };
 
 struct Node {
-  std::vector<NodeId> nbrs;   // edges, each stored at both ends
-  std::vector<TriId> tris;    // incident triangles
+  SmallVector<NodeId, 8> nbrs;  // edges, each stored at both ends
+  SmallVector<TriId, 8> tris;   // incident triangles
   uint32_t mark = 0;          // scratch for the event being coded; 0 outside events
 };
 
