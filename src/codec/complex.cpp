@@ -15,7 +15,7 @@ void Complex::reset(const kdtree::Box& root, uint32_t count, const std::vector<u
   if (count == 0) return;
   nodes_.emplace_back();
   cells_.push_back({root, count});
-  sums_ = root_sums;
+  sums_.assign(root_sums.begin(), root_sums.end());
 }
 
 void Complex::reserve(size_t nodes, size_t tris) {

@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/huge_page_allocator.h"
 #include "core/small_vector.h"
 #include "core/strong_id.h"
 #include "kdtree/cell.h"
@@ -91,10 +92,10 @@ class Complex {
   const Node& node(NodeId id) const { return nodes_[id.value]; }
   Cell& cell(NodeId id) { return cells_[id.value]; }
   const Cell& cell(NodeId id) const { return cells_[id.value]; }
-  const std::vector<Cell>& cells() const { return cells_; }
+  const BigVector<Cell>& cells() const { return cells_; }
   const Tri& tri(TriId id) const { return tris_[id.value]; }
-  const std::vector<Node>& nodes() const { return nodes_; }
-  const std::vector<Tri>& tris() const { return tris_; }
+  const BigVector<Node>& nodes() const { return nodes_; }
+  const BigVector<Tri>& tris() const { return tris_; }
 
   /// Cache hints for an event a few places ahead, in three stages (node, then its neighbour
   /// list, then the neighbours' cells) so that no stage waits on memory. Events follow the
@@ -119,11 +120,11 @@ class Complex {
  private:
   TriId add_tri(NodeId a, NodeId b, NodeId c, uint8_t orient);
 
-  std::vector<Node> nodes_;
-  std::vector<Cell> cells_;
-  std::vector<Tri> tris_;
+  BigVector<Node> nodes_;
+  BigVector<Cell> cells_;
+  BigVector<Tri> tris_;
   uint64_t edges_ = 0;
-  std::vector<uint64_t> sums_;
+  BigVector<uint64_t> sums_;
   size_t stride_ = 0;
   std::vector<NodeId> scratch_nbrs_;
   std::vector<TriId> scratch_tris_;

@@ -149,6 +149,7 @@ Status KdEncoder::prepare(const Mesh& mesh, const StreamParams& params, const En
     offset += c;
   }
   cx_.reset(root, static_cast<uint32_t>(n), root_sums);
+  cx_.reserve(n, header_.triangle_count);  // the final sizes: no regrowth, no copies
   order_.reset(n > 0);
   models_ = SplitModels{};
   property_models_.reset(header_.properties);
