@@ -32,6 +32,8 @@ class ProgressiveDecoder {
   Status feed(std::span<const uint8_t> bytes);
   /// Stops after this many events in total (for tests and rate control); default: no limit.
   void set_event_limit(uint64_t max_events);
+  /// Whether cost() is kept up to date (default yes); off, decoding is a little faster.
+  void set_cost_tracking(bool on);
 
   bool has_header() const;
   const StreamHeader& header() const;  // only when has_header()
@@ -52,6 +54,7 @@ class ProgressiveDecoder {
 struct DecodeOptions {
   uint64_t max_bytes = UINT64_MAX;   // use only this prefix of the input
   uint64_t max_events = UINT64_MAX;  // stop after this many events
+  bool track_cost = true;            // fill DecodeResult::cost (a little slower)
   DecoderLimits limits;
 };
 

@@ -83,6 +83,7 @@ uint64_t ProgressiveDecoder::bytes_consumed() const {
 }
 
 void ProgressiveDecoder::set_event_limit(uint64_t max_events) { state_->event_limit = max_events; }
+void ProgressiveDecoder::set_cost_tracking(bool on) { state_->dec.set_cost_tracking(on); }
 
 Mesh ProgressiveDecoder::current_mesh() const {
   if (!state_->has_header) return {};
@@ -229,6 +230,7 @@ Expected<StreamHeader> read_header(std::span<const uint8_t> bytes, const Decoder
 Expected<DecodeResult> decode(std::span<const uint8_t> bytes, const DecodeOptions& options) {
   ProgressiveDecoder decoder(options.limits);
   decoder.set_event_limit(options.max_events);
+  decoder.set_cost_tracking(options.track_cost);
   const size_t used = static_cast<size_t>(std::min<uint64_t>(bytes.size(), options.max_bytes));
   SALIENT_RETURN_IF_ERROR(decoder.feed(bytes.first(used)));
   if (!decoder.has_header()) return Status(StatusCode::kTruncated, "input ends inside the stream header", 0);

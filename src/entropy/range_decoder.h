@@ -50,11 +50,11 @@ class RangeDecoder {
     const uint32_t bound = (range_ >> kProbBits) * m.p0;
     int bit;
     if (code_ < bound) {
-      cost_[category_] += cost_bits(m.p0);
+      if (track_cost_) cost_[category_] += cost_bits(m.p0);
       range_ = bound;
       bit = 0;
     } else {
-      cost_[category_] += cost_bits(kProbOne - m.p0);
+      if (track_cost_) cost_[category_] += cost_bits(kProbOne - m.p0);
       code_ -= bound;
       range_ -= bound;
       bit = 1;
@@ -92,6 +92,8 @@ class RangeDecoder {
 
   void set_category(unsigned category) { category_ = category; }
   const std::array<double, 16>& cost() const { return cost_; }
+  /// Information content is added up only when asked for (reporting, not decoding, needs it).
+  void set_cost_tracking(bool on) { track_cost_ = on; }
 
  private:
   uint8_t next_byte() {
@@ -110,6 +112,7 @@ class RangeDecoder {
   bool overrun_ = false;
   ModelUndoLog* undo_ = nullptr;
   unsigned category_ = 0;
+  bool track_cost_ = true;
   std::array<double, 16> cost_{};
 };
 

@@ -47,9 +47,10 @@ inline uint64_t predicted_share(uint64_t sum, uint32_t n1, uint32_t n) {
 inline void predict_first_sums(const codec::Complex& cx, codec::NodeId c, const codec::SplitDecisions& d,
                                const std::vector<PropertyDescriptor>& props, std::vector<uint64_t>& pred) {
   const size_t stride = cx.property_stride();
+  pred.resize(stride);
+  if (stride == 0) return;
   const uint64_t* parent = cx.sums(c);
   const uint32_t n = d.n1 + d.n2;
-  pred.resize(stride);
   const codec::Node& p = cx.node(c);
   const auto pc = codec::center2(cx.cell(c).box), c1 = codec::center2(d.box1), c2 = codec::center2(d.box2);
   const double sep[3] = {c1[0] - c2[0], c1[1] - c2[1], c1[2] - c2[2]};
@@ -107,6 +108,7 @@ inline void predict_first_sums(const codec::Complex& cx, codec::NodeId c, const 
 template <typename IO>
 void code_properties(IO& io, PropertyModels& m, const codec::Complex& cx, codec::NodeId c,
                      const std::vector<PropertyDescriptor>& props, codec::SplitDecisions& d) {
+  if (props.empty()) return;
   const uint64_t* parent = cx.sums(c);
   const uint32_t n = d.n1 + d.n2;
   thread_local std::vector<uint64_t> predicted;

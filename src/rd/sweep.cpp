@@ -84,6 +84,7 @@ Expected<RdResult> rd_sweep(const Mesh& mesh, const RdOptions& options) {
         p.bytes = std::max<uint64_t>(budget, header->header_bytes);
       }
       DecodeOptions decode_options;
+      decode_options.track_cost = false;
       decode_options.max_bytes = p.bytes;
       Expected<DecodeResult> decoded = decode(stream, decode_options);
       if (!decoded) return decoded.status();

@@ -184,6 +184,7 @@ Status run_decode(const DecodeArgs& args) {
   const std::span<const uint8_t> all(*bytes);
 
   DecodeOptions options;
+  options.track_cost = false;  // `decode` reports no costs; `info` does
   Expected<StreamHeader> header = read_header(all, options.limits);
   if (!header) return header.status();
 
