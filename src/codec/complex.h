@@ -16,6 +16,7 @@
 #include "core/small_vector.h"
 #include "core/strong_id.h"
 #include "kdtree/cell.h"
+#include "kdtree/data_cut.h"
 
 namespace salient::codec {
 
@@ -32,7 +33,7 @@ enum Orientation : uint8_t { kNone = 0, kSame = 1, kFlipped = 2, kBoth = 3 };
 struct Cell {
   kdtree::Box box;
   uint32_t count = 0;    // input vertices in the cell
-  uint8_t history = 15;  // axes of the last two cuts (kdtree::next_axis_history), 15 = none
+  uint8_t history = kdtree::kNoAxisHistory;  // axes of the last two cuts (kdtree::next_axis_history)
 };
 
 struct Node {
@@ -94,7 +95,6 @@ class Complex {
   const Cell& cell(NodeId id) const { return cells_[id.value]; }
   const BigVector<Cell>& cells() const { return cells_; }
   const Tri& tri(TriId id) const { return tris_[id.value]; }
-  const BigVector<Node>& nodes() const { return nodes_; }
   const BigVector<Tri>& tris() const { return tris_; }
 
   /// Cache hints for an event a few places ahead, in three stages (node, then its neighbour
@@ -115,7 +115,7 @@ class Complex {
 
   /// Applies a two-child split of `c`; returns the new node (the second child). Both children
   /// take `history` as their axis history.
-  NodeId apply_split(NodeId c, const SplitDecisions& d, uint8_t history = 15);
+  NodeId apply_split(NodeId c, const SplitDecisions& d, uint8_t history);
 
  private:
   TriId add_tri(NodeId a, NodeId b, NodeId c, uint8_t orient);
