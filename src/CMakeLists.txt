@@ -21,6 +21,14 @@ add_library(salient_decoder
 target_include_directories(salient_decoder
   PUBLIC ${PROJECT_SOURCE_DIR}/include
   PRIVATE ${PROJECT_SOURCE_DIR}/src)
+# The decoder's cache hints (Complex::prefetch_*) are loops that do nothing but prefetch. Under
+# the C++ forward-progress rule (-ffinite-loops, on by default) GCC 12 deletes such loops
+# whenever it sees their whole body, and silently lost a tenth of the decoder's speed.
+include(CheckCXXCompilerFlag)
+check_cxx_compiler_flag(-fno-finite-loops SALIENT_HAVE_NO_FINITE_LOOPS)
+if(SALIENT_HAVE_NO_FINITE_LOOPS)
+  target_compile_options(salient_decoder PRIVATE -fno-finite-loops)
+endif()
 add_library(salient::decoder ALIAS salient_decoder)
 
 # --- salient::encoder: everything the encoder adds.

@@ -19,6 +19,7 @@ endfunction()
 
 # Each test file is listed by its owner; keep one line per executable.
 salient_test(entropy_test entropy_test.cpp)
+salient_test(core_test core_test.cpp)
 add_test(NAME cli_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:salient>)
 salient_test(io_test io_test.cpp io_ply_test.cpp io_fuzz_test.cpp)
 salient_test(samples_test samples_test.cpp)

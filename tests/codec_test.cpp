@@ -1,5 +1,6 @@
 // Round trips and prefix decoding of the core codec, always compared with the input.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -12,6 +13,7 @@
 #include "salient/decoder.h"
 #include "salient/encoder.h"
 #include "salient/io.h"
+#include "salient/samples.h"
 #include "test_meshes.h"
 
 namespace salient {
@@ -64,6 +66,43 @@ TEST(Codec, EveryPrefixOfSmallStreams) {
 }
 
 TEST(Codec, SampledPrefixesOfLargerStream) { expect_prefixes_valid(testing::sphere_mesh(5), bits_params(14), 97); }
+
+// The CLI writes a decoded level of detail straight from the decoder (DecodeResult::source,
+// write_ply_file): the file must hold exactly the bytes of write_ply of the decoded Mesh, for
+// prefixes (triangles seen both ways) and with attributes, across the writer's 1 MiB blocks.
+TEST(Codec, DecodedSourceWritesTheMeshBytes) {
+  const std::string dir = ::testing::TempDir() + "salient_source_" + std::to_string(::getpid());
+  std::filesystem::create_directories(dir);
+  const std::string path = dir + "/lod.ply";
+  for (const Mesh& m : {make_sample(SampleKind::kPainted, 30000), make_sample(SampleKind::kSphere, 60000),
+                         testing::nonmanifold_fan()}) {
+    Expected<EncodeResult> enc = encode(m, StreamParams{});
+    ASSERT_TRUE(enc) << enc.status().to_string();
+    Expected<StreamHeader> header = read_header(enc->bytes);
+    ASSERT_TRUE(header);
+    const uint64_t payload = enc->bytes.size() - header->header_bytes;
+    for (const uint64_t bytes : {header->header_bytes + payload / 3, header->header_bytes + payload}) {
+      DecodeOptions options;
+      options.max_bytes = bytes;
+      Expected<DecodeResult> with_mesh = decode(enc->bytes, options);
+      options.build_mesh = false;
+      Expected<DecodeResult> with_source = decode(enc->bytes, options);
+      ASSERT_TRUE(with_mesh) << with_mesh.status().to_string();
+      ASSERT_TRUE(with_source) << with_source.status().to_string();
+      ASSERT_TRUE(with_source->source);
+      EXPECT_TRUE(with_source->mesh.positions.empty());
+      EXPECT_EQ(with_source->source->vertex_count(), with_mesh->mesh.vertex_count());
+      EXPECT_EQ(with_source->source->triangle_count(), with_mesh->mesh.triangles.size());
+      for (PlyEncoding e : {PlyEncoding::kBinaryLittleEndian, PlyEncoding::kAscii}) {
+        ASSERT_TRUE(write_ply_file(path, *with_source->source, e));
+        Expected<std::vector<uint8_t>> file = read_file(path);
+        ASSERT_TRUE(file);
+        EXPECT_TRUE(*file == write_ply(with_mesh->mesh, e)) << bytes << " bytes, encoding " << static_cast<int>(e);
+      }
+    }
+  }
+  std::filesystem::remove_all(dir);
+}
 
 TEST(Codec, StreamingFeedMatchesWholeDecode) {
   const Mesh m = testing::sphere_mesh(4);

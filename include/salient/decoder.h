@@ -45,6 +45,9 @@ class ProgressiveDecoder {
   /// The current level of detail: one vertex per non-empty cell at its centre, the triangles
   /// of the current complex (a triangle seen with both orientations is written twice).
   Mesh current_mesh() const;
+  /// The same level of detail, read straight from the decoder's state (no copy); valid while
+  /// this decoder lives and is not fed.
+  std::unique_ptr<MeshSource> current_source() const;
 
  private:
   struct State;
@@ -55,11 +58,15 @@ struct DecodeOptions {
   uint64_t max_bytes = UINT64_MAX;   // use only this prefix of the input
   uint64_t max_events = UINT64_MAX;  // stop after this many events
   bool track_cost = true;            // fill DecodeResult::cost (a little slower)
+  bool build_mesh = true;            // fill DecodeResult::mesh; if not, DecodeResult::source
   DecoderLimits limits;
 };
 
 struct DecodeResult {
-  Mesh mesh;
+  Mesh mesh;  // empty unless DecodeOptions::build_mesh
+  /// Unless DecodeOptions::build_mesh: the level of detail as a MeshSource (write_ply_file
+  /// writes it without a Mesh copy), which holds the decoder's state.
+  std::shared_ptr<const MeshSource> source;
   StreamHeader header;
   uint64_t events = 0;
   uint64_t bytes_used = 0;

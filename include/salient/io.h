@@ -70,6 +70,11 @@ enum class PlyEncoding : uint8_t { kBinaryLittleEndian, kAscii };
 std::vector<uint8_t> write_ply(const Mesh& mesh, PlyEncoding encoding = PlyEncoding::kBinaryLittleEndian,
                                bool double_positions = false);
 
+/// The same bytes as write_ply, streamed into `path` atomically (as write_file_atomic) in
+/// blocks: the whole file is never held in memory.
+Status write_ply_file(const std::string& path, const MeshSource& mesh,
+                      PlyEncoding encoding = PlyEncoding::kBinaryLittleEndian, bool double_positions = false);
+
 /// Writes `bytes` to `path` atomically: a temporary file in the same folder, then rename, so a
 /// failure never leaves a partial output file behind.
 Status write_file_atomic(const std::string& path, const std::vector<uint8_t>& bytes);

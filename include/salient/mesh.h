@@ -2,7 +2,9 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -33,6 +35,25 @@ struct Mesh {
 
   size_t vertex_count() const { return positions.size(); }
   const VertexAttribute* find_attribute(const std::string& name) const;
+};
+
+/// A mesh handed out block by block, for writers that stream it to a file (write_ply_file).
+/// A decoded level of detail is written this way straight from the decoder's state: building a
+/// Mesh of it, then the file's bytes, was a third of a 1M-vertex decode's memory and a tenth of
+/// its time. The blocks together are exactly the Mesh the source stands for.
+class MeshSource {
+ public:
+  virtual ~MeshSource() = default;
+  virtual size_t vertex_count() const = 0;
+  virtual size_t triangle_count() const = 0;
+  /// The per-vertex attributes, whole (vertex_count() values each).
+  virtual const std::vector<VertexAttribute>& attributes() const = 0;
+  /// Positions of the vertices first, first + 1, ..., first + out.size() - 1; requires
+  /// first + out.size() <= vertex_count().
+  virtual void positions(size_t first, std::span<Position> out) const = 0;
+  /// The next triangles in order into `out` (at least 2 long), from `cursor`, an opaque place
+  /// that starts at 0 and that this advances; returns how many it wrote, 0 once all are out.
+  virtual size_t triangles(size_t& cursor, std::span<Triangle> out) const = 0;
 };
 
 /// Checks indices are in range, attribute lengths match, coordinates are finite.

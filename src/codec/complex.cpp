@@ -2,34 +2,35 @@
 
 #include <algorithm>
 #include <cassert>
+#include <cstdint>
 
 namespace salient::codec {
 
 void Complex::reset(const kdtree::Box& root, uint32_t count, const std::vector<uint64_t>& root_sums) {
   nodes_.clear();
+  marks_.clear();
   cells_.clear();
   tris_.clear();
   sums_.clear();
   stride_ = root_sums.size();
   edges_ = 0;
+  // A centre coordinate in 2x units is lo + hi <= 2 * the root's extent (at most 2^31).
+  const uint64_t extent = std::max({root.hi[0], root.hi[1], root.hi[2]});
+  const uint64_t square = 4 * extent * extent;
+  exact_sum_count_ = square == 0 ? SIZE_MAX : static_cast<size_t>(((uint64_t{1} << 53) - 1) / square);
   if (count == 0) return;
   nodes_.emplace_back();
+  marks_.push_back(0);
   cells_.push_back({root, count});
   sums_.assign(root_sums.begin(), root_sums.end());
 }
 
 void Complex::reserve(size_t nodes, size_t tris) {
   nodes_.reserve(nodes);
+  marks_.reserve(nodes);
   cells_.reserve(nodes);
   sums_.reserve(nodes * stride_);
   tris_.reserve(tris);
-}
-
-std::array<NodeId, 2> Complex::others(TriId t, NodeId c) const {
-  const auto& v = tris_[t.value].v;
-  if (v[0] == c) return {v[1], v[2]};
-  if (v[1] == c) return {v[2], v[0]};
-  return {v[0], v[1]};
 }
 
 TriId Complex::add_tri(NodeId a, NodeId b, NodeId c, uint8_t orient) {
@@ -50,6 +51,7 @@ void replace_in(List& list, NodeId from, NodeId to) {
 NodeId Complex::apply_split(NodeId c, const SplitDecisions& d, uint8_t history) {
   const NodeId c2(static_cast<uint32_t>(nodes_.size()));
   nodes_.emplace_back();
+  marks_.push_back(0);
   cells_[c.value] = {d.box1, d.n1, history};
   cells_.push_back({d.box2, d.n2, history});
   // The second child's sums follow from the parent's (docs/FORMAT.md §5.5).
@@ -61,30 +63,35 @@ NodeId Complex::apply_split(NodeId c, const SplitDecisions& d, uint8_t history) 
   Node& p = nodes_[c.value];
   Node& q = nodes_.back();
 
-  // Edges: cx becomes c1x, c2x or both.
-  // Work on copies in reused scratch buffers: the node's own lists keep their capacity, so a
-  // split allocates only for growth (allocation dominated the decoder's profile otherwise).
-  std::vector<NodeId>& old_nbrs = scratch_nbrs_;
-  old_nbrs.assign(p.nbrs.begin(), p.nbrs.end());
-  p.nbrs.clear();
-  // The new node's lists are sized once, with room for the splits of its neighbours to come.
+  // Edges: cx becomes c1x, c2x or both. The parent's lists are filtered in place (the first
+  // child keeps a subsequence of them): no copies, and a split allocates only for growth.
+  // A list of the new node that will not fit inline is sized once, with room for the splits of
+  // its neighbours to come; one that fits stays inline (reserving that room for it too meant a
+  // heap block for every list of 7 or 8: 0.4 mallocs per vertex).
   size_t q_nbrs = d.e12 ? 1 : 0, q_tris = 0;
   for (uint8_t s : d.nbr_state) q_nbrs += (s & 2) != 0;
   for (size_t j = 0; j < d.new_tri.size(); ++j) q_tris += d.new_tri[j] != kNone;
   for (uint8_t o : d.child2) q_tris += o != kNone;
-  q.nbrs.reserve(q_nbrs + 2);
-  q.tris.reserve(q_tris + 2);
-  for (size_t j = 0; j < old_nbrs.size(); ++j) {
-    const NodeId x = old_nbrs[j];
+  if (q_nbrs > kInlineEntries) q.nbrs.reserve(q_nbrs + 2);
+  if (q_tris > kInlineEntries) q.tris.reserve(q_tris + 2);
+  // The neighbours that get a new triangle c1 c2 x, in neighbour order, for after the images.
+  std::vector<NodeId>& fans = fans_;
+  fans.clear();
+  const size_t k = p.nbrs.size();
+  size_t kept = 0;
+  for (size_t j = 0; j < k; ++j) {
+    const NodeId x = p.nbrs[j];
     const uint8_t s = d.nbr_state[j];
-    if (s & 1) p.nbrs.push_back(x);
+    if (s & 1) p.nbrs[kept++] = x;
     if (s & 2) q.nbrs.push_back(x);
     if (s == 2) replace_in(nodes_[x.value].nbrs, c, c2);
     if (s == 3) {
       nodes_[x.value].nbrs.push_back(c2);
       ++edges_;
     }
+    if (d.new_tri[j] != kNone) fans.push_back(x);
   }
+  p.nbrs.resize(kept);
   if (d.e12) {
     p.nbrs.push_back(c2);
     q.nbrs.push_back(c);
@@ -92,15 +99,14 @@ NodeId Complex::apply_split(NodeId c, const SplitDecisions& d, uint8_t history) 
   }
 
   // Triangles cxy become c1xy, c2xy or both; the child-1 image keeps the record.
-  std::vector<TriId>& old_tris = scratch_tris_;
-  old_tris.assign(p.tris.begin(), p.tris.end());
-  p.tris.clear();
-  for (size_t i = 0; i < old_tris.size(); ++i) {
-    const TriId t = old_tris[i];
+  const size_t tc = p.tris.size();
+  kept = 0;
+  for (size_t i = 0; i < tc; ++i) {
+    const TriId t = p.tris[i];
     const uint8_t o1 = d.child1[i], o2 = d.child2[i];
     if (o1 != kNone) {
       tris_[t.value].orient = o1;
-      p.tris.push_back(t);
+      p.tris[kept++] = t;
       if (o2 != kNone) {
         Tri copy = tris_[t.value];
         for (auto& v : copy.v)
@@ -108,7 +114,7 @@ NodeId Complex::apply_split(NodeId c, const SplitDecisions& d, uint8_t history) 
         const TriId t2 = add_tri(copy.v[0], copy.v[1], copy.v[2], o2);
         q.tris.push_back(t2);
         for (NodeId v : copy.v)
-          if (v != c2) nodes_[v.value].tris.push_back(t2);
+          if (v != c2) nodes_[v.value].tris.push_back(t2);  // x and y, never c: p.tris is not grown here
       }
     } else {
       Tri& tr = tris_[t.value];
@@ -118,11 +124,13 @@ NodeId Complex::apply_split(NodeId c, const SplitDecisions& d, uint8_t history) 
       q.tris.push_back(t);
     }
   }
+  p.tris.resize(kept);
 
   // New triangles c1 c2 x, from edges cx that now reach both children.
-  for (size_t j = 0; j < old_nbrs.size(); ++j) {
+  size_t f = 0;
+  for (size_t j = 0; j < k; ++j) {
     if (d.new_tri[j] == kNone) continue;
-    const NodeId x = old_nbrs[j];
+    const NodeId x = fans[f++];
     const TriId t = add_tri(c, c2, x, d.new_tri[j]);
     p.tris.push_back(t);
     q.tris.push_back(t);

@@ -7,6 +7,7 @@
 // and appends a node for the second. Edges and triangles are never removed by a split.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -36,10 +37,11 @@ struct Cell {
   uint8_t history = kdtree::kNoAxisHistory;  // axes of the last two cuts (kdtree::next_axis_history)
 };
 
+inline constexpr uint32_t kInlineEntries = 8;  // per adjacency list, inside the node
+
 struct Node {
-  SmallVector<NodeId, 8> nbrs;  // edges, each stored at both ends
-  SmallVector<TriId, 8> tris;   // incident triangles
-  uint32_t mark = 0;          // scratch for the event being coded; 0 outside events
+  SmallVector<NodeId, kInlineEntries> nbrs;  // edges, each stored at both ends
+  SmallVector<TriId, kInlineEntries> tris;   // incident triangles
 };
 
 struct Tri {
@@ -57,18 +59,30 @@ struct SplitDecisions {
   std::vector<uint8_t> new_tri;      // per neighbour: Orientation of (c1, c2, x), kNone if absent
   std::vector<uint8_t> child1;       // per triangle: Orientation of its child-1 image, kNone if absent
   std::vector<uint8_t> child2;       // per triangle: Orientation of its child-2 image, kNone if absent
-  // Scratch of the event coder: neighbours adjacent around the parent (CSR by neighbour index).
-  std::vector<uint32_t> adj_start, adj, adj_fill, order, stack;
-  std::vector<uint8_t> coded, hint1, hint2;
   std::vector<uint64_t> sums1;  // per property component: the sum over the first child
+
+  // Scratch of the event coder (event_coder.h), in buffers that only grow.
+  struct Neighbour {
+    uint32_t edge_tris;     // triangles on its edge to the parent
+    uint32_t adj, fill;     // its adjacency around the parent: start in `adj`, next free place
+    uint8_t pushed, coded;  // walk of the ring
+    uint8_t hint[2];        // per child: the direction its edge runs (event_coder.h)
+  };
+  std::vector<Neighbour> nb;
+  std::vector<uint32_t> adj, stack;
   std::vector<std::array<uint32_t, 2>> tri_nb;  // per triangle: its other corners' neighbour indices
-  std::vector<uint32_t> edge_tris;              // per neighbour: triangles on its edge to the parent
 
   void reset(size_t nbr_count, size_t tri_count) {
-    nbr_state.assign(nbr_count, 0);
-    new_tri.assign(nbr_count, kNone);
-    child1.assign(tri_count, kNone);
-    child2.assign(tri_count, kNone);
+    // resize() then a fill: assign() was an out-of-line call each, on every split.
+    static_assert(kNone == 0);
+    nbr_state.resize(nbr_count);
+    new_tri.resize(nbr_count);
+    child1.resize(tri_count);
+    child2.resize(tri_count);
+    std::fill_n(nbr_state.data(), nbr_count, uint8_t{0});
+    std::fill_n(new_tri.data(), nbr_count, uint8_t{kNone});
+    std::fill_n(child1.data(), tri_count, uint8_t{kNone});
+    std::fill_n(child2.data(), tri_count, uint8_t{kNone});
     e12 = false;
   }
 };
@@ -82,6 +96,10 @@ class Complex {
   /// touched every page again and again (page faults were 15% of a 1M-vertex decode).
   void reserve(size_t nodes, size_t tris);
 
+  /// Up to this many neighbours, sums of their centre coordinates (2x units) and of their
+  /// squares stay below 2^53: summed as integers they are exactly the double sums.
+  size_t exact_sum_count() const { return exact_sum_count_; }
+
   /// Property component sums of a node's vertices (property_stride() values).
   const uint64_t* sums(NodeId id) const { return sums_.data() + id.value * stride_; }
   size_t property_stride() const { return stride_; }
@@ -91,27 +109,51 @@ class Complex {
   uint64_t edge_count() const { return edges_; }
   Node& node(NodeId id) { return nodes_[id.value]; }
   const Node& node(NodeId id) const { return nodes_[id.value]; }
+  /// Scratch of the event being coded, 0 outside events. Apart from the nodes, which it would
+  /// grow past 80 bytes (two cache lines).
+  uint32_t& mark(NodeId id) { return marks_[id.value]; }
   Cell& cell(NodeId id) { return cells_[id.value]; }
   const Cell& cell(NodeId id) const { return cells_[id.value]; }
   const BigVector<Cell>& cells() const { return cells_; }
   const Tri& tri(TriId id) const { return tris_[id.value]; }
   const BigVector<Tri>& tris() const { return tris_; }
 
-  /// Cache hints for an event a few places ahead, in three stages (node, then its neighbour
-  /// list, then the neighbours' cells) so that no stage waits on memory. Events follow the
-  /// kd-tree order but neighbours sit anywhere in memory: without this the decoder spends
-  /// much of its time waiting for neighbour cells.
+  /// Cache hints for an event a few places ahead, in three stages (node and cell, then its
+  /// adjacency lists, then the neighbours' cells, and for a cell that may split its triangles
+  /// and its neighbours' nodes) so that no stage waits on memory. Events follow the kd-tree
+  /// order but neighbours sit anywhere in memory: without this the decoder spends much of its
+  /// time waiting for neighbour cells. (These loops only prefetch: see src/CMakeLists.txt.)
   void prefetch_node(NodeId c) const {
+    // Both ends: a node spans two cache lines, and its lists' headers and inline entries sit in
+    // either.
     __builtin_prefetch(&nodes_[c.value]);
+    __builtin_prefetch(reinterpret_cast<const char*>(&nodes_[c.value] + 1) - 1);
     __builtin_prefetch(&cells_[c.value]);
   }
-  void prefetch_neighbour_list(NodeId c) const { __builtin_prefetch(nodes_[c.value].nbrs.data()); }
+  void prefetch_neighbour_list(NodeId c) const {
+    __builtin_prefetch(nodes_[c.value].nbrs.data());
+    __builtin_prefetch(nodes_[c.value].tris.data());
+  }
+  /// Only a cell of two or more vertices can split in two, which reads its triangles (scattered
+  /// over the triangle array): those are fetched for such cells alone, a tenth of the events.
   void prefetch_neighbour_cells(NodeId c) const {
-    for (NodeId x : nodes_[c.value].nbrs) __builtin_prefetch(&cells_[x.value]);
+    const Node& n = nodes_[c.value];
+    for (NodeId x : n.nbrs) __builtin_prefetch(&cells_[x.value]);
+    if (cells_[c.value].count < 2) return;
+    for (TriId t : n.tris) __builtin_prefetch(&tris_[t.value]);
+    for (NodeId x : n.nbrs) {
+      __builtin_prefetch(&nodes_[x.value], 1);
+      __builtin_prefetch(reinterpret_cast<const char*>(&nodes_[x.value] + 1) - 1, 1);
+    }
   }
 
   /// The two vertices of triangle t other than c, in the stored cyclic order after c.
-  std::array<NodeId, 2> others(TriId t, NodeId c) const;
+  std::array<NodeId, 2> others(TriId t, NodeId c) const {
+    const auto& v = tris_[t.value].v;
+    if (v[0] == c) return {v[1], v[2]};
+    if (v[1] == c) return {v[2], v[0]};
+    return {v[0], v[1]};
+  }
 
   /// Applies a two-child split of `c`; returns the new node (the second child). Both children
   /// take `history` as their axis history.
@@ -121,13 +163,14 @@ class Complex {
   TriId add_tri(NodeId a, NodeId b, NodeId c, uint8_t orient);
 
   BigVector<Node> nodes_;
+  BigVector<uint32_t> marks_;
   BigVector<Cell> cells_;
   BigVector<Tri> tris_;
   uint64_t edges_ = 0;
+  size_t exact_sum_count_ = 0;
   BigVector<uint64_t> sums_;
   size_t stride_ = 0;
-  std::vector<NodeId> scratch_nbrs_;
-  std::vector<TriId> scratch_tris_;
+  std::vector<NodeId> fans_;  // scratch of apply_split
 };
 
 }  // namespace salient::codec

@@ -59,10 +59,16 @@ struct ProgressiveDecoder::State {
   CostReport cost;
 
   Status run();
-  Status decode_event(codec::NodeId c, DecodeIO& io);
+  /// False, with `error` set, if the stream is corrupt. (A bool, not a Status: this runs once
+  /// per event, and a Status, with its string, is built and tested each time.)
+  bool decode_event(codec::NodeId c, DecodeIO& io);
   Status fail_corrupt(const std::string& why) {
     error = Status(StatusCode::kCorruptData, why, static_cast<int64_t>(header.header_bytes + dec.position()));
     return error;
+  }
+  bool corrupt(const char* why) {
+    (void)fail_corrupt(why);
+    return false;
   }
 };
 
@@ -88,6 +94,10 @@ void ProgressiveDecoder::set_cost_tracking(bool on) { state_->dec.set_cost_track
 Mesh ProgressiveDecoder::current_mesh() const {
   if (!state_->has_header) return {};
   return codec::lod_mesh(state_->cx, state_->header);
+}
+
+std::unique_ptr<MeshSource> ProgressiveDecoder::current_source() const {
+  return std::make_unique<codec::LodSource>(state_->cx, state_->header);
 }
 
 Status ProgressiveDecoder::feed(std::span<const uint8_t> bytes) {
@@ -157,12 +167,12 @@ Status ProgressiveDecoder::State::run() {
     if (const codec::NodeId a = order.ahead(6); a.valid()) cx.prefetch_neighbour_list(a);
     if (const codec::NodeId a = order.ahead(3); a.valid()) cx.prefetch_neighbour_cells(a);
     if (final_data) {
-      SALIENT_RETURN_IF_ERROR(decode_event(c, io));
+      if (!decode_event(c, io)) return error;
       if (dec.overrun()) return fail_corrupt("stream ends inside an event");
     } else {
       const entropy::RangeDecoder::Checkpoint checkpoint = dec.save();
       undo.clear();
-      SALIENT_RETURN_IF_ERROR(decode_event(c, io));
+      if (!decode_event(c, io)) return error;
       if (dec.overrun()) {
         // The event needs bytes that have not arrived: undo it and wait (transactional events).
         dec.restore(checkpoint);
@@ -178,57 +188,66 @@ Status ProgressiveDecoder::State::run() {
   return Status::ok();
 }
 
-Status ProgressiveDecoder::State::decode_event(codec::NodeId c, DecodeIO& io) {
+bool ProgressiveDecoder::State::decode_event(codec::NodeId c, DecodeIO& io) {
   // Decisions are collected first and applied only when the event is whole and valid.
   codec::Cell& p = cx.cell(c);
   const uint32_t n = p.count;
   uint32_t n1;
   kdtree::Cut cut{-1, 0};
-  if (p.box.is_unit()) {
+  const bool unit = p.box.is_unit();
+  if (unit) {
     n1 = 1;  // a virtual split peels one vertex off a shared grid point
-    d.box1 = d.box2 = p.box;
   } else {
     cut = codec::code_cut(io, models.cut, header, p, 0, 0);
     n1 = codec::code_count(io, models.geometry, cx, c, cut, n, 0);
-    d.box1 = kdtree::lower_child(p.box, cut);
-    d.box2 = kdtree::upper_child(p.box, cut);
   }
-  if (dec.overrun()) return Status::ok();
-  if (io.error) return fail_corrupt(io.error);
+  if (dec.overrun()) return true;
+  if (io.error) return corrupt(io.error);
   const uint8_t history = cut.axis < 0 ? p.history : kdtree::next_axis_history(p.history, cut.axis);
   if (n1 == 0 || n1 == n) {
-    p.box = n1 == 0 ? d.box2 : d.box1;
+    if (!unit) kdtree::keep_child(p.box, cut, n1 == 0);  // (a unit cell always splits in two)
     p.history = history;
     order.done(c);
-    return Status::ok();
+    return true;
   }
+  d.box1 = unit ? p.box : kdtree::lower_child(p.box, cut);
+  d.box2 = unit ? p.box : kdtree::upper_child(p.box, cut);
   d.n1 = n1;
   d.n2 = n - n1;
   d.reset(cx.node(c).nbrs.size(), cx.node(c).tris.size());
   codec::code_connectivity(io, models, cx, c, cut.axis, d);
   if (!io.error) properties::code_properties(io, property_models, cx, c, header.properties, d);
-  if (dec.overrun()) return Status::ok();
-  if (io.error) return fail_corrupt(io.error);
+  if (dec.overrun()) return true;
+  if (io.error) return corrupt(io.error);
   size_t added_tris = 0;
   for (size_t j = 0; j < d.new_tri.size(); ++j) added_tris += d.new_tri[j] != codec::kNone;
   for (size_t i = 0; i < d.child1.size(); ++i) added_tris += d.child1[i] != codec::kNone && d.child2[i] != codec::kNone;
   if (cx.tri_count() + added_tris > header.triangle_count)
-    return fail_corrupt("more triangles than the header's triangle_count");
+    return corrupt("more triangles than the header's triangle_count");
   size_t added_edges = d.e12 ? 1 : 0;
   for (uint8_t st : d.nbr_state) added_edges += st == 3;
   if (cx.edge_count() + added_edges > 3 * header.triangle_count)
-    return fail_corrupt("more edges than the triangles allow");
+    return corrupt("more edges than the triangles allow");
   const codec::NodeId c2 = cx.apply_split(c, d, history);
   order.done(c, c2);
-  return Status::ok();
+  return true;
 }
 
 Expected<StreamHeader> read_header(std::span<const uint8_t> bytes, const DecoderLimits& limits) {
   return bitstream::parse_header(bytes, limits);
 }
 
+namespace {
+/// A decoder and the source reading its state, kept alive together by DecodeResult::source.
+struct DecodedSource {
+  std::unique_ptr<ProgressiveDecoder> decoder;
+  std::unique_ptr<MeshSource> source;  // destroyed first
+};
+}  // namespace
+
 Expected<DecodeResult> decode(std::span<const uint8_t> bytes, const DecodeOptions& options) {
-  ProgressiveDecoder decoder(options.limits);
+  auto owned = std::make_unique<ProgressiveDecoder>(options.limits);
+  ProgressiveDecoder& decoder = *owned;
   decoder.set_event_limit(options.max_events);
   decoder.set_cost_tracking(options.track_cost);
   const size_t used = static_cast<size_t>(std::min<uint64_t>(bytes.size(), options.max_bytes));
@@ -240,7 +259,14 @@ Expected<DecodeResult> decode(std::span<const uint8_t> bytes, const DecodeOption
   r.bytes_used = decoder.bytes_consumed();
   r.complete = decoder.complete();
   r.cost = decoder.cost();
-  r.mesh = decoder.current_mesh();
+  if (options.build_mesh) {
+    r.mesh = decoder.current_mesh();
+  } else {
+    auto both = std::make_shared<DecodedSource>();
+    both->source = decoder.current_source();
+    both->decoder = std::move(owned);
+    r.source = std::shared_ptr<const MeshSource>(both, both->source.get());  // shares ownership of both
+  }
   return r;
 }
 

@@ -226,7 +226,7 @@ uint64_t KdEncoder::run(entropy::RangeEncoder& enc, uint64_t max_events, bool pr
     const auto n1 = static_cast<uint32_t>(mid - first);
     code_count(io, models_.geometry, cx_, c, cut, n, n1);
     if (n1 == 0 || n1 == n) {
-      p.box = n1 == 0 ? kdtree::upper_child(p.box, cut) : kdtree::lower_child(p.box, cut);
+      kdtree::keep_child(p.box, cut, n1 == 0);
       p.history = history;
       order_.done(c);
       continue;
@@ -284,7 +284,7 @@ void KdEncoder::split_connectivity(entropy::RangeEncoder& enc, NodeId c, const k
 void KdEncoder::derive_truth(NodeId c, NodeId c2, uint32_t begin, uint32_t end) {
   // Every image of an input face that touches the two children says which preimages exist.
   const Node& p = cx_.node(c);
-  for (size_t j = 0; j < p.nbrs.size(); ++j) cx_.node(p.nbrs[j]).mark = static_cast<uint32_t>(j + 1);
+  for (size_t j = 0; j < p.nbrs.size(); ++j) cx_.mark(p.nbrs[j]) = static_cast<uint32_t>(j + 1);
   tri_index_.clear();
   for (size_t i = 0; i < p.tris.size(); ++i) {
     const auto xy = cx_.others(p.tris[i], c);
@@ -304,7 +304,7 @@ void KdEncoder::derive_truth(NodeId c, NodeId c2, uint32_t begin, uint32_t end) 
           d_.e12 = true;
         } else if (cu || cw) {
           const NodeId x = cu ? w : u;
-          d_.nbr_state[cx_.node(x).mark - 1] |= static_cast<uint8_t>(cu ? cu : cw);
+          d_.nbr_state[cx_.mark(x) - 1] |= static_cast<uint8_t>(cu ? cu : cw);
         }
       }
       if (img[0] == img[1] || img[1] == img[2] || img[0] == img[2]) continue;
@@ -314,7 +314,7 @@ void KdEncoder::derive_truth(NodeId c, NodeId c2, uint32_t begin, uint32_t end) 
         for (NodeId u : img)
           if (!child_of(u)) x = u;
         const uint8_t o = same_cycle({c, c2, x}, img) ? kSame : kFlipped;
-        d_.new_tri[cx_.node(x).mark - 1] |= o;
+        d_.new_tri[cx_.mark(x) - 1] |= o;
       } else {
         NodeId ci, x, y;
         for (int a = 0; a < 3; ++a)
@@ -332,7 +332,7 @@ void KdEncoder::derive_truth(NodeId c, NodeId c2, uint32_t begin, uint32_t end) 
       }
     }
   }
-  for (NodeId x : p.nbrs) cx_.node(x).mark = 0;
+  for (NodeId x : p.nbrs) cx_.mark(x) = 0;
 }
 
 Mesh KdEncoder::image_mesh() const {

@@ -19,6 +19,10 @@
 #include "kdtree/data_cut.h"
 #include "salient/stream_info.h"
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace salient::codec {
 
 /// Offset of the mean neighbour centre from the cut, in units of the cell's half-size; `has`
@@ -33,16 +37,39 @@ inline double neighbour_offset(const Complex& cx, NodeId c, const kdtree::Cut& c
   spread2 = 0;
   if (!has) return 0;
   double sum = 0, sum2 = 0;
-  for (NodeId x : p.nbrs) {
-    const auto v = static_cast<double>(cx.cell(x).box.center2(cut.axis));
-    sum += v;
-    sum2 += v * v;
+  if (p.nbrs.size() <= cx.exact_sum_count()) {
+    // The same sums in integers (exact, see exact_sum_count): no conversion per neighbour, and
+    // the additions' chain is not the floating-point latency that held up every event.
+    uint64_t isum = 0, isum2 = 0;
+    for (NodeId x : p.nbrs) {
+      const auto v = static_cast<uint64_t>(cx.cell(x).box.center2(cut.axis));
+      isum += v;
+      isum2 += v * v;
+    }
+    sum = static_cast<double>(isum);
+    sum2 = static_cast<double>(isum2);
+  } else {
+    for (NodeId x : p.nbrs) {
+      const auto v = static_cast<double>(cx.cell(x).box.center2(cut.axis));
+      sum += v;
+      sum2 += v * v;
+    }
   }
   const double k = static_cast<double>(p.nbrs.size());
   const double mean = sum / k;
-  const double half = cx.cell(c).box.size(cut.axis);
-  spread2 = std::max(0.0, sum2 / k - mean * mean) / (half * half);
-  return (mean - 2.0 * cut.position) / half;
+  const uint32_t size = cx.cell(c).box.size(cut.axis);
+  const double half = size;
+  const double variance = std::max(0.0, sum2 / k - mean * mean);
+  const double offset = mean - 2.0 * cut.position;
+  if ((size & (size - 1)) == 0) {
+    // A power of two (every cell of middle cuts): dividing by it is multiplying by its exact
+    // reciprocal, the same result without two divisions' latency at the end of each event.
+    const double inverse = std::bit_cast<double>(uint64_t{1023u - std::countr_zero(size)} << 52);  // 2^-j
+    spread2 = variance * (inverse * inverse);
+    return offset * inverse;
+  }
+  spread2 = variance / (half * half);
+  return offset / half;
 }
 
 /// The deviation bucketed at {0.5, 1, 2}, from the variance.
@@ -139,14 +166,54 @@ inline std::array<std::array<double, 3>, 3> tri_positions(const Complex& cx, con
 }
 
 /// Orientation of a child image (child, xy[0], xy[1]) predicted from the directions already
-/// known on its edges to xy[0] and xy[1] (`hint`: 1 child -> x, 2 x -> child): a consistently
+/// known on its edges to xy[0] and xy[1] (`hint[side]`: 1 child -> x, 2 x -> child): a consistently
 /// oriented neighbour runs a shared edge the other way. 0: no prediction, 1 kSame, 2 kFlipped.
-inline int hint_prediction(const std::vector<uint8_t>& hint, uint32_t ia, uint32_t ib) {
+inline int hint_prediction(const SplitDecisions::Neighbour* nb, int side, uint32_t ia, uint32_t ib) {
   // kSame runs child -> x (neighbour ia) and y (neighbour ib) -> child.
-  const uint8_t h0 = hint[ia], h1 = hint[ib];
+  const uint8_t h0 = nb[ia].hint[side], h1 = nb[ib].hint[side];
   if (h0 != 0) return h0 == 1 ? 2 : 1;
   if (h1 != 0) return h1 == 2 ? 2 : 1;
   return 0;
+}
+
+/// `n` entries of a scratch buffer that only grows: resizing to the exact size per event, with
+/// its call and fill, cost as much as the loops over the star.
+template <typename T>
+T* scratch(std::vector<T>& v, size_t n) {
+  if (v.size() < n) v.resize(n);
+  return v.data();
+}
+
+/// Up to this many neighbours a corner's neighbour index is found by searching the list, which
+/// is in cache; larger stars mark their neighbours (Complex::mark) instead, to stay linear.
+inline constexpr size_t kSearchMax = 16;
+
+/// The last places of xy[0] and xy[1] among the k <= kSearchMax entries of `list` (~0 where
+/// absent), without branches: where a match falls is unpredictable. With SSE2 a list of up to
+/// kInlineEntries (whose storage always holds that many) is compared four entries at a time.
+inline void last_places(const NodeId* list, size_t k, const std::array<NodeId, 2>& xy, uint32_t& a, uint32_t& b) {
+#if defined(__SSE2__)
+  static_assert(kInlineEntries == 8 && sizeof(NodeId) == 4);
+  if (k <= kInlineEntries) {
+    const auto* v = reinterpret_cast<const __m128i*>(list);
+    const __m128i lo = _mm_loadu_si128(v), hi = _mm_loadu_si128(v + 1);
+    const unsigned valid = (1u << k) - 1;
+    auto place = [&](NodeId x) {
+      const __m128i w = _mm_set1_epi32(static_cast<int>(x.value));
+      const unsigned mask = (static_cast<unsigned>(_mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(lo, w)))) |
+                             static_cast<unsigned>(_mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(hi, w)))) << 4) &
+                            valid;
+      return mask == 0 ? ~uint32_t{0} : static_cast<uint32_t>(31 - std::countl_zero(mask));
+    };
+    a = place(xy[0]);
+    b = place(xy[1]);
+    return;
+  }
+#endif
+  for (uint32_t j = 0; j < k; ++j) {
+    a = list[j] == xy[0] ? j : a;
+    b = list[j] == xy[1] ? j : b;
+  }
 }
 
 }  // namespace detail
@@ -158,19 +225,47 @@ template <typename IO>
 void code_connectivity(IO& io, SplitModels& models, Complex& cx, NodeId c, int axis, SplitDecisions& d) {
   ConnectivityModels& m = models.connectivity;
   const Node& p = cx.node(c);
-  const size_t k = p.nbrs.size();
+  const size_t k = p.nbrs.size(), tc = p.tris.size();
+  const NodeId* nbrs = p.nbrs.data();
+  const TriId* tris = p.tris.data();
+  // Raw pointers: a store through a uint8_t may alias anything, so through the vectors every
+  // store made the compiler reload every vector's data pointer.
+  uint8_t* nbr_state = d.nbr_state.data();
+  uint8_t* new_tri = d.new_tri.data();
+  uint8_t* child1 = d.child1.data();
+  uint8_t* child2 = d.child2.data();
+  SplitDecisions::Neighbour* nb = detail::scratch(d.nb, k);
+  std::fill_n(nb, k, SplitDecisions::Neighbour{});
 
-  // Scratch: mark = neighbour index + 1; per triangle the neighbour indices of its other two
-  // corners (in stored cyclic order after c), and per neighbour the triangles on its edge.
-  for (size_t j = 0; j < k; ++j) cx.node(p.nbrs[j]).mark = static_cast<uint32_t>(j + 1);
-  d.tri_nb.resize(p.tris.size());
-  d.edge_tris.assign(k, 0);
-  for (size_t i = 0; i < p.tris.size(); ++i) {
-    const auto xy = cx.others(p.tris[i], c);
-    const uint32_t a = cx.node(xy[0]).mark - 1, b = cx.node(xy[1]).mark - 1;
-    d.tri_nb[i] = {a, b};
-    ++d.edge_tris[a];
-    ++d.edge_tris[b];
+  // Per triangle the neighbour indices of its other two corners (in stored cyclic order after
+  // c), and per neighbour the number of triangles on its edge. The index of a corner is the
+  // last place it takes in the neighbour list: found by a search without branches (where the
+  // match falls is unpredictable), or for large stars by marks (index + 1).
+  std::array<uint32_t, 2>* tri_nb = detail::scratch(d.tri_nb, tc);
+  const bool marks = k > detail::kSearchMax;
+  if (marks)
+    for (size_t j = 0; j < k; ++j) cx.mark(nbrs[j]) = static_cast<uint32_t>(j + 1);
+  bool consistent = true;
+  for (size_t i = 0; i < tc && consistent; ++i) {
+    const auto xy = cx.others(tris[i], c);
+    uint32_t a = ~uint32_t{0}, b = ~uint32_t{0};
+    if (marks) {
+      a = cx.mark(xy[0]) - 1;
+      b = cx.mark(xy[1]) - 1;
+    } else {
+      detail::last_places(nbrs, k, xy, a, b);
+    }
+    consistent = a < k && b < k;  // every corner is a neighbour: apply_split keeps it so
+    if (!consistent) break;
+    tri_nb[i] = {a, b};
+    ++nb[a].edge_tris;
+    ++nb[b].edge_tris;
+  }
+  if (marks)
+    for (size_t j = 0; j < k; ++j) cx.mark(nbrs[j]) = 0;
+  if (!consistent) {
+    io.fail("a triangle corner that is not a neighbour");
+    return;
   }
 
   const kdtree::Box& box = cx.cell(c).box;
@@ -185,65 +280,62 @@ void code_connectivity(IO& io, SplitModels& models, Complex& cx, NodeId c, int a
 
   // Neighbours that share a triangle with c are adjacent around c; a vertex split cuts that
   // ring into two arcs, so the states of adjacent neighbours already coded predict this one.
-  d.adj_start.assign(k + 1, 0);
-  for (const auto& ab : d.tri_nb) {
-    ++d.adj_start[ab[0] + 1];
-    ++d.adj_start[ab[1] + 1];
+  // Adjacency in CSR form: neighbour j's list, from nb[j].adj, holds in triangle order the
+  // other corner of each of its edge_tris triangles.
+  uint32_t fill = 0;
+  for (size_t j = 0; j < k; ++j) {
+    nb[j].adj = fill;
+    nb[j].fill = fill;
+    fill += nb[j].edge_tris;
   }
-  for (size_t j = 0; j < k; ++j) d.adj_start[j + 1] += d.adj_start[j];
-  d.adj.resize(d.adj_start[k]);
-  {
-    std::vector<uint32_t>& fill = d.adj_fill;
-    fill.assign(d.adj_start.begin(), d.adj_start.end() - 1);
-    for (const auto& [a, b] : d.tri_nb) {
-      d.adj[fill[a]++] = b;
-      d.adj[fill[b]++] = a;
-    }
+  uint32_t* adj = detail::scratch(d.adj, fill);
+  for (size_t i = 0; i < tc; ++i) {
+    const auto [a, b] = tri_nb[i];
+    adj[nb[a].fill++] = b;
+    adj[nb[b].fill++] = a;
   }
   // Code the neighbours walking the ring (depth first over adjacency), so that each one but
-  // the first of a ring follows one already coded.
-  d.order.clear();
-  d.coded.assign(k, 0);
+  // the first of a ring follows one already coded. A neighbour is coded when it leaves the
+  // stack: the ones coded before it are those popped before it. Each is pushed once, so the
+  // stack holds at most k (plus the place written, without a branch, for a push not made).
+  uint32_t* stack = detail::scratch(d.stack, k + 1);
   for (size_t start = 0; start < k; ++start) {
-    if (d.coded[start]) continue;
-    d.stack.assign(1, static_cast<uint32_t>(start));
-    d.coded[start] = 1;
-    while (!d.stack.empty()) {
-      const uint32_t j = d.stack.back();
-      d.stack.pop_back();
-      d.order.push_back(j);
-      for (uint32_t e = d.adj_start[j]; e < d.adj_start[j + 1]; ++e)
-        if (!d.coded[d.adj[e]]) {
-          d.coded[d.adj[e]] = 1;
-          d.stack.push_back(d.adj[e]);
-        }
+    if (nb[start].pushed) continue;
+    size_t top = 0;
+    stack[top++] = static_cast<uint32_t>(start);
+    nb[start].pushed = 1;
+    while (top > 0) {
+      const uint32_t j = stack[--top];
+      // One pass over j's adjacency: the union of the states of those already coded, and the
+      // ones not yet pushed go on the stack (in order; j itself is pushed and not coded).
+      // Without branches: which neighbours are done is as good as random to the predictor.
+      uint8_t seen = 0;
+      const uint32_t end = nb[j].adj + nb[j].edge_tris;
+      for (uint32_t e = nb[j].adj; e < end; ++e) {
+        const uint32_t y = adj[e];
+        seen |= static_cast<uint8_t>(nbr_state[y] & -nb[y].coded);
+        stack[top] = y;
+        top += nb[y].pushed ^ 1u;
+        nb[y].pushed = 1;
+      }
+      const double dx = offset(nbrs[j]);
+      const int tcount = static_cast<int>(std::min<uint32_t>(nb[j].edge_tris, 3));
+      const int ctx = (((d.e12 ? kAbsBuckets : 0) + abs_bucket(std::fabs(dx))) * 4 + tcount) * 4 + seen;
+      if (io.bit(m.nbr_both[ctx], nbr_state[j] == 3)) {
+        nbr_state[j] = 3;
+      } else {
+        nbr_state[j] = io.bit(m.nbr_side[signed_bucket(dx) * 4 + seen], nbr_state[j] == 2) ? 2 : 1;
+      }
+      nb[j].coded = 1;
     }
-  }
-  std::fill(d.coded.begin(), d.coded.end(), 0);
-  for (const uint32_t j : d.order) {
-    const NodeId x = p.nbrs[j];
-    const double dx = offset(x);
-    const int tc = static_cast<int>(std::min<uint32_t>(d.edge_tris[j], 3));
-    uint8_t seen = 0;  // union of the states of adjacent neighbours coded so far
-    for (uint32_t e = d.adj_start[j]; e < d.adj_start[j + 1]; ++e)
-      if (d.coded[d.adj[e]]) seen |= d.nbr_state[d.adj[e]];
-    const int ctx = (((d.e12 ? kAbsBuckets : 0) + abs_bucket(std::fabs(dx))) * 4 + tc) * 4 + seen;
-    if (io.bit(m.nbr_both[ctx], d.nbr_state[j] == 3)) {
-      d.nbr_state[j] = 3;
-    } else {
-      d.nbr_state[j] = io.bit(m.nbr_side[signed_bucket(dx) * 4 + seen], d.nbr_state[j] == 2) ? 2 : 1;
-    }
-    d.coded[j] = 1;
   }
 
-  d.hint1.assign(k, 0);
-  d.hint2.assign(k, 0);
-  for (size_t i = 0; i < p.tris.size(); ++i) {
-    const TriId t = p.tris[i];
-    const auto [ia, ib] = d.tri_nb[i];
-    const std::array<NodeId, 2> xy = {p.nbrs[ia], p.nbrs[ib]};
-    const uint8_t sx = d.nbr_state[ia];
-    const uint8_t sy = d.nbr_state[ib];
+  for (size_t i = 0; i < tc; ++i) {
+    const TriId t = tris[i];
+    const auto [ia, ib] = tri_nb[i];
+    const std::array<NodeId, 2> xy = {nbrs[ia], nbrs[ib]};
+    const uint8_t sx = nbr_state[ia];
+    const uint8_t sy = nbr_state[ib];
     const bool can1 = (sx & 1) && (sy & 1);
     const bool can2 = (sx & 2) && (sy & 2);
     if (!can1 && !can2) {
@@ -254,10 +346,10 @@ void code_connectivity(IO& io, SplitModels& models, Complex& cx, NodeId c, int a
     if (can1 && can2) {
       io.category(CostPart::kConnectivity);
       const double dm = 0.5 * (offset(xy[0]) + offset(xy[1]));
-      if (io.bit(m.tri_both[abs_bucket(std::fabs(dm))], d.child1[i] != kNone && d.child2[i] != kNone)) {
+      if (io.bit(m.tri_both[abs_bucket(std::fabs(dm))], child1[i] != kNone && child2[i] != kNone)) {
         has1 = has2 = true;
       } else {
-        const bool upper = io.bit(m.tri_side[signed_bucket(dm)], d.child1[i] == kNone);
+        const bool upper = io.bit(m.tri_side[signed_bucket(dm)], child1[i] == kNone);
         has1 = !upper;
         has2 = upper;
       }
@@ -266,53 +358,51 @@ void code_connectivity(IO& io, SplitModels& models, Complex& cx, NodeId c, int a
     uint8_t o1 = r.orient, o2 = r.orient;
     if (has1 && has2 && r.orient == kBoth) {
       io.category(CostPart::kOrientation);
-      int pred1 = detail::hint_prediction(d.hint1, ia, ib);
+      int pred1 = detail::hint_prediction(nb, 0, ia, ib);
       if (pred1 == 0) pred1 = predict_orientation(cx, detail::tri_positions(cx, r, c, d.box1), xy, c);
-      o1 = detail::code_orientation(io, models.orientation, OrientKind::kChild1, pred1, d.child1[i]);
-      int pred2 = detail::hint_prediction(d.hint2, ia, ib);
+      o1 = detail::code_orientation(io, models.orientation, OrientKind::kChild1, pred1, child1[i]);
+      int pred2 = detail::hint_prediction(nb, 1, ia, ib);
       if (pred2 == 0) pred2 = predict_orientation(cx, detail::tri_positions(cx, r, c, d.box2), xy, c);
-      o2 = detail::code_second_orientation(io, models.orientation, o1, pred2, d.child2[i]);
+      o2 = detail::code_second_orientation(io, models.orientation, o1, pred2, child2[i]);
     }
-    d.child1[i] = has1 ? o1 : uint8_t{kNone};
-    d.child2[i] = has2 ? o2 : uint8_t{kNone};
+    child1[i] = has1 ? o1 : uint8_t{kNone};
+    child2[i] = has2 ? o2 : uint8_t{kNone};
     // Which way the single-orientation images run along their edges to x and y: a new
     // triangle on such an edge, consistently oriented, runs the other way.
     for (int side = 0; side < 2; ++side) {
-      const uint8_t o = side == 0 ? d.child1[i] : d.child2[i];
+      const uint8_t o = side == 0 ? child1[i] : child2[i];
       if (o != kSame && o != kFlipped) continue;
       // Stored cycle (c, xy[0], xy[1]): c -> xy[0] and xy[1] -> c when kSame.
       const bool same = o == kSame;
-      auto& hint = side == 0 ? d.hint1 : d.hint2;
-      hint[ia] = same ? 1 : 2;  // 1: child -> x, 2: x -> child
-      hint[ib] = same ? 2 : 1;
+      nb[ia].hint[side] = same ? 1 : 2;  // 1: child -> x, 2: x -> child
+      nb[ib].hint[side] = same ? 2 : 1;
     }
   }
 
   int new_count = 0;
   for (size_t j = 0; j < k; ++j) {
-    if (!d.e12 || d.nbr_state[j] != 3) {
-      d.new_tri[j] = kNone;
+    if (!d.e12 || nbr_state[j] != 3) {
+      new_tri[j] = kNone;
       continue;
     }
-    const NodeId x = p.nbrs[j];
-    const int tc = static_cast<int>(std::min<uint32_t>(d.edge_tris[j], 3));
+    const NodeId x = nbrs[j];
+    const int tcount = static_cast<int>(std::min<uint32_t>(nb[j].edge_tris, 3));
     io.category(CostPart::kConnectivity);
-    if (!io.bit(m.new_tri[tc * 3 + std::min(new_count, 2)], d.new_tri[j] != kNone)) {
-      d.new_tri[j] = kNone;
+    if (!io.bit(m.new_tri[tcount * 3 + std::min(new_count, 2)], new_tri[j] != kNone)) {
+      new_tri[j] = kNone;
       continue;
     }
     ++new_count;
     io.category(CostPart::kOrientation);
     // (c1, c2, x) runs x -> c1 and c2 -> x.
-    int pred = d.hint1[j] == 1 ? 1 : (d.hint1[j] == 2 ? 2 : (d.hint2[j] == 1 ? 2 : (d.hint2[j] == 2 ? 1 : 0)));
+    const uint8_t h1 = nb[j].hint[0], h2 = nb[j].hint[1];
+    int pred = h1 == 1 ? 1 : (h1 == 2 ? 2 : (h2 == 1 ? 2 : (h2 == 2 ? 1 : 0)));
     if (pred == 0) {
       const std::array<std::array<double, 3>, 3> pos = {center2(d.box1), center2(d.box2), center2(cx.cell(x).box)};
       pred = predict_orientation(cx, pos, {x, x}, c);
     }
-    d.new_tri[j] = detail::code_orientation(io, models.orientation, OrientKind::kNew, pred, d.new_tri[j]);
+    new_tri[j] = detail::code_orientation(io, models.orientation, OrientKind::kNew, pred, new_tri[j]);
   }
-
-  for (size_t j = 0; j < k; ++j) cx.node(p.nbrs[j]).mark = 0;
 }
 
 }  // namespace salient::codec

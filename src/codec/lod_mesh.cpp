@@ -2,26 +2,19 @@
 
 #include "properties/property.h"
 
-namespace salient {
+namespace salient::codec {
 
-Mesh codec::lod_mesh(const Complex& cx, const StreamHeader& header) {
-  Mesh mesh;
-  mesh.positions.reserve(cx.node_count());
-  for (const Cell& n : cx.cells()) {
-    Position p;
-    for (int a = 0; a < 3; ++a) p[a] = world_coordinate(header, a, static_cast<double>(n.box.center2(a)));
-    mesh.positions.push_back(p);
-  }
-  mesh.triangles.reserve(cx.tri_count());
-  for (const Tri& t : cx.tris()) {
-    const uint32_t a = t.v[0].value, b = t.v[1].value, c = t.v[2].value;
-    if (t.orient & kSame) mesh.triangles.push_back({a, b, c});
-    if (t.orient & kFlipped) mesh.triangles.push_back({a, c, b});
-  }
+namespace {
+// Images a record stands for: one per orientation bit. (Not std::popcount: without -mpopcnt
+// that is a libgcc call per triangle.)
+size_t images(uint8_t orient) { return (orient & kSame ? 1 : 0) + (orient & kFlipped ? 1 : 0); }
+}  // namespace
+
+LodSource::LodSource(const Complex& cx, const StreamHeader& header) : cx_(cx), header_(header) {
+  for (const Tri& t : cx.tris()) triangles_ += images(t.orient);
   // Each vertex carries its cell's averages: the count-weighted means of the input values.
-  const auto& props = header.properties;
   size_t k = 0;
-  for (const PropertyDescriptor& p : props) {
+  for (const PropertyDescriptor& p : header.properties) {
     const size_t comps = p.components();
     std::vector<double> means(cx.node_count() * comps);
     for (size_t i = 0; i < cx.node_count(); ++i) {
@@ -29,11 +22,42 @@ Mesh codec::lod_mesh(const Complex& cx, const StreamHeader& header) {
       const double count = cx.cell(id).count;
       for (size_t j = 0; j < comps; ++j) means[i * comps + j] = static_cast<double>(cx.sums(id)[k + j]) / count;
     }
-    properties::property_type(p.kind)->dequantize(p, means, mesh.attributes);
+    properties::property_type(p.kind)->dequantize(p, means, attributes_);
     k += comps;
   }
+}
+
+void LodSource::positions(size_t first, std::span<Position> out) const {
+  const BigVector<Cell>& cells = cx_.cells();
+  for (size_t i = 0; i < out.size(); ++i) {
+    const kdtree::Box& box = cells[first + i].box;
+    for (int a = 0; a < 3; ++a) out[i][a] = world_coordinate(header_, a, static_cast<double>(box.center2(a)));
+  }
+}
+
+size_t LodSource::triangles(size_t& cursor, std::span<Triangle> out) const {
+  const BigVector<Tri>& tris = cx_.tris();
+  size_t n = 0;
+  for (; cursor < tris.size(); ++cursor) {
+    const Tri& t = tris[cursor];
+    if (n + images(t.orient) > out.size()) break;
+    const uint32_t a = t.v[0].value, b = t.v[1].value, c = t.v[2].value;
+    if (t.orient & kSame) out[n++] = {a, b, c};
+    if (t.orient & kFlipped) out[n++] = {a, c, b};
+  }
+  return n;
+}
+
+Mesh lod_mesh(const Complex& cx, const StreamHeader& header) {
+  LodSource source(cx, header);
+  Mesh mesh;
+  mesh.positions.resize(source.vertex_count());
+  source.positions(0, mesh.positions);
+  mesh.triangles.resize(source.triangle_count());
+  size_t cursor = 0;
+  source.triangles(cursor, mesh.triangles);
+  mesh.attributes = source.take_attributes();
   return mesh;
 }
 
-
-}  // namespace salient
+}  // namespace salient::codec

@@ -7,8 +7,32 @@
 
 namespace salient::codec {
 
-/// One vertex per node at its cell centre in world coordinates; every triangle record once per
-/// orientation it carries.
+/// The level of detail of `cx` as a MeshSource, read straight from the complex: one vertex per
+/// node at its cell centre in world coordinates; every triangle record once per orientation it
+/// carries (kSame as stored, then kFlipped). Valid while `cx` and `header` live unchanged.
+class LodSource final : public MeshSource {
+ public:
+  /// Computes the attributes (the cells' property means) and counts the triangles.
+  LodSource(const Complex& cx, const StreamHeader& header);
+
+  size_t vertex_count() const override { return cx_.node_count(); }
+  size_t triangle_count() const override { return triangles_; }
+  const std::vector<VertexAttribute>& attributes() const override { return attributes_; }
+  void positions(size_t first, std::span<Position> out) const override;
+  /// `cursor` counts triangle records; a record with both orientations fills two places.
+  size_t triangles(size_t& cursor, std::span<Triangle> out) const override;
+
+  /// Gives the attributes away (for lod_mesh, which builds its Mesh from this source).
+  std::vector<VertexAttribute> take_attributes() { return std::move(attributes_); }
+
+ private:
+  const Complex& cx_;
+  const StreamHeader& header_;
+  size_t triangles_ = 0;
+  std::vector<VertexAttribute> attributes_;
+};
+
+/// The level of detail of `cx` as a Mesh, the same as LodSource hands out.
 Mesh lod_mesh(const Complex& cx, const StreamHeader& header);
 
 /// World coordinate of a position given in 2x grid units.

@@ -5,18 +5,6 @@
 
 namespace salient::codec {
 
-int signed_bucket(double d) {
-  // The number of edges {-1.5, -0.75, -0.35, -0.12, 0, 0.12, 0.35, 0.75, 1.5} that are <= d,
-  // counted branch-free: this runs once per event.
-  return (d >= -1.5) + (d >= -0.75) + (d >= -0.35) + (d >= -0.12) + (d >= 0.0) + (d >= 0.12) + (d >= 0.35) +
-         (d >= 0.75) + (d >= 1.5);
-}
-
-int abs_bucket(double a) {
-  // The number of edges {0.5, 1, 1.5, 2.5, 4} that are <= a.
-  return (a >= 0.5) + (a >= 1.0) + (a >= 1.5) + (a >= 2.5) + (a >= 4.0);
-}
-
 namespace {
 using V3 = std::array<double, 3>;
 V3 normal_of(const V3& a, const V3& b, const V3& c) {

@@ -20,10 +20,15 @@ inline constexpr int kMaxCountLog = 32;
 inline constexpr uint32_t kSmallCountMax = 17;  // counts 3..17 use a full distribution
 inline constexpr int kFractionBuckets = 5;
 
-/// Where a signed offset, in units of the parent's half-size along the cut axis, falls.
-int signed_bucket(double d);
-/// Likewise for a magnitude.
-int abs_bucket(double a);
+/// Where a signed offset, in units of the parent's half-size along the cut axis, falls: the
+/// number of edges {-1.5, -0.75, -0.35, -0.12, 0, 0.12, 0.35, 0.75, 1.5} that are <= d, counted
+/// branch-free. Inline: it runs once per event, and a call cost as much as the counting.
+inline int signed_bucket(double d) {
+  return (d >= -1.5) + (d >= -0.75) + (d >= -0.35) + (d >= -0.12) + (d >= 0.0) + (d >= 0.12) + (d >= 0.35) +
+         (d >= 0.75) + (d >= 1.5);
+}
+/// Likewise for a magnitude: the number of edges {0.5, 1, 1.5, 2.5, 4} that are <= a.
+inline int abs_bucket(double a) { return (a >= 0.5) + (a >= 1.0) + (a >= 1.5) + (a >= 2.5) + (a >= 4.0); }
 
 struct GeometryModels {
   std::array<BitModel, 1 + 3 * 4 * kSignedBuckets> single{};  // by neighbours, spread, offset  // n = 1: is the vertex in the upper child

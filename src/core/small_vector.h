@@ -34,8 +34,8 @@ class SmallVector {
   }
   ~SmallVector() { release(); }
 
-  T* data() { return heap_ ? heap_ : inline_; }
-  const T* data() const { return heap_ ? heap_ : inline_; }
+  T* data() { return on_heap() ? heap() : inline_data(); }
+  const T* data() const { return on_heap() ? heap() : inline_data(); }
   T* begin() { return data(); }
   T* end() { return data() + size_; }
   const T* begin() const { return data(); }
@@ -45,40 +45,55 @@ class SmallVector {
   T& operator[](size_t i) { return data()[i]; }
   const T& operator[](size_t i) const { return data()[i]; }
   void clear() { size_ = 0; }
+  /// Shrinks to n <= size() entries.
+  void resize(size_t n) { size_ = static_cast<uint32_t>(n); }
 
   void reserve(size_t n) {
     if (n <= capacity_) return;
     T* grown = static_cast<T*>(std::malloc(n * sizeof(T)));
     if (!grown) throw std::bad_alloc();
     std::memcpy(grown, data(), size_ * sizeof(T));
-    std::free(heap_);
-    heap_ = grown;
+    release();
+    set_heap(grown);
     capacity_ = static_cast<uint32_t>(n);
   }
   void push_back(const T& v) {
-    if (size_ == capacity_) reserve(capacity_ * 2);
+    if (size_ == capacity_) reserve(size_t{capacity_} * 2);
     data()[size_++] = v;
   }
 
  private:
+  // The inline elements and the heap pointer share the storage: a list is in one or the other
+  // (capacity above N: on the heap). That makes an 8-entry list of 32-bit ids 40 bytes, not 48.
+  static constexpr size_t kStorage = N * sizeof(T) > sizeof(T*) ? N * sizeof(T) : sizeof(T*);
+
+  bool on_heap() const { return capacity_ > N; }
+  // No std::launder here: with it GCC 12 dropped whole loops that only prefetch through these
+  // pointers (Complex::prefetch_neighbour_cells), which cost 10% of a decode.
+  T* inline_data() { return reinterpret_cast<T*>(storage_); }
+  const T* inline_data() const { return reinterpret_cast<const T*>(storage_); }
+  T* heap() const {
+    T* p;
+    std::memcpy(&p, storage_, sizeof p);
+    return p;
+  }
+  void set_heap(T* p) { std::memcpy(storage_, &p, sizeof p); }
+
   void take(SmallVector& o) {
     size_ = o.size_;
     capacity_ = o.capacity_;
-    heap_ = o.heap_;
-    if (!heap_) std::memcpy(inline_, o.inline_, size_ * sizeof(T));
-    o.heap_ = nullptr;
+    std::memcpy(storage_, o.storage_, on_heap() ? sizeof(T*) : size_ * sizeof(T));
     o.size_ = 0;
     o.capacity_ = N;
   }
   void release() {
-    std::free(heap_);
-    heap_ = nullptr;
+    if (on_heap()) std::free(heap());
+    capacity_ = N;
   }
 
-  T* heap_ = nullptr;
   uint32_t size_ = 0;
   uint32_t capacity_ = N;
-  T inline_[N];
+  alignas(T*) alignas(T) unsigned char storage_[kStorage];
 };
 
 }  // namespace salient

@@ -44,26 +44,22 @@ class RangeDecoder {
   /// Reads the initial code bytes; call once after the first set_input().
   void start();
 
-  /// Inline: this is the decoder's innermost operation.
-  int decode(BitModel& m) {
-    if (undo_) undo_->record(&m);
+  /// Inline: this is the decoder's innermost operation. What most bits do not need (the undo
+  /// log, cost accounting, reading a byte) stays out of line, so that this is small enough to
+  /// inline everywhere: it had become a call per bit, with six registers saved and restored.
+  [[gnu::always_inline]] int decode(BitModel& m) {
+    if (undo_) [[unlikely]] record_undo(m);
     const uint32_t bound = (range_ >> kProbBits) * m.p0;
-    int bit;
-    if (code_ < bound) {
-      if (track_cost_) cost_[category_] += cost_bits(m.p0);
-      range_ = bound;
-      bit = 0;
-    } else {
-      if (track_cost_) cost_[category_] += cost_bits(kProbOne - m.p0);
+    const int bit = code_ >= bound;
+    if (track_cost_) [[unlikely]] add_cost(bit ? kProbOne - m.p0 : m.p0);
+    if (bit) {
       code_ -= bound;
       range_ -= bound;
-      bit = 1;
+    } else {
+      range_ = bound;
     }
     m.update(bit);
-    while (range_ < (1u << 24)) {
-      range_ <<= 8;
-      code_ = (code_ << 8) | next_byte();
-    }
+    if (range_ < (1u << 24)) [[unlikely]] normalize();
     return bit;
   }
   uint32_t decode_bypass(int nbits);
@@ -102,7 +98,9 @@ class RangeDecoder {
     ++pos_;
     return 0;
   }
-  void normalize();
+  [[gnu::noinline]] void normalize();
+  [[gnu::noinline]] void add_cost(uint32_t p) { cost_[category_] += cost_bits(p); }
+  [[gnu::noinline]] void record_undo(BitModel& m) { undo_->record(&m); }
 
   const uint8_t* data_ = nullptr;
   size_t size_ = 0;

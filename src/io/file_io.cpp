@@ -1,4 +1,4 @@
-// Whole-file reads with a size limit, and atomic writes (temporary file + rename).
+// Whole-file reads with a size limit, and atomic writes (temporary file + rename, io/atomic_file.h).
 // POSIX calls rather than iostreams so that every failure carries errno's reason.
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "io/atomic_file.h"
 #include "salient/io.h"
 
 namespace salient {
@@ -62,42 +63,69 @@ Expected<std::vector<uint8_t>> read_file(const std::string& path, uint64_t max_b
   return bytes;
 }
 
-Status write_file_atomic(const std::string& path, const std::vector<uint8_t>& bytes) {
+AtomicFile::~AtomicFile() {
+  if (fd_ >= 0) ::close(fd_);
+  if (!tmp_.empty() && !committed_) ::unlink(tmp_.c_str());
+}
+
+Status AtomicFile::fail(const char* what) {
+  const int err = errno;
+  if (fd_ >= 0) ::close(fd_);
+  fd_ = -1;
+  ::unlink(tmp_.c_str());
+  Status s = io_error(what, tmp_, err);
+  tmp_.clear();
+  return s;
+}
+
+Status AtomicFile::open(const std::string& path) {
+  path_ = path;
   // Same folder as the target, so rename() stays within one file system and is atomic.
   const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-  int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-  if (fd < 0 && errno == EEXIST) {  // left behind by a crashed process with our pid: ours to reuse
+  fd_ = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+  if (fd_ < 0 && errno == EEXIST) {  // left behind by a crashed process with our pid: ours to reuse
     ::unlink(tmp.c_str());
-    fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    fd_ = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
   }
-  if (fd < 0) return io_error("cannot create temporary file", tmp, errno);
+  if (fd_ < 0) return io_error("cannot create temporary file", tmp, errno);
+  tmp_ = tmp;
+  return Status::ok();
+}
 
-  auto fail = [&](const char* what) {
-    const int err = errno;
-    if (fd >= 0) ::close(fd);
-    ::unlink(tmp.c_str());
-    return io_error(what, tmp, err);
-  };
+Status AtomicFile::write(std::span<const uint8_t> bytes) {
   size_t done = 0;
   while (done < bytes.size()) {
-    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+    const ssize_t n = ::write(fd_, bytes.data() + done, bytes.size() - done);
     if (n < 0) {
       if (errno == EINTR) continue;
       return fail("cannot write");
     }
     done += static_cast<size_t>(n);
   }
-  // fsync before rename: otherwise a crash can leave the new name pointing at an empty file.
-  if (::fsync(fd) != 0) return fail("cannot flush");
-  const int closed = ::close(fd);
-  fd = -1;
-  if (closed != 0) return fail("cannot close");
-  if (::rename(tmp.c_str(), path.c_str()) != 0) {
-    const int err = errno;
-    ::unlink(tmp.c_str());
-    return io_error("cannot rename temporary file to", path, err);
-  }
   return Status::ok();
+}
+
+Status AtomicFile::commit() {
+  // fsync before rename: otherwise a crash can leave the new name pointing at an empty file.
+  if (::fsync(fd_) != 0) return fail("cannot flush");
+  const int closed = ::close(fd_);
+  fd_ = -1;
+  if (closed != 0) return fail("cannot close");
+  if (::rename(tmp_.c_str(), path_.c_str()) != 0) {
+    const int err = errno;
+    ::unlink(tmp_.c_str());
+    tmp_.clear();
+    return io_error("cannot rename temporary file to", path_, err);
+  }
+  committed_ = true;
+  return Status::ok();
+}
+
+Status write_file_atomic(const std::string& path, const std::vector<uint8_t>& bytes) {
+  AtomicFile file;
+  SALIENT_RETURN_IF_ERROR(file.open(path));
+  SALIENT_RETURN_IF_ERROR(file.write(bytes));
+  return file.commit();
 }
 
 }  // namespace salient

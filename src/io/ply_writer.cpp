@@ -1,5 +1,6 @@
 // PLY writer: binary little-endian or ASCII, every attribute under its own name and type, so
 // read_ply(write_ply(m)) gives m back (positions up to the chosen float precision).
+#include <algorithm>
 #include <bit>
 #include <charconv>
 #include <cmath>
@@ -8,6 +9,7 @@
 #include <string>
 #include <type_traits>
 
+#include "io/atomic_file.h"
 #include "salient/io.h"
 
 namespace salient {
@@ -24,13 +26,40 @@ T to_int(double v) {
   return static_cast<T>(r);
 }
 
+// The bytes of a PLY file. With a file they go out in blocks of about kBlock bytes; without
+// one they all stay in memory for take().
 class Out {
  public:
-  explicit Out(bool ascii) : ascii_(ascii) {}
+  static constexpr size_t kBlock = size_t{1} << 20;
+  // The most bytes one value can take: to_chars' shortest double is at most 24 characters.
+  static constexpr size_t kMaxValue = 32;
 
-  void text(const std::string& s) { bytes_.insert(bytes_.end(), s.begin(), s.end()); }
+  Out(bool ascii, AtomicFile* file) : ascii_(ascii), file_(file) {
+    if (file_) buf_.resize(kBlock);
+  }
 
-  // One value; in ASCII followed by a blank, the caller ends the line.
+  void text(const std::string& s) {
+    room(s.size());
+    std::memcpy(buf_.data() + len_, s.data(), s.size());
+    len_ += s.size();
+  }
+
+  /// Makes room for `n` more bytes (a line's worth: a line never straddles two blocks).
+  void room(size_t n) {
+    if (len_ + n <= buf_.size()) return;
+    if (file_) flush();
+    if (len_ + n > buf_.size()) buf_.resize(std::max({len_ + n, 2 * buf_.size(), buf_.capacity()}));
+  }
+
+  /// `n` bytes to write straight into: binary records, a block at a time.
+  uint8_t* claim(size_t n) {
+    room(n);
+    uint8_t* at = buf_.data() + len_;
+    len_ += n;
+    return at;
+  }
+
+  // One value; in ASCII followed by a blank, the caller ends the line. Needs room() for it.
   void value(ScalarType t, double v) {
     switch (t) {
       case ScalarType::kInt8: put(to_int<int8_t>(v)); break;
@@ -43,34 +72,45 @@ class Out {
       case ScalarType::kFloat64: put(v); break;
     }
   }
-  void end_line() {
-    if (!ascii_) return;
-    if (!bytes_.empty() && bytes_.back() == ' ') {
-      bytes_.back() = '\n';
-    } else {
-      bytes_.push_back('\n');
-    }
-  }
-  std::vector<uint8_t> take() { return std::move(bytes_); }
-  void reserve(size_t n) { bytes_.reserve(n); }
-
- private:
   template <typename T>
   void put(T x) {
+    uint8_t* at = buf_.data() + len_;
     if (ascii_) {
       // to_chars gives the shortest text that reads back to the same value: lossless ASCII.
-      char buf[64] = {};
-      auto res = std::to_chars(buf, buf + sizeof buf, to_printable(x));
-      bytes_.insert(bytes_.end(), buf, res.ptr);
-      bytes_.push_back(' ');
+      auto res = std::to_chars(reinterpret_cast<char*>(at), reinterpret_cast<char*>(at) + kMaxValue - 1,
+                               to_printable(x));
+      *res.ptr = ' ';
+      len_ = static_cast<size_t>(reinterpret_cast<uint8_t*>(res.ptr) + 1 - buf_.data());
       return;
     }
-    uint8_t b[sizeof(T)];
-    std::memcpy(b, &x, sizeof x);
+    std::memcpy(at, &x, sizeof x);
     if constexpr (std::endian::native == std::endian::big)
-      for (size_t i = 0; i < sizeof(T) / 2; ++i) std::swap(b[i], b[sizeof(T) - 1 - i]);
-    bytes_.insert(bytes_.end(), b, b + sizeof b);
+      for (size_t i = 0; i < sizeof(T) / 2; ++i) std::swap(at[i], at[sizeof(T) - 1 - i]);
+    len_ += sizeof x;
   }
+  void end_line() {
+    if (!ascii_) return;
+    if (len_ > 0 && buf_[len_ - 1] == ' ') {
+      buf_[len_ - 1] = '\n';
+    } else {
+      room(1);
+      buf_[len_++] = '\n';
+    }
+  }
+
+  /// Writes out what the buffer holds; the first failure sticks.
+  Status flush() {
+    if (status_.is_ok() && len_ > 0) status_ = file_->write({buf_.data(), len_});
+    len_ = 0;
+    return status_;
+  }
+  std::vector<uint8_t> take() {
+    buf_.resize(len_);
+    return std::move(buf_);
+  }
+  void reserve(size_t n) { buf_.reserve(n); }
+
+ private:
   // int8/uint8 would print as characters; widen them.
   template <typename T>
   static auto to_printable(T x) {
@@ -82,7 +122,31 @@ class Out {
   }
 
   bool ascii_;
-  std::vector<uint8_t> bytes_;
+  AtomicFile* file_;
+  std::vector<uint8_t> buf_;  // bytes [0, len_) are written, the rest is room
+  size_t len_ = 0;
+  Status status_;
+};
+
+// A Mesh as a source, so that write_ply and write_ply_file share one writer.
+class MeshAsSource final : public MeshSource {
+ public:
+  explicit MeshAsSource(const Mesh& mesh) : mesh_(mesh) {}
+  size_t vertex_count() const override { return mesh_.positions.size(); }
+  size_t triangle_count() const override { return mesh_.triangles.size(); }
+  const std::vector<VertexAttribute>& attributes() const override { return mesh_.attributes; }
+  void positions(size_t first, std::span<Position> out) const override {
+    std::copy_n(mesh_.positions.begin() + static_cast<ptrdiff_t>(first), out.size(), out.begin());
+  }
+  size_t triangles(size_t& cursor, std::span<Triangle> out) const override {
+    const size_t n = std::min(out.size(), mesh_.triangles.size() - cursor);
+    std::copy_n(mesh_.triangles.begin() + static_cast<ptrdiff_t>(cursor), n, out.begin());
+    cursor += n;
+    return n;
+  }
+
+ private:
+  const Mesh& mesh_;
 };
 
 // A PLY header token cannot hold blanks; an attribute name that has them is written with '_'.
@@ -95,38 +159,98 @@ std::string ply_name(const std::string& name) {
 
 }  // namespace
 
-std::vector<uint8_t> write_ply(const Mesh& mesh, PlyEncoding encoding, bool double_positions) {
-  const bool ascii = encoding == PlyEncoding::kAscii;
-  const size_t n = mesh.positions.size();
+namespace {
+
+void write_body(Out& out, const MeshSource& mesh, bool ascii, bool double_positions) {
+  const size_t n = mesh.vertex_count();
   const ScalarType pos_type = double_positions ? ScalarType::kFloat64 : ScalarType::kFloat32;
+  const std::vector<VertexAttribute>& attributes = mesh.attributes();
 
   std::string header = "ply\n";
   header += ascii ? "format ascii 1.0\n" : "format binary_little_endian 1.0\n";
   header += "comment written by salient\n";
   header += "element vertex " + std::to_string(n) + "\n";
   for (const char* axis : {"x", "y", "z"}) header += std::string("property ") + ply_type_name(pos_type) + " " + axis + "\n";
-  for (const auto& a : mesh.attributes)
+  for (const auto& a : attributes)
     header += std::string("property ") + ply_type_name(a.type) + " " + ply_name(a.name) + "\n";
-  header += "element face " + std::to_string(mesh.triangles.size()) + "\n";
+  header += "element face " + std::to_string(mesh.triangle_count()) + "\n";
   header += "property list uchar uint vertex_indices\nend_header\n";
-
-  Out out(ascii);
-  size_t per_vertex = 3 * 8 + 8 * mesh.attributes.size();
-  out.reserve(header.size() + n * per_vertex + mesh.triangles.size() * 13);
   out.text(header);
-  for (size_t i = 0; i < n; ++i) {
-    for (double c : mesh.positions[i]) out.value(pos_type, c);
-    // A value missing from a short attribute (an invalid mesh) is written as 0 rather than read
-    // out of bounds; validate() is where such a mesh is reported.
-    for (const auto& a : mesh.attributes) out.value(a.type, i < a.values.size() ? a.values[i] : 0.0);
-    out.end_line();
+
+  // Blocks of a few thousand records: small enough to stay in cache between source and buffer.
+  constexpr size_t kRecords = 4096;
+  const size_t vertex_line = (3 + attributes.size()) * Out::kMaxValue + 1;
+  // Binary records on a little-endian host are the values' own bytes: written a block at a
+  // time, without a call per value (a million vertices and two million faces).
+  const bool raw = !ascii && std::endian::native == std::endian::little;
+  std::vector<Position> positions(std::min(n, kRecords));
+  for (size_t first = 0; first < n; first += positions.size()) {
+    const std::span<Position> block = std::span(positions).first(std::min(positions.size(), n - first));
+    mesh.positions(first, block);
+    if (raw && attributes.empty()) {
+      uint8_t* at = out.claim(block.size() * 3 * (double_positions ? sizeof(double) : sizeof(float)));
+      for (const Position& p : block)
+        for (double c : p) {
+          if (double_positions) {
+            std::memcpy(at, &c, sizeof c);
+            at += sizeof c;
+          } else {
+            const auto f = static_cast<float>(c);
+            std::memcpy(at, &f, sizeof f);
+            at += sizeof f;
+          }
+        }
+      continue;
+    }
+    for (size_t i = 0; i < block.size(); ++i) {
+      out.room(vertex_line);
+      for (double c : block[i]) out.value(pos_type, c);
+      // A value missing from a short attribute (an invalid mesh) is written as 0 rather than read
+      // out of bounds; validate() is where such a mesh is reported.
+      const size_t v = first + i;
+      for (const auto& a : attributes) out.value(a.type, v < a.values.size() ? a.values[v] : 0.0);
+      out.end_line();
+    }
   }
-  for (const Triangle& t : mesh.triangles) {
-    out.value(ScalarType::kUInt8, 3);
-    for (uint32_t v : t) out.value(ScalarType::kUInt32, v);
-    out.end_line();
+  std::vector<Triangle> triangles(kRecords);
+  size_t cursor = 0;
+  for (size_t got; (got = mesh.triangles(cursor, triangles)) > 0;) {
+    if (raw) {
+      uint8_t* at = out.claim(got * (1 + sizeof(Triangle)));
+      for (size_t i = 0; i < got; ++i) {
+        *at++ = 3;
+        std::memcpy(at, triangles[i].data(), sizeof(Triangle));
+        at += sizeof(Triangle);
+      }
+      continue;
+    }
+    for (size_t i = 0; i < got; ++i) {
+      out.room(4 * Out::kMaxValue + 1);
+      out.put(uint8_t{3});
+      for (uint32_t v : triangles[i]) out.put(v);
+      out.end_line();
+    }
   }
+}
+
+}  // namespace
+
+std::vector<uint8_t> write_ply(const Mesh& mesh, PlyEncoding encoding, bool double_positions) {
+  const bool ascii = encoding == PlyEncoding::kAscii;
+  Out out(ascii, nullptr);
+  const size_t per_vertex = 3 * 8 + 8 * mesh.attributes.size();
+  out.reserve(1024 + mesh.positions.size() * per_vertex + mesh.triangles.size() * 13);
+  write_body(out, MeshAsSource(mesh), ascii, double_positions);
   return out.take();
+}
+
+Status write_ply_file(const std::string& path, const MeshSource& mesh, PlyEncoding encoding, bool double_positions) {
+  AtomicFile file;
+  SALIENT_RETURN_IF_ERROR(file.open(path));
+  Out out(encoding == PlyEncoding::kAscii, &file);
+  write_body(out, mesh, encoding == PlyEncoding::kAscii, double_positions);
+  SALIENT_RETURN_IF_ERROR(out.flush());
+  return file.commit();
 }
 
 }  // namespace salient

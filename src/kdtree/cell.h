@@ -40,5 +40,9 @@ inline Box upper_child(Box b, const Cut& c) {
   b.lo[c.axis] = c.position;
   return b;
 }
+/// Shrinks `b` in place to one of its children (the upper one if `upper`). Most events leave
+/// one child empty; writing one coordinate in place, rather than a copied box back, spares a
+/// stalled store-to-load forwarding of the copy on every such event (5% of a decode's profile).
+inline void keep_child(Box& b, const Cut& c, bool upper) { (upper ? b.lo : b.hi)[c.axis] = c.position; }
 
 }  // namespace salient::kdtree

@@ -185,6 +185,7 @@ Status run_decode(const DecodeArgs& args) {
 
   DecodeOptions options;
   options.track_cost = false;  // `decode` reports no costs; `info` does
+  options.build_mesh = false;  // the PLY is written straight from the decoder's state
   Expected<StreamHeader> header = read_header(all, options.limits);
   if (!header) return header.status();
 
@@ -202,15 +203,16 @@ Status run_decode(const DecodeArgs& args) {
 
   Expected<DecodeResult> result = decode(all, options);
   if (!result) return result.status();
-  SALIENT_RETURN_IF_ERROR(write_file_atomic(args.output, write_ply(result->mesh, ply_encoding(args.ascii))));
+  const MeshSource& mesh = *result->source;
+  SALIENT_RETURN_IF_ERROR(write_ply_file(args.output, mesh, ply_encoding(args.ascii)));
 
   const uint64_t full_vertices = header->vertex_count;
   if (args.json) {
     JsonObject j;
     j.add("input", args.input);
     j.add("output", args.output);
-    j.add("vertices", static_cast<uint64_t>(result->mesh.vertex_count()));
-    j.add("faces", static_cast<uint64_t>(result->mesh.triangles.size()));
+    j.add("vertices", static_cast<uint64_t>(mesh.vertex_count()));
+    j.add("faces", static_cast<uint64_t>(mesh.triangle_count()));
     j.add("full_vertices", full_vertices);
     j.add("full_triangles", header->triangle_count);
     j.add("bytes_used", result->bytes_used);
@@ -221,7 +223,7 @@ Status run_decode(const DecodeArgs& args) {
     fmt::print("{}", j.str());
   } else if (!args.quiet) {
     fmt::print("decoded {} of {} vertices, {} faces from {} of {} bytes ({:.3f} bpv), {} events, {} -> {}\n",
-               result->mesh.vertex_count(), full_vertices, result->mesh.triangles.size(), result->bytes_used,
+               mesh.vertex_count(), full_vertices, mesh.triangle_count(), result->bytes_used,
                bytes->size(), bpv(8.0 * static_cast<double>(result->bytes_used), full_vertices), result->events,
                result->complete ? "complete" : "partial", args.output);
   }
