@@ -1,11 +1,14 @@
 // The data-driven cut (paper §3.1): lossless, prefix-exact, and following colour borders.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <bit>
 #include <filesystem>
 #include <random>
 
 #include "codec_checks.h"
 #include "kdtree/data_cut.h"
+#include "kdtree/traversal.h"
 #include "salient/io.h"
 #include "test_meshes.h"
 
@@ -57,6 +60,87 @@ TEST(DataSplit, VoxelCountsFollowSizeAndDensity) {
   }
 }
 
+TEST(DataSplit, VoxelCountsArePowersOfTwo) {
+  kdtree::Box root;
+  root.hi = {1024, 1024, 1024};
+  // floor(N_max × sqrt(S × R)) = 6 at the root with N_max = 6, rounded down to 4.
+  EXPECT_EQ(kdtree::voxels_per_axis(root, 1000, 1000, 10, 6), (std::array<int, 3>{4, 4, 4}));
+  std::mt19937 rng(11);
+  for (int trial = 0; trial < 2000; ++trial) {
+    kdtree::Box b;
+    for (int a = 0; a < 3; ++a) {
+      b.lo[a] = rng() % 1000;
+      b.hi[a] = b.lo[a] + 1 + rng() % (1024 - b.lo[a]);
+    }
+    const auto v = kdtree::voxels_per_axis(b, 1 + rng() % 5000, 5000, 10, 2 + static_cast<int>(rng() % 15));
+    const int n = std::max({v[0], v[1], v[2]});
+    EXPECT_TRUE(std::has_single_bit(static_cast<unsigned>(n))) << n;
+    for (int a = 0; a < 3; ++a) EXPECT_EQ(v[a], std::min<int>(n, static_cast<int>(b.size(a))));
+  }
+}
+
+TEST(DataSplit, OnlyLargeCellsTakeDataCuts) {
+  EXPECT_TRUE(kdtree::data_cut_allowed(125, 1000, 8));
+  EXPECT_FALSE(kdtree::data_cut_allowed(124, 1000, 8));
+  EXPECT_FALSE(kdtree::data_cut_allowed(15, 16, 1 << 16));  // never below kDataCutMinCount
+  EXPECT_TRUE(kdtree::data_cut_allowed(16, 1000, 1 << 16));
+}
+
+TEST(DataSplit, MiddleCutGoesBackOntoTheDyadicGrid) {
+  kdtree::Box b;
+  b.hi = {64, 64, 64};
+  EXPECT_EQ(kdtree::middle_cut(b).position, 32u);  // dyadic: the centre, as Gandoin–Devillers
+  b.lo[0] = 16;                                     // [16, 64) after a data-driven cut at 1/4
+  b.hi[1] = b.hi[2] = 32;
+  EXPECT_EQ(kdtree::middle_cut(b).axis, 0);
+  EXPECT_EQ(kdtree::middle_cut(b).position, 32u);   // not 40: both children dyadic again
+  std::mt19937 rng(12);
+  for (int trial = 0; trial < 5000; ++trial) {
+    kdtree::Box r;
+    r.lo = {0, 0, 0};
+    r.hi = {1, 1, 1};
+    r.lo[0] = rng() % 5000;
+    r.hi[0] = r.lo[0] + 2 + rng() % 5000;
+    const kdtree::Cut cut = kdtree::middle_cut(r);
+    ASSERT_EQ(cut.axis, 0);
+    ASSERT_GT(cut.position, r.lo[0]);
+    ASSERT_LT(cut.position, r.hi[0]);
+    // No grid plane strictly inside the box is aligned to a larger power of two.
+    const int tz = std::countr_zero(cut.position);
+    const uint32_t step = uint32_t{2} << tz;
+    const uint32_t first = (r.lo[0] / step + 1) * step;
+    EXPECT_GE(first, r.hi[0]) << r.lo[0] << " " << r.hi[0] << " cut at " << cut.position;
+    if (std::has_single_bit(r.hi[0] - r.lo[0]) && r.lo[0] % (r.hi[0] - r.lo[0]) == 0)
+      EXPECT_EQ(cut.position, r.lo[0] + (r.hi[0] - r.lo[0]) / 2);
+  }
+}
+
+TEST(DataSplit, SizeBucketsNeverGrowDownTheTree) {
+  // The traversal's largest-first order relies on it: a child never lands in a larger bucket.
+  std::mt19937 rng(13);
+  for (int trial = 0; trial < 5000; ++trial) {
+    kdtree::Box b;
+    for (int a = 0; a < 3; ++a) {
+      b.lo[a] = rng() % 1000;
+      b.hi[a] = b.lo[a] + 1 + rng() % 3000;
+    }
+    const int axis = static_cast<int>(rng() % 3);
+    if (b.size(axis) < 2) continue;
+    const kdtree::Cut cut{axis, b.lo[axis] + 1 + static_cast<uint32_t>(rng() % (b.size(axis) - 1))};
+    EXPECT_LE(kdtree::size_bucket(kdtree::lower_child(b, cut)), kdtree::size_bucket(b));
+    EXPECT_LE(kdtree::size_bucket(kdtree::upper_child(b, cut)), kdtree::size_bucket(b));
+  }
+  // Dyadic levels: each middle cut lowers the bucket, so levels never share one.
+  kdtree::Box b;
+  b.hi = {1024, 1024, 1024};
+  int previous = kdtree::size_bucket(b);
+  while (!b.is_unit()) {
+    b = kdtree::lower_child(b, kdtree::middle_cut(b));
+    EXPECT_LT(kdtree::size_bucket(b), previous);
+    previous = kdtree::size_bucket(b);
+  }
+}
+
 TEST(DataSplit, RoundTripsLosslessly) {
   expect_lossless(two_colour_grid(0.3), data_params());
   expect_lossless(two_colour_grid(0.71, 25), data_params());
@@ -73,6 +157,19 @@ TEST(DataSplit, RoundTripsLosslessly) {
 TEST(DataSplit, EveryPrefixMatchesTheEncodersReconstruction) {
   expect_prefixes_valid(two_colour_grid(0.3, 12), data_params(), 1);
   expect_prefixes_valid(two_colour_grid(0.62, 30), data_params(), 23);
+}
+
+TEST(DataSplit, DeepDataCutsRoundTrip) {
+  // data_share at its maximum: every cell of 16 vertices or more may take a data-driven cut,
+  // so off-dyadic boxes, realigning middle cuts and mixed buckets are all exercised.
+  StreamParams deep = data_params();
+  deep.data_share = 1 << 16;
+  expect_lossless(two_colour_grid(0.3), deep);
+  expect_lossless(two_colour_grid(0.71, 25), deep);
+  expect_prefixes_valid(two_colour_grid(0.43, 14), deep, 1);
+  expect_prefixes_valid(two_colour_grid(0.62, 30), deep, 17);
+  deep.data_share = 0;
+  EXPECT_EQ(encode(two_colour_grid(0.3, 5), deep).status().code(), StatusCode::kInvalidArgument);
 }
 
 TEST(DataSplit, FirstCutsFollowTheColourBorder) {
@@ -107,6 +204,11 @@ TEST(DataSplit, NeedsSomethingToDriveIt) {
 TEST(DataSplit, CorruptedStreamsNeverCrash) {
   Expected<EncodeResult> enc = encode(two_colour_grid(0.3, 20), data_params());
   ASSERT_TRUE(enc);
+  // data_share is the varint after magic, version, position_bits, split and nmax.
+  std::vector<uint8_t> zero_share = enc->bytes;
+  ASSERT_EQ(zero_share[9], 8);
+  zero_share[9] = 0;
+  EXPECT_EQ(decode(zero_share).status().code(), StatusCode::kCorruptData);
   std::mt19937 rng(5);
   for (int trial = 0; trial < 300; ++trial) {
     std::vector<uint8_t> bad = enc->bytes;

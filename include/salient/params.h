@@ -47,6 +47,9 @@ struct StreamParams {
   int position_bits = 14;  // bits per coordinate over the bounding cube (Draco's -qp)
   SplitMode split = SplitMode::kMiddle;
   int nmax = 8;  // kData: the most voxels per axis, N_max of paper §3.1 (2..16)
+  // kData: only cells holding at least 1 / data_share of the vertices take data-driven cuts
+  // (1..65536; docs/FORMAT.md §5.1); the default is measured in docs/RESULTS.md §4.
+  uint32_t data_share = 8;
   PropertyParams properties;
 
   Status validate() const;

@@ -23,6 +23,7 @@ struct RdOptions {
   /// the whole stream is always measured too, as rate "full".
   std::vector<double> rates = {1, 2, 3, 4, 6, 8};
   StreamParams params;  // position bits, properties; `split` is replaced by each of `splits`
+  EncoderOptions encoder;  // what drives the data-driven cut, its threshold (progress ignored)
   EvalOptions eval;     // how each level is measured (keep_images is ignored)
   int picture_size = 256;  // width = height of each panel of the side-by-side pictures
   int picture_view = 6;    // which view of EvalOptions (6: the diagonal (1,1,1))

@@ -113,8 +113,12 @@ Expected<StreamHeader> parse_header(std::span<const uint8_t> bytes, const Decode
   h.params.split = static_cast<SplitMode>(split);
   if (h.params.split == SplitMode::kData) {
     uint8_t nmax = 0;
-    if (!r.u8(nmax)) return r.status();
+    uint64_t share = 0;
+    if (!r.u8(nmax) || !r.varint(share)) return r.status();
     h.params.nmax = nmax;
+    // Checked here, before the narrowing; validate() below checks the range again.
+    if (share < 1 || share > 65536) return Status(StatusCode::kCorruptData, "data_share out of range", static_cast<int64_t>(r.position()));
+    h.params.data_share = static_cast<uint32_t>(share);
   }
   if (Status s = h.params.validate(); !s) return Status(StatusCode::kCorruptData, s.message(), 6);
   if (!r.varint(h.vertex_count) || !r.varint(h.triangle_count)) return r.status();
@@ -148,7 +152,10 @@ std::vector<uint8_t> write_header(const StreamHeader& h) {
   w.u16(kFormatVersion);
   w.u8(static_cast<uint8_t>(h.params.position_bits));
   w.u8(static_cast<uint8_t>(h.params.split));
-  if (h.params.split == SplitMode::kData) w.u8(static_cast<uint8_t>(h.params.nmax));
+  if (h.params.split == SplitMode::kData) {
+    w.u8(static_cast<uint8_t>(h.params.nmax));
+    w.varint(h.params.data_share);
+  }
   w.varint(h.vertex_count);
   w.varint(h.triangle_count);
   for (double o : h.origin) w.f64(o);

@@ -116,7 +116,7 @@ Status ProgressiveDecoder::feed(std::span<const uint8_t> bytes) {
     const uint64_t plausible = 64 * s.header.payload_bytes + 1024;
     s.cx.reserve(static_cast<size_t>(std::min(s.header.vertex_count, plausible)),
                  static_cast<size_t>(std::min(s.header.triangle_count, plausible)));
-    s.order.reset(s.header.vertex_count > 0);
+    s.order.reset(s.cx, s.header.vertex_count > 0);
     if (s.header.vertex_count > 0 && s.header.payload_bytes < 4) return s.fail_corrupt("payload too short");
   }
   const uint64_t total = uint64_t{s.header.header_bytes} + s.header.payload_bytes;
@@ -199,7 +199,7 @@ Status ProgressiveDecoder::State::decode_event(codec::NodeId c, DecodeIO& io) {
   if (n1 == 0 || n1 == n) {
     p.box = n1 == 0 ? d.box2 : d.box1;
     p.history = history;
-    order.done(c);
+    order.done(cx, c);
     return Status::ok();
   }
   d.n1 = n1;
@@ -219,7 +219,7 @@ Status ProgressiveDecoder::State::decode_event(codec::NodeId c, DecodeIO& io) {
   if (cx.edge_count() + added_edges > 3 * header.triangle_count)
     return fail_corrupt("more edges than the triangles allow");
   const codec::NodeId c2 = cx.apply_split(c, d, history);
-  order.done(c, c2);
+  order.done(cx, c, c2);
   return Status::ok();
 }
 

@@ -150,7 +150,7 @@ Status KdEncoder::prepare(const Mesh& mesh, const StreamParams& params, const En
   }
   cx_.reset(root, static_cast<uint32_t>(n), root_sums);
   cx_.reserve(n, header_.triangle_count);  // the final sizes: no regrowth, no copies
-  order_.reset(n > 0);
+  order_.reset(cx_, n > 0);
   models_ = SplitModels{};
   property_models_.reset(header_.properties);
   if (params.split == SplitMode::kData) SALIENT_RETURN_IF_ERROR(prepare_drive(options));
@@ -202,14 +202,13 @@ Status KdEncoder::prepare_drive(const EncoderOptions& options) {
 uint64_t KdEncoder::run(entropy::RangeEncoder& enc, uint64_t max_events, bool progress) {
   EncodeIO io{enc};
   uint64_t events = 0;
-  int reported_level = -1;
+  int reported_bucket = -1;
   while (events < max_events) {
     const NodeId c = order_.peek(cx_);
     if (!c.valid()) break;
-    if (progress && order_.level() != reported_level && order_.level() % 6 == 0) {
-      reported_level = order_.level();
-      std::fprintf(stderr, "\rencoding: level %d of about %d, %zu of %zu cells", reported_level,
-                   3 * header_.params.position_bits, cx_.node_count(), qpos_.size());
+    if (progress && order_.bucket() != reported_bucket && order_.bucket() % 8 == 0) {
+      reported_bucket = order_.bucket();
+      std::fprintf(stderr, "\rencoding: %zu of %zu cells", cx_.node_count(), qpos_.size());
     }
     ++events;
     Cell& p = cx_.cell(c);
@@ -228,7 +227,7 @@ uint64_t KdEncoder::run(entropy::RangeEncoder& enc, uint64_t max_events, bool pr
     if (n1 == 0 || n1 == n) {
       p.box = n1 == 0 ? kdtree::upper_child(p.box, cut) : kdtree::lower_child(p.box, cut);
       p.history = history;
-      order_.done(c);
+      order_.done(cx_, c);
       continue;
     }
     split_connectivity(enc, c, cut, n1, history);
@@ -239,7 +238,7 @@ uint64_t KdEncoder::run(entropy::RangeEncoder& enc, uint64_t max_events, bool pr
 
 std::pair<int, int> KdEncoder::choose_plane(NodeId c) {
   const Cell& p = cx_.cell(c);
-  if (header_.params.split != SplitMode::kData || p.count < kdtree::kDataCutMinCount) return {3, 0};
+  if (header_.params.split != SplitMode::kData || !kdtree::data_cut_allowed(p.count, header_.vertex_count, header_.params.data_share)) return {3, 0};
   const auto vox = kdtree::voxels_per_axis(p.box, p.count, header_.vertex_count, header_.params.position_bits,
                                            header_.params.nmax);
   if (vox[0] < 2 && vox[1] < 2 && vox[2] < 2) return {3, 0};
@@ -278,7 +277,7 @@ void KdEncoder::split_connectivity(entropy::RangeEncoder& enc, NodeId c, const k
   properties::code_properties(io, property_models_, cx_, c, header_.properties, d_);
   cx_.apply_split(c, d_, history);  // appends the second child as node c2
   begin_.push_back(b + n1);
-  order_.done(c, c2);
+  order_.done(cx_, c, c2);
 }
 
 void KdEncoder::derive_truth(NodeId c, NodeId c2, uint32_t begin, uint32_t end) {

@@ -91,6 +91,8 @@ Status EncoderOptions::validate() const {
 Status StreamParams::validate() const {
   SALIENT_RETURN_IF_ERROR(properties.validate());
   if (nmax < 2 || nmax > 16) return {StatusCode::kInvalidArgument, "nmax must be in [2, 16], got " + std::to_string(nmax)};
+  if (data_share < 1 || data_share > 65536)
+    return {StatusCode::kInvalidArgument, "data share must be in [1, 65536], got " + std::to_string(data_share)};
   if (position_bits < 1 || position_bits > bitstream::kMaxPositionBits)
     return {StatusCode::kInvalidArgument,
             "position bits must be in [1, " + std::to_string(bitstream::kMaxPositionBits) + "], got " +

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <array>
+#include <bit>
 #include <cstdint>
 
 namespace salient::kdtree {
@@ -23,13 +24,18 @@ struct Cut {
   uint32_t position = 0;
 };
 
-/// Gandoin–Devillers middle cut: across the longest side, ties to the lowest axis, at
-/// lo + floor(size / 2). Requires a box that is not a unit cell.
+/// Gandoin–Devillers middle cut: across the longest side, ties to the lowest axis, at the
+/// grid plane inside the box that is a multiple of the largest power of two. For the dyadic
+/// boxes of middle cuts that is the centre, lo + size / 2; a box left off the dyadic grid by a
+/// data-driven cut (paper §3.1) goes back onto it, where neighbouring cells have equal sizes
+/// and positions share their high bits (our addition). Requires a box that is not a unit cell.
 inline Cut middle_cut(const Box& b) {
   int axis = 0;
   for (int a = 1; a < 3; ++a)
     if (b.size(a) > b.size(axis)) axis = a;
-  return {axis, b.lo[axis] + b.size(axis) / 2};
+  const uint32_t lo = b.lo[axis], last = b.hi[axis] - 1;  // lo < last
+  const int h = std::bit_width(lo ^ last) - 1;             // highest bit where they differ
+  return {axis, (last >> h) << h};
 }
 
 inline Box lower_child(Box b, const Cut& c) {

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 
@@ -22,7 +23,10 @@ inline std::array<int, 3> voxels_per_axis(const Box& b, uint32_t count, uint64_t
   const double s = std::max({sx, sy, sz}) / side;
   const double r = (static_cast<double>(count) / static_cast<double>(total)) * ((side / sx) * (side / sy) * (side / sz));
   const double nc = std::floor(static_cast<double>(nmax) * std::sqrt(s * r));
-  const int n = nc >= nmax ? nmax : (nc < 1 ? 1 : static_cast<int>(nc));
+  // A power of two, so that the candidate planes of a dyadic box are dyadic positions: the
+  // children stay on the grid the middle cuts refine, and their positions keep sharing bits
+  // with their neighbours' (our addition; measured in docs/RESULTS.md §4).
+  const int n = static_cast<int>(std::bit_floor(static_cast<unsigned>(nc >= nmax ? nmax : (nc < 1 ? 1 : nc))));
   std::array<int, 3> out{};
   for (int a = 0; a < 3; ++a) out[a] = static_cast<int>(std::min<uint32_t>(static_cast<uint32_t>(n), b.size(a)));
   return out;
@@ -43,5 +47,13 @@ inline constexpr uint8_t kNoAxisHistory = 15;
 /// (§3.1); measured here, off-centre cuts of small cells cost more in the finest levels' bits
 /// than they bring at the low rates where the levels of detail are looked at.
 inline constexpr uint32_t kDataCutMinCount = 16;
+
+/// Whether a cell may take a data-driven cut: at least kDataCutMinCount vertices and at least
+/// 1/`share` of the mesh's (the header's `data_share`). The levels of detail that matter at 2–6
+/// bits per vertex get their shape from the first few cuts; deeper off-centre cuts cost more
+/// geometry and connectivity bits than they return in colour (measured in docs/RESULTS.md §4).
+inline bool data_cut_allowed(uint32_t count, uint64_t total, uint32_t share) {
+  return count >= kDataCutMinCount && uint64_t{count} * share >= total;
+}
 
 }  // namespace salient::kdtree

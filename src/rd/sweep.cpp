@@ -61,7 +61,9 @@ Expected<RdResult> rd_sweep(const Mesh& mesh, const RdOptions& options) {
   for (SplitMode split : options.splits) {
     StreamParams params = options.params;
     params.split = split;
-    Expected<EncodeResult> encoded = encode(mesh, params);
+    EncoderOptions encoder = options.encoder;
+    encoder.progress = false;  // the sweep reports its own progress
+    Expected<EncodeResult> encoded = encode(mesh, params, encoder);
     if (!encoded) return encoded.status();
     const std::span<const uint8_t> stream(encoded->bytes);
     Expected<StreamHeader> header = read_header(stream);

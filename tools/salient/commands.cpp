@@ -109,6 +109,7 @@ Status run_encode(const EncodeArgs& args) {
   if (!split) return split.status();
   params.split = *split;
   params.nmax = args.nmax;
+  params.data_share = args.data_share;
   SALIENT_RETURN_IF_ERROR(parse_property_params(args, params.properties));
   SALIENT_RETURN_IF_ERROR(params.validate());
 
@@ -242,6 +243,10 @@ Status run_info(const InfoArgs& args) {
     fmt::print("{:<16}{}\n", "format_version", h.format_version);
     fmt::print("{:<16}{}\n", "position_bits", h.params.position_bits);
     fmt::print("{:<16}{}\n", "split", split_mode_name(h.params.split));
+    if (h.params.split == SplitMode::kData) {
+      fmt::print("{:<16}{}\n", "nmax", h.params.nmax);
+      fmt::print("{:<16}{}\n", "data_share", h.params.data_share);
+    }
     fmt::print("{:<16}{}\n", "vertex_count", h.vertex_count);
     fmt::print("{:<16}{}\n", "triangle_count", h.triangle_count);
     fmt::print("{:<16}{} {} {}\n", "origin", h.origin[0], h.origin[1], h.origin[2]);
@@ -270,6 +275,10 @@ Status run_info(const InfoArgs& args) {
     j.add("format_version", static_cast<unsigned>(h.format_version));
     j.add("position_bits", h.params.position_bits);
     j.add("split", split_mode_name(h.params.split));
+    if (h.params.split == SplitMode::kData) {
+      j.add("nmax", h.params.nmax);
+      j.add("data_share", static_cast<uint64_t>(h.params.data_share));
+    }
     j.add("vertex_count", h.vertex_count);
     j.add("triangle_count", h.triangle_count);
     j.add_array("origin", {h.origin[0], h.origin[1], h.origin[2]});
@@ -531,6 +540,13 @@ Status run_rd(const RdArgs& args) {
   Expected<ColorSpace> space = parse_color_space(args.color);
   if (!space) return space.status();
   options.params.properties.color = *space;
+  options.params.nmax = args.nmax;
+  options.params.data_share = args.data_share;
+  Expected<std::vector<DriveTerm>> drive = parse_drive(args.drive);
+  if (!drive) return drive.status();
+  options.encoder.drive = std::move(*drive);
+  options.encoder.saliency_threshold = args.threshold;
+  SALIENT_RETURN_IF_ERROR(options.encoder.validate());
   options.eval.samples = args.samples;
   SALIENT_RETURN_IF_ERROR(options.validate());
 

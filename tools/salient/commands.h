@@ -28,6 +28,7 @@ struct EncodeArgs {
   bool normals_as_directions = false;    // --normals-as-directions
   std::string drive;                     // --drive color[=W],normal[=W],scalar:NAME[=W]
   int nmax = 8;                          // --nmax
+  uint32_t data_share = 8;               // --data-share
   double threshold = 2.0;                // --threshold
   bool quiet = false;             // only errors on stderr, nothing on stdout
   bool json = false;              // summary as one JSON object
@@ -86,6 +87,10 @@ struct RdArgs {
   std::vector<double> rates = {1, 2, 3, 4, 6, 8};    // --rates: bits per vertex of the full mesh
   int position_bits = 14;                            // --qp
   std::string color = "luv";                         // --color luv|rgb8
+  std::string drive;                                 // --drive, as for encode
+  int nmax = 8;                                      // --nmax
+  uint32_t data_share = 8;                           // --data-share
+  double threshold = 2.0;                            // --threshold
   uint64_t samples = EvalOptions().samples;          // --samples: area samples per surface
   bool no_draco = false;                             // --no-draco: skip draco_encoder
   bool quiet = false;                                // no progress bar, no summary

@@ -83,6 +83,9 @@ int main(int argc, char** argv) {
   encode->add_option("--drive", enc.drive,
                      "With --split data: what drives the cut, color[=W],normal[=W],scalar:NAME[=W] (default: color)");
   encode->add_option("--nmax", enc.nmax, "With --split data: the most voxels per axis (N_max, 2..16)")->capture_default_str();
+  encode->add_option("--data-share", enc.data_share,
+                     "With --split data: data-driven cuts only in cells holding at least 1/K of the vertices")
+      ->capture_default_str();
   encode->add_option("--threshold", enc.threshold,
                      "With --split data: saliency below which the middle cut is kept (1 = ΔE 1, 1 degree, 1% of a range)")
       ->capture_default_str();
@@ -186,6 +189,13 @@ int main(int argc, char** argv) {
   rd->add_option("--qp", rda.position_bits, "Bits per coordinate over the bounding cube (Draco's -qp)")
       ->capture_default_str();
   rd->add_option("--color", rda.color, "Colour quantization: luv or rgb8")->capture_default_str();
+  rd->add_option("--drive", rda.drive, "With --split data: what drives the cut, as for encode (default: color)");
+  rd->add_option("--nmax", rda.nmax, "With --split data: the most voxels per axis (N_max, 2..16)")->capture_default_str();
+  rd->add_option("--data-share", rda.data_share,
+                 "With --split data: data-driven cuts only in cells holding at least 1/K of the vertices")
+      ->capture_default_str();
+  rd->add_option("--threshold", rda.threshold, "With --split data: saliency below which the middle cut is kept")
+      ->capture_default_str();
   rd->add_option("--samples", rda.samples, "Points sampled by area on each surface, per level")
       ->check(CLI::Range(uint64_t{1}, uint64_t{1000000000}))
       ->capture_default_str();
