@@ -21,7 +21,8 @@ mkdir -p "$OUT"
 for name in "${MODELS[@]}"; do
   [ -f "$MESH_DIR/$name" ] || { echo "skip $name: not in $MESH_DIR" >&2; continue; }
   echo "rd: $name" >&2
-  "$SALIENT" rd "$MESH_DIR/$name" --split middle,data --rates "$RATES" -o "$OUT/${name%.*}" --quiet
+  # shellcheck disable=SC2086  # RD_ARGS is meant to split
+  "$SALIENT" rd "$MESH_DIR/$name" --split middle,data --rates "$RATES" -o "$OUT/${name%.*}" --quiet ${RD_ARGS:-}
 done
 
 table=$OUT/rd_claim.md
