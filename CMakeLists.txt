@@ -12,9 +12,15 @@ endif()
 option(SALIENT_BUILD_TESTS "Build the tests" ON)
 option(SALIENT_BUILD_BENCH "Build the benchmarks" ON)
 option(SALIENT_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(SALIENT_FUZZ "Build the libFuzzer targets in fuzz/ (clang; scripts/fuzz.sh)" OFF)
 
 if(SALIENT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+if(SALIENT_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -40,6 +46,10 @@ if(SALIENT_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
+endif()
+
+if(SALIENT_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 
 if(SALIENT_BUILD_BENCH)

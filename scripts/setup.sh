@@ -3,7 +3,8 @@
 # builds the project into build/ (Release). Safe to run again: a no-op when all is in place.
 #
 # Environment: BUILD_DIR (default build), BUILD_TYPE (default Release), JOBS (default nproc),
-# BUILD_TARGETS (space-separated; default: everything).
+# BUILD_TARGETS (space-separated; default: everything), EXTRA_PACKAGES (more Debian packages,
+# as scripts/fuzz.sh asks for clang), SETUP_ONLY=1 (install, do not build).
 set -euo pipefail
 
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -18,6 +19,8 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   draco time
 )
+# shellcheck disable=SC2206  # a space-separated list
+PACKAGES+=(${EXTRA_PACKAGES:-})
 
 installed() { dpkg-query -W -f='${Status}' "$1" 2>/dev/null | grep -q 'install ok installed'; }
 
@@ -41,6 +44,8 @@ if [ "${#missing[@]}" -gt 0 ]; then
 else
   echo "setup: all ${#PACKAGES[@]} Debian packages present"
 fi
+
+[ "${SETUP_ONLY:-0}" = 1 ] && exit 0
 
 cd "$ROOT"
 if [ ! -f "$BUILD_DIR/CMakeCache.txt" ]; then
