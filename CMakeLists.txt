@@ -27,6 +27,8 @@ find_package(fmt REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(tinyobjloader REQUIRED)
 find_package(nlohmann_json REQUIRED)
+# Eigen (header only) for the 3x3 symmetric eigen-decompositions of the curvature tensors.
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 # Metrics (src/metrics): Embree 3 for closest points and ray casting, TBB for parallel loops,
 # stb_image_write (header only) for PNG views.
 find_package(embree 3 REQUIRED)

@@ -28,11 +28,13 @@ add_library(salient_encoder
   entropy/range_encoder.cpp
   codec/encoder.cpp
   kdtree/saliency.cpp
+  properties/curvature.cpp
+  properties/curvature_surface.cpp
 )
 target_include_directories(salient_encoder
   PUBLIC ${PROJECT_SOURCE_DIR}/include
   PRIVATE ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(salient_encoder PUBLIC salient_decoder)
+target_link_libraries(salient_encoder PUBLIC salient_decoder PRIVATE Eigen3::Eigen)
 add_library(salient::encoder ALIAS salient_encoder)
 
 # --- salient::salient: the codec plus file formats and samples.

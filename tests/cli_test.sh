@@ -139,6 +139,18 @@ expect "3-byte stream exits non-zero, not 1 (got $rc)" test "$rc" -ne 0 -a "$rc"
 expect "3-byte stream: one line on stderr" test "$(lines "$WORK/truncated.err")" -eq 1
 expect "3-byte stream: no output file" out_is_empty
 
+# ---- the cut driven by curvature (paper §4.3): the encoder's choice, the stream decodes as any
+run encode_curv encode "$WORK/painted.ply" -o "$WORK/curv.spm" --split data --drive curvature=2
+expect "encode --drive curvature=2 exits 0 (got $rc)" test "$rc" -eq 0
+run decode_curv decode "$WORK/curv.spm" -o "$WORK/curv.ply"
+expect "decode of a curvature-driven stream exits 0 (got $rc)" test "$rc" -eq 0
+curv_vertices=$(ply_vertices "$WORK/curv.ply")
+expect "curvature-driven decode has the sample's $sample_vertices vertices (got ${curv_vertices:-none})" \
+  test "${curv_vertices:--1}" -eq "${sample_vertices:-0}"
+run bad_drive encode "$WORK/painted.ply" -o "$WORK/out/bad_drive.spm" --split data --drive curvature=0
+expect "--drive curvature=0 is an invalid argument, exit 2 (got $rc)" test "$rc" -eq 2
+expect "--drive curvature=0: no output file" out_is_empty
+
 # ---- rd: argument errors leave no folder; a small sweep writes its table and pictures
 run rd_bad_rate rd "$WORK/painted.ply" -o "$WORK/out/rd" --rates 1,x --no-draco
 expect "rd --rates 1,x is a usage error, exit 1 (got $rc)" test "$rc" -eq 1

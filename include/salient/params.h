@@ -55,18 +55,19 @@ struct StreamParams {
 /// Choices that only affect the encoder's work, never the meaning of the stream.
 /// One property driving the data-driven cut, with its weight in equation 1 of the paper.
 struct DriveTerm {
-  enum class Kind : uint8_t { kColor, kNormal, kScalar } kind = Kind::kColor;
+  // kCurvature: K_max computed from the input mesh (paper §4.3), never stored in the stream.
+  enum class Kind : uint8_t { kColor, kNormal, kScalar, kCurvature } kind = Kind::kColor;
   std::string name;  // kScalar: the attribute's name
   double weight = 1;
 };
-/// Parses "color[=W],normal[=W],scalar:NAME[=W]".
+/// Parses "color[=W],normal[=W],scalar:NAME[=W],curvature[=W]".
 Expected<std::vector<DriveTerm>> parse_drive(const std::string& spec);
 
 struct EncoderOptions {
   bool progress = false;  // print a progress indication on stderr
   // kData: what drives the cut (empty: the colour, when there is one) and the saliency below
   // which the middle cut is kept (in just-noticeable units: 1 = ΔE 1 in L*u*v*, 1 degree of
-  // normal, 1% of a scalar's range).
+  // normal, 1% of a scalar's range, 1% of the curvature's robust range).
   std::vector<DriveTerm> drive;
   double saliency_threshold = 2.0;
 

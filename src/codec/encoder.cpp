@@ -10,6 +10,7 @@
 #include "codec/kd_encoder.h"
 #include "codec/lod_mesh.h"
 #include "kdtree/cell.h"
+#include "properties/curvature.h"
 #include "properties/property.h"
 #include "properties/property_coder.h"
 
@@ -153,16 +154,21 @@ Status KdEncoder::prepare(const Mesh& mesh, const StreamParams& params, const En
   order_.reset(n > 0);
   models_ = SplitModels{};
   property_models_.reset(header_.properties);
-  if (params.split == SplitMode::kData) SALIENT_RETURN_IF_ERROR(prepare_drive(options));
+  if (params.split == SplitMode::kData) SALIENT_RETURN_IF_ERROR(prepare_drive(mesh, options));
   return Status::ok();
 }
 
-Status KdEncoder::prepare_drive(const EncoderOptions& options) {
+Status KdEncoder::prepare_drive(const Mesh& mesh, const EncoderOptions& options) {
   // Which properties drive the cut: the options' list, or the colour (paper §4).
   std::vector<DriveTerm> terms = options.drive;
   if (terms.empty()) terms.push_back({DriveTerm::Kind::kColor, "", 1.0});
-  std::vector<std::pair<size_t, double>> chosen;  // property index, weight
+  constexpr size_t kComputed = SIZE_MAX;  // a term computed from the mesh, not a coded property
+  std::vector<std::pair<size_t, double>> chosen;  // property index (or kComputed), weight
   for (const DriveTerm& t : terms) {
+    if (t.kind == DriveTerm::Kind::kCurvature) {
+      chosen.push_back({kComputed, t.weight});
+      continue;
+    }
     const PropertyKind kind = t.kind == DriveTerm::Kind::kColor    ? PropertyKind::kColor
                               : t.kind == DriveTerm::Kind::kNormal ? PropertyKind::kNormal
                                                                    : PropertyKind::kScalar;
@@ -185,10 +191,25 @@ Status KdEncoder::prepare_drive(const EncoderOptions& options) {
   for (size_t p = 1; p < header_.properties.size(); ++p) offset[p] = offset[p - 1] + header_.properties[p - 1].components();
   std::vector<double> mean(4);
   double out[properties::PropertyType::kMetricDims];
+  std::vector<float> curvature;  // computed once, however many terms name it
   for (size_t t = 0; t < chosen.size(); ++t) {
+    drive_.weights.push_back(chosen[t].second);
+    if (chosen[t].first == kComputed) {
+      // Curvature (paper §4.3) from the input's own positions and the faces kept above, in
+      // percent of its robust range: d = |K1 - K2| once both are clamped (properties/curvature.h).
+      // Only its metric is kept; the stream never carries it.
+      if (curvature.empty()) {
+        Expected<std::vector<double>> k = properties::max_principal_curvature(mesh.positions, tris_);
+        if (!k) return {k.status().code(), "--drive curvature: " + k.status().message()};
+        const double scale = properties::curvature_scale(*k, header_.cube_size);
+        curvature.resize(n);
+        for (size_t v = 0; v < n; ++v) curvature[v] = static_cast<float>(properties::curvature_metric((*k)[v], scale));
+      }
+      for (size_t v = 0; v < n; ++v) drive_.metric[(v * chosen.size() + t) * 3] = curvature[v];
+      continue;
+    }
     const PropertyDescriptor& d = header_.properties[chosen[t].first];
     const properties::PropertyType* type = properties::property_type(d.kind);
-    drive_.weights.push_back(chosen[t].second);
     for (size_t v = 0; v < n; ++v) {
       for (size_t j = 0; j < d.components(); ++j) mean[j] = pq_[v * stride_ + offset[chosen[t].first] + j];
       type->metric(d, mean.data(), out);

@@ -45,7 +45,7 @@ class KdEncoder {
   void split_connectivity(entropy::RangeEncoder& enc, NodeId c, const kdtree::Cut& cut, uint32_t n1, uint8_t history);
   /// The data-driven choice for a cell: axis symbol (3 = middle) and plane index.
   std::pair<int, int> choose_plane(NodeId c);
-  Status prepare_drive(const EncoderOptions& options);
+  Status prepare_drive(const Mesh& mesh, const EncoderOptions& options);
   void derive_truth(NodeId c, NodeId c2, uint32_t begin, uint32_t end);
 
   StreamHeader header_;

@@ -1,5 +1,6 @@
 #include "salient/params.h"
 
+#include <cmath>
 #include <cstdlib>
 #include <string>
 
@@ -61,8 +62,8 @@ Expected<std::vector<DriveTerm>> parse_drive(const std::string& spec) {
     if (const size_t eq = item.find('='); eq != std::string::npos) {
       char* end = nullptr;
       t.weight = std::strtod(item.c_str() + eq + 1, &end);
-      if (end == item.c_str() + eq + 1 || *end != 0 || !(t.weight > 0))
-        return Status(StatusCode::kInvalidArgument, "drive weight must be a positive number in '" + item + "'");
+      if (end == item.c_str() + eq + 1 || *end != 0 || !(t.weight > 0) || !std::isfinite(t.weight))
+        return Status(StatusCode::kInvalidArgument, "drive weight must be a positive finite number in '" + item + "'");
       item.resize(eq);
     }
     if (item == "color" || item == "colour") {
@@ -73,10 +74,11 @@ Expected<std::vector<DriveTerm>> parse_drive(const std::string& spec) {
       t.kind = DriveTerm::Kind::kScalar;
       t.name = item.substr(7);
     } else if (item == "curvature") {
-      return Status(StatusCode::kInvalidArgument, "driving by curvature is not implemented yet");
+      t.kind = DriveTerm::Kind::kCurvature;
     } else {
-      return Status(StatusCode::kInvalidArgument,
-                    "unknown drive '" + item + "' (known: color, normal, scalar:NAME, each with an optional =WEIGHT)");
+      return Status(StatusCode::kInvalidArgument, "unknown drive '" + item +
+                                                      "' (known: color, normal, scalar:NAME, curvature, each with an "
+                                                      "optional =WEIGHT)");
     }
     out.push_back(t);
   }

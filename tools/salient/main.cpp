@@ -81,7 +81,8 @@ int main(int argc, char** argv) {
   encode->add_option("--qn", enc.normal_bits, "Bits per octahedral coordinate of normals")->capture_default_str();
   encode->add_option("--qs", enc.scalar_bits, "Bits of scalar properties: B for all, NAME=B for one (repeatable)");
   encode->add_option("--drive", enc.drive,
-                     "With --split data: what drives the cut, color[=W],normal[=W],scalar:NAME[=W] (default: color)");
+                     "With --split data: what drives the cut, color[=W],normal[=W],scalar:NAME[=W],curvature[=W] "
+                     "(default: color; curvature is computed from the mesh, not stored)");
   encode->add_option("--nmax", enc.nmax, "With --split data: the most voxels per axis (N_max, 2..16)")->capture_default_str();
   encode->add_option("--threshold", enc.threshold,
                      "With --split data: saliency below which the middle cut is kept (1 = ΔE 1, 1 degree, 1% of a range)")
