@@ -6,8 +6,9 @@
 #
 # Environment: SALIENT (the CLI binary), VERTICES (1000000), RUNS (3, best of), OUT
 # (out/bench/data_speed). Times are wall-clock seconds of the whole process, best of RUNS;
-# ratio = time / middle-cut time. "data, every cell" sets --data-share 65536, so that every cell
-# of 16 or more vertices runs the saliency search (the paper's setting), as a worst case.
+# ratio = time / middle-cut time. "every cell" sets --data-share 65536, so that every cell of 16
+# or more vertices runs the saliency search (the paper's setting), as a worst case; "curvature"
+# drives by curvature (computed by the encoder, on all cores) instead of colour.
 set -euo pipefail
 # shellcheck source-path=SCRIPTDIR source=common.sh
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
@@ -40,7 +41,8 @@ best middle --split middle
 middle_s=$best_s
 printf '| encode | seconds (best of %d) | ratio to middle | bytes |\n|---|---:|---:|---:|\n' "$RUNS"
 printf '| middle | %s | 1.00 | %s |\n' "$middle_s" "$(file_bytes "$OUT/middle.spm")"
-for config in "data:--split data" "data, every cell:--split data --data-share 65536"; do
+for config in "data:--split data" "data, every cell:--split data --data-share 65536" \
+  "curvature:--split data --drive curvature" "curvature, every cell:--split data --drive curvature --data-share 65536"; do
   name=${config%%:*}
   # shellcheck disable=SC2086  # the arguments are meant to split
   best "${name//[ ,]/_}" ${config#*:}

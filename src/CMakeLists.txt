@@ -34,7 +34,7 @@ add_library(salient_encoder
 target_include_directories(salient_encoder
   PUBLIC ${PROJECT_SOURCE_DIR}/include
   PRIVATE ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(salient_encoder PUBLIC salient_decoder PRIVATE Eigen3::Eigen)
+target_link_libraries(salient_encoder PUBLIC salient_decoder PRIVATE Eigen3::Eigen TBB::tbb)
 add_library(salient::encoder ALIAS salient_encoder)
 
 # --- salient::salient: the codec plus file formats and samples.

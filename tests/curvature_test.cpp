@@ -6,6 +6,8 @@
 #include <cmath>
 #include <numbers>
 
+#include <tbb/global_control.h>
+
 #include "properties/curvature.h"
 #include "salient/params.h"
 #include "salient/samples.h"
@@ -72,6 +74,18 @@ TEST(Curvature, SphereIsOneOverItsRadius) {
   for (double k : k_max(testing::sphere_mesh(5))) err.push_back(std::abs(k - 1));
   EXPECT_LT(percentile(err, 50), 0.05);
   EXPECT_LT(percentile(err, 95), 0.10);
+}
+
+TEST(Curvature, SameForAnyThreadCount) {
+  const Mesh m = make_sample(SampleKind::kPainted, 20000);
+  std::vector<double> one;
+  {
+    tbb::global_control single(tbb::global_control::max_allowed_parallelism, 1);
+    one = k_max(m);
+  }
+  const std::vector<double> many = k_max(m);
+  ASSERT_EQ(one.size(), many.size());
+  for (size_t v = 0; v < one.size(); ++v) ASSERT_EQ(one[v], many[v]) << v;  // bit for bit
 }
 
 TEST(Curvature, SignFollowsOrientation) {

@@ -91,26 +91,34 @@ Status KdEncoder::prepare(const Mesh& mesh, const StreamParams& params, const En
   // Faces: a face with a repeated vertex has no orientation and no area, and an exact
   // duplicate adds nothing: both are dropped (and counted). Opposite faces are both kept.
   tris_.clear();
-  std::vector<std::pair<std::array<uint32_t, 3>, uint32_t>> canon;
-  canon.reserve(mesh.triangles.size());
-  for (uint32_t f = 0; f < mesh.triangles.size(); ++f) {
-    Triangle t = mesh.triangles[f];
-    if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) continue;
-    std::rotate(t.begin(), std::min_element(t.begin(), t.end()), t.end());
-    canon.push_back({t, f});
+  {  // the sort keys go out of scope before curvature and the walk allocate
+    std::vector<std::pair<std::array<uint32_t, 3>, uint32_t>> canon;
+    canon.reserve(mesh.triangles.size());
+    for (uint32_t f = 0; f < mesh.triangles.size(); ++f) {
+      Triangle t = mesh.triangles[f];
+      if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) continue;
+      std::rotate(t.begin(), std::min_element(t.begin(), t.end()), t.end());
+      canon.push_back({t, f});
+    }
+    std::sort(canon.begin(), canon.end());
+    std::vector<std::array<uint32_t, 3>> unordered;
+    for (size_t i = 0; i < canon.size(); ++i) {
+      if (i > 0 && canon[i].first == canon[i - 1].first) continue;
+      tris_.push_back(mesh.triangles[canon[i].second]);
+      auto u = canon[i].first;
+      std::sort(u.begin(), u.end());
+      unordered.push_back(u);
+    }
+    dropped_ = mesh.triangles.size() - tris_.size();
+    std::sort(unordered.begin(), unordered.end());
+    header_.triangle_count = std::unique(unordered.begin(), unordered.end()) - unordered.begin();
   }
-  std::sort(canon.begin(), canon.end());
-  std::vector<std::array<uint32_t, 3>> unordered;
-  for (size_t i = 0; i < canon.size(); ++i) {
-    if (i > 0 && canon[i].first == canon[i - 1].first) continue;
-    tris_.push_back(mesh.triangles[canon[i].second]);
-    auto u = canon[i].first;
-    std::sort(u.begin(), u.end());
-    unordered.push_back(u);
-  }
-  dropped_ = mesh.triangles.size() - tris_.size();
-  std::sort(unordered.begin(), unordered.end());
-  header_.triangle_count = std::unique(unordered.begin(), unordered.end()) - unordered.begin();
+  // Curvature first, while little else is allocated: its temporaries are freed before the walk's
+  // arrays take their place and reuse the memory (peak: +5% over a colour-driven encode at 1M).
+  curvature_.clear();
+  if (params.split == SplitMode::kData)
+    for (const DriveTerm& t : options.drive)
+      if (t.kind == DriveTerm::Kind::kCurvature && curvature_.empty()) SALIENT_RETURN_IF_ERROR(compute_curvature(mesh));
 
   vt_offset_.assign(n + 1, 0);
   for (const Triangle& t : tris_)
@@ -154,11 +162,11 @@ Status KdEncoder::prepare(const Mesh& mesh, const StreamParams& params, const En
   order_.reset(cx_, n > 0);
   models_ = SplitModels{};
   property_models_.reset(header_.properties);
-  if (params.split == SplitMode::kData) SALIENT_RETURN_IF_ERROR(prepare_drive(mesh, options));
+  if (params.split == SplitMode::kData) SALIENT_RETURN_IF_ERROR(prepare_drive(options));
   return Status::ok();
 }
 
-Status KdEncoder::prepare_drive(const Mesh& mesh, const EncoderOptions& options) {
+Status KdEncoder::prepare_drive(const EncoderOptions& options) {
   // Which properties drive the cut: the options' list, or the colour (paper §4).
   std::vector<DriveTerm> terms = options.drive;
   if (terms.empty()) terms.push_back({DriveTerm::Kind::kColor, "", 1.0});
@@ -191,21 +199,10 @@ Status KdEncoder::prepare_drive(const Mesh& mesh, const EncoderOptions& options)
   for (size_t p = 1; p < header_.properties.size(); ++p) offset[p] = offset[p - 1] + header_.properties[p - 1].components();
   std::vector<double> mean(4);
   double out[properties::PropertyType::kMetricDims];
-  std::vector<float> curvature;  // computed once, however many terms name it
   for (size_t t = 0; t < chosen.size(); ++t) {
     drive_.weights.push_back(chosen[t].second);
     if (chosen[t].first == kComputed) {
-      // Curvature (paper §4.3) from the input's own positions and the faces kept above, in
-      // percent of its robust range: d = |K1 - K2| once both are clamped (properties/curvature.h).
-      // Only its metric is kept; the stream never carries it.
-      if (curvature.empty()) {
-        Expected<std::vector<double>> k = properties::max_principal_curvature(mesh.positions, tris_);
-        if (!k) return {k.status().code(), "--drive curvature: " + k.status().message()};
-        const double scale = properties::curvature_scale(*k, header_.cube_size);
-        curvature.resize(n);
-        for (size_t v = 0; v < n; ++v) curvature[v] = static_cast<float>(properties::curvature_metric((*k)[v], scale));
-      }
-      for (size_t v = 0; v < n; ++v) drive_.metric[(v * chosen.size() + t) * 3] = curvature[v];
+      for (size_t v = 0; v < n; ++v) drive_.metric[(v * chosen.size() + t) * 3] = curvature_[v];
       continue;
     }
     const PropertyDescriptor& d = header_.properties[chosen[t].first];
@@ -217,6 +214,19 @@ Status KdEncoder::prepare_drive(const Mesh& mesh, const EncoderOptions& options)
     }
   }
   threshold_ = options.saliency_threshold;
+  curvature_ = {};  // copied into the drive's metric
+  return Status::ok();
+}
+
+Status KdEncoder::compute_curvature(const Mesh& mesh) {
+  // Curvature (paper §4.3) from the input's own positions and the faces kept by prepare(), in
+  // percent of its robust range: d = |K1 - K2| once both are clamped (properties/curvature.h).
+  // Only its metric is kept; the stream never carries it.
+  Expected<std::vector<double>> k = properties::max_principal_curvature(mesh.positions, tris_);
+  if (!k) return {k.status().code(), "--drive curvature: " + k.status().message()};
+  const double scale = properties::curvature_scale(*k, header_.cube_size);
+  curvature_.resize(k->size());
+  for (size_t v = 0; v < k->size(); ++v) curvature_[v] = static_cast<float>(properties::curvature_metric((*k)[v], scale));
   return Status::ok();
 }
 

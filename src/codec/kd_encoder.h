@@ -45,7 +45,9 @@ class KdEncoder {
   void split_connectivity(entropy::RangeEncoder& enc, NodeId c, const kdtree::Cut& cut, uint32_t n1, uint8_t history);
   /// The data-driven choice for a cell: axis symbol (3 = middle) and plane index.
   std::pair<int, int> choose_plane(NodeId c);
-  Status prepare_drive(const Mesh& mesh, const EncoderOptions& options);
+  Status prepare_drive(const EncoderOptions& options);
+  /// The curvature drive's metric per vertex, into curvature_ (encoder only, never stored).
+  Status compute_curvature(const Mesh& mesh);
   void derive_truth(NodeId c, NodeId c2, uint32_t begin, uint32_t end);
 
   StreamHeader header_;
@@ -62,6 +64,7 @@ class KdEncoder {
   Complex cx_;
   SplitModels models_;
   kdtree::DriveData drive_;
+  std::vector<float> curvature_;  // from compute_curvature() until prepare_drive() takes it
   kdtree::SaliencySearch saliency_;
   double threshold_ = 0;
   static constexpr double kCentreGain = 1.5;

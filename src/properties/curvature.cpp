@@ -10,6 +10,9 @@
 #include "properties/curvature_surface.h"
 
 #include <Eigen/Dense>
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cmath>
@@ -201,10 +204,16 @@ Expected<std::vector<double>> max_principal_curvature(std::span<const Position> 
   Expected<CurvatureSurface> s = build_curvature_surface(positions, triangles);
   if (!s) return s.status();
   const double radius = options.radius > 0 ? options.radius : default_radius(*s);
-  BallEstimator ball(*s, positions);
+  // Each vertex's value depends on the input alone, so the vertices are shared among threads
+  // with an estimator (and its scratch) per thread, and the result is the same for any count.
+  tbb::enumerable_thread_specific<BallEstimator> balls([&] { return BallEstimator(*s, positions); });
   std::vector<double> k(positions.size(), 0.0);
-  for (uint32_t v = 0; v < positions.size(); ++v)
-    if (s->vf_offset[v + 1] > s->vf_offset[v]) k[v] = ball.k_max(v, radius);
+  tbb::parallel_for(tbb::blocked_range<uint32_t>(0, static_cast<uint32_t>(positions.size()), 1024),
+                    [&](const tbb::blocked_range<uint32_t>& range) {
+                      BallEstimator& ball = balls.local();
+                      for (uint32_t v = range.begin(); v < range.end(); ++v)
+                        if (s->vf_offset[v + 1] > s->vf_offset[v]) k[v] = ball.k_max(v, radius);
+                    });
   return k;
 }
 
