@@ -117,7 +117,8 @@ Expected<StreamHeader> parse_header(std::span<const uint8_t> bytes, const Decode
     if (!r.u8(nmax) || !r.varint(share)) return r.status();
     h.params.nmax = nmax;
     // Checked here, before the narrowing; validate() below checks the range again.
-    if (share < 1 || share > 65536) return Status(StatusCode::kCorruptData, "data_share out of range", static_cast<int64_t>(r.position()));
+    if (share < 1 || share > 65536)
+      return Status(StatusCode::kCorruptData, "data_share out of range", static_cast<int64_t>(r.position()));
     h.params.data_share = static_cast<uint32_t>(share);
   }
   if (Status s = h.params.validate(); !s) return Status(StatusCode::kCorruptData, s.message(), 6);

@@ -269,7 +269,9 @@ uint64_t KdEncoder::run(entropy::RangeEncoder& enc, uint64_t max_events, bool pr
 
 std::pair<int, int> KdEncoder::choose_plane(NodeId c) {
   const Cell& p = cx_.cell(c);
-  if (header_.params.split != SplitMode::kData || !kdtree::data_cut_allowed(p.count, header_.vertex_count, header_.params.data_share)) return {3, 0};
+  if (header_.params.split != SplitMode::kData ||
+      !kdtree::data_cut_allowed(p.count, header_.vertex_count, header_.params.data_share))
+    return {3, 0};
   const auto vox = kdtree::voxels_per_axis(p.box, p.count, header_.vertex_count, header_.params.position_bits,
                                            header_.params.nmax);
   if (vox[0] < 2 && vox[1] < 2 && vox[2] < 2) return {3, 0};

@@ -54,7 +54,8 @@ inline int spread_bucket(double s2) { return s2 < 0.25 ? 0 : (s2 < 1.0 ? 1 : (s2
 /// decoder can infer the middle cut: a single vertex, or a single voxel per axis (paper §3.1).
 template <typename IO>
 kdtree::Cut code_cut(IO& io, CutModels& m, const StreamHeader& h, const Cell& cell, int symbol, int index) {
-  if (h.params.split != SplitMode::kData || !kdtree::data_cut_allowed(cell.count, h.vertex_count, h.params.data_share)) return kdtree::middle_cut(cell.box);
+  if (h.params.split != SplitMode::kData || !kdtree::data_cut_allowed(cell.count, h.vertex_count, h.params.data_share))
+    return kdtree::middle_cut(cell.box);
   const auto vox = kdtree::voxels_per_axis(cell.box, cell.count, h.vertex_count, h.params.position_bits, h.params.nmax);
   if (vox[0] < 2 && vox[1] < 2 && vox[2] < 2) return kdtree::middle_cut(cell.box);
   io.category(CostPart::kPlanes);
