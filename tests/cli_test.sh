@@ -139,6 +139,19 @@ expect "3-byte stream exits non-zero, not 1 (got $rc)" test "$rc" -ne 0 -a "$rc"
 expect "3-byte stream: one line on stderr" test "$(lines "$WORK/truncated.err")" -eq 1
 expect "3-byte stream: no output file" out_is_empty
 
+# ---- convert --drop-unreferenced: only the vertices no face uses go
+printf 'OFF\n5 1 0\n0 0 0\n1 0 0\n9 9 9\n0 1 0\n8 8 8\n3 0 1 3\n' >"$WORK/loose.off"
+run convert_keep convert "$WORK/loose.off" -o "$WORK/loose_kept.ply"
+expect "convert keeps unreferenced vertices by default ($(ply_vertices "$WORK/loose_kept.ply"))" \
+  test "$(ply_vertices "$WORK/loose_kept.ply")" = 5
+run convert_drop convert "$WORK/loose.off" -o "$WORK/loose_dropped.ply" --drop-unreferenced
+expect "convert --drop-unreferenced exits 0 (got $rc)" test "$rc" -eq 0
+expect "convert --drop-unreferenced keeps 3 of 5 vertices ($(ply_vertices "$WORK/loose_dropped.ply"))" \
+  test "$(ply_vertices "$WORK/loose_dropped.ply")" = 3
+expect "convert --drop-unreferenced says what it dropped" grep -q '2 unreferenced vertices dropped' "$WORK/convert_drop.err"
+run convert_drop_roundtrip encode "$WORK/loose_dropped.ply" -o "$WORK/loose.spm" --qp 8
+expect "the dropped mesh encodes (got $rc)" test "$rc" -eq 0
+
 # ---- rd: argument errors leave no folder; a small sweep writes its table and pictures
 run rd_bad_rate rd "$WORK/painted.ply" -o "$WORK/out/rd" --rates 1,x --no-draco
 expect "rd --rates 1,x is a usage error, exit 1 (got $rc)" test "$rc" -eq 1

@@ -457,6 +457,66 @@ TEST(EntropyBinarization, GolombSingleValues) {
   }
 }
 
+TEST(EntropyBinarization, BoundedSignedGolombRoundTrip) {
+  // Ranges of every shape: a single value, one side closed, magnitudes at the bound (where the
+  // unary bucket has no terminator) and up to 2^61; two bin sets, as a modelling layer picks.
+  std::mt19937_64 rng(12);
+  struct Sym {
+    int64_t value, lo, hi;
+    int bins;
+  };
+  std::vector<Sym> syms = {{0, 0, 0, 0},           {0, -5, 0, 0},  {-5, -5, 0, 1},           {7, 0, 7, 0},
+                           {8, 0, 8, 1},           {-1, -1, 1, 0}, {1, -1, 1, 1},            {3, -4, 3, 0},
+                           {int64_t{1} << 61, -3, int64_t{1} << 61, 1}, {-(int64_t{1} << 40) + 1, -(int64_t{1} << 40), 2, 0}};
+  for (int i = 0; i < 20000; ++i) {
+    const int64_t lo = -static_cast<int64_t>(rng() >> (4 + rng() % 60));
+    const int64_t hi = static_cast<int64_t>(rng() >> (4 + rng() % 60));
+    std::geometric_distribution<int64_t> geo(0.2);
+    int64_t v = (rng() & 1) ? geo(rng) : -geo(rng);
+    if (rng() % 8 == 0) v = (rng() & 1) ? hi : lo;
+    syms.push_back({std::clamp(v, lo, hi), lo, hi, static_cast<int>(rng() % 2)});
+  }
+  RangeEncoder enc;
+  BoundedSignedGolomb em;
+  std::array<BoundedSignedBins, 2> eb{};
+  for (const Sym& s : syms) em.encode(enc, eb[s.bins], s.value, s.lo, s.hi);
+  const auto bytes = enc.finish();
+  RangeDecoder dec;
+  dec.set_input(bytes.data(), bytes.size());
+  dec.start();
+  BoundedSignedGolomb dm;
+  std::array<BoundedSignedBins, 2> db{};
+  for (size_t i = 0; i < syms.size(); ++i)
+    ASSERT_EQ(dm.decode(dec, db[syms[i].bins], syms[i].lo, syms[i].hi), syms[i].value) << i;
+  EXPECT_FALSE(dec.overrun());
+}
+
+TEST(EntropyBinarization, BoundedSignedGolombUsesTheBounds) {
+  // What the range rules out costs nothing: a forced value, the sign of a one-sided range, and
+  // the terminator of the last bucket.
+  auto cost = [](int64_t v, int64_t lo, int64_t hi) {
+    RangeEncoder enc;
+    BoundedSignedGolomb g;
+    BoundedSignedBins b;
+    g.encode(enc, b, v, lo, hi);
+    double c = 0;
+    for (double x : enc.cost()) c += x;
+    return c;
+  };
+  EXPECT_EQ(cost(0, 0, 0), 0.0);
+  EXPECT_LT(cost(3, 0, 3), cost(3, -3, 3));
+  EXPECT_LT(cost(3, 0, 3), cost(3, 0, 4));
+  // Hostile bits: whatever is decoded from noise, the unary loop stops at the bound's bucket.
+  std::vector<uint8_t> noise(64, 0xFF);
+  RangeDecoder dec;
+  dec.set_input(noise.data(), noise.size());
+  dec.start();
+  BoundedSignedGolomb g;
+  BoundedSignedBins b;
+  const int64_t v = g.decode(dec, b, -1000, 1000);
+  EXPECT_LT(v < 0 ? -v : v, 2048);
+}
+
 TEST(EntropyBinarization, GolombGeometricIsCompact) {
   // A geometric source with mean ~19 (entropy ~5.7 bits) must cost far less than 32 bits.
   std::mt19937 rng(4);

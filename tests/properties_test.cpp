@@ -2,10 +2,12 @@
 // always compared with the input.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <map>
 #include <random>
+#include <span>
 
 #include "codec/kd_encoder.h"
 #include "properties/color.h"
@@ -255,17 +257,83 @@ TEST(Properties, PrefixesWithPropertiesAreValid) {
   }
 }
 
-TEST(Properties, CorruptedStreamsWithPropertiesNeverCrash) {
-  const Mesh m = coloured_grid(7);
-  Expected<EncodeResult> enc = encode(m, StreamParams{});
+/// A sphere with a smooth colour ramp crossed by a step (the components move together, each
+/// with its own slope), RGBA with a constant alpha, and its unit normals.
+Mesh coloured_sphere() {
+  Mesh m = testing::sphere_mesh(4);
+  const size_t n = m.vertex_count();
+  std::vector<double> r(n), g(n), b(n), a(n, 255), nx(n), ny(n), nz(n);
+  for (size_t v = 0; v < n; ++v) {
+    const Position& p = m.positions[v];
+    const double t = 0.5 + 0.5 * std::sin(2.0 * p[0] + p[1]);
+    const double step = p[2] > 0.3 ? 1.0 : 0.0;
+    r[v] = std::round(std::clamp(255 * t - 60 * step, 0.0, 255.0));
+    g[v] = std::round(std::clamp(40 + 150 * t + 70 * step, 0.0, 255.0));
+    b[v] = std::round(std::clamp(230 - 200 * t, 0.0, 255.0));
+    nx[v] = p[0];
+    ny[v] = p[1];
+    nz[v] = p[2];
+  }
+  for (auto& [name, values] : std::vector<std::pair<const char*, std::vector<double>*>>{
+           {"red", &r}, {"green", &g}, {"blue", &b}, {"alpha", &a}})
+    m = with_attribute(std::move(m), name, ScalarType::kUInt8, *values);
+  m = with_attribute(std::move(m), "nx", ScalarType::kFloat32, nx);
+  m = with_attribute(std::move(m), "ny", ScalarType::kFloat32, ny);
+  m = with_attribute(std::move(m), "nz", ScalarType::kFloat32, nz);
+  return m;
+}
+
+// The property models keep statistics besides their bit models; an event cut short by missing
+// bytes and decoded again must not count twice.
+TEST(Properties, StreamingFeedMatchesWholeDecode) {
+  const Mesh m = coloured_sphere();
+  StreamParams sp;
+  sp.position_bits = 12;
+  sp.properties.color = ColorSpace::kRgb8;
+  Expected<EncodeResult> enc = encode(m, sp);
   ASSERT_TRUE(enc);
-  std::mt19937 rng(9);
-  for (int trial = 0; trial < 300; ++trial) {
-    std::vector<uint8_t> bad = enc->bytes;
-    const size_t at = rng() % bad.size();
-    bad[at] ^= static_cast<uint8_t>(1 + rng() % 255);
-    Expected<DecodeResult> r = decode(bad);
-    if (r) EXPECT_TRUE(validate(r->mesh));
+  Expected<DecodeResult> whole = decode(enc->bytes);
+  ASSERT_TRUE(whole);
+  ASSERT_TRUE(whole->complete);
+  for (size_t chunk : {1, 5, 4096}) {
+    SCOPED_TRACE(chunk);
+    ProgressiveDecoder dec;
+    for (size_t pos = 0; pos < enc->bytes.size(); pos += chunk)
+      ASSERT_TRUE(dec.feed(std::span(enc->bytes).subspan(pos, std::min(chunk, enc->bytes.size() - pos))));
+    ASSERT_TRUE(dec.complete());
+    const Mesh out = dec.current_mesh();
+    EXPECT_EQ(out.positions, whole->mesh.positions);
+    EXPECT_EQ(out.triangles, whole->mesh.triangles);
+    ASSERT_EQ(out.attributes.size(), whole->mesh.attributes.size());
+    for (size_t i = 0; i < out.attributes.size(); ++i) EXPECT_EQ(out.attributes[i].values, whole->mesh.attributes[i].values);
+  }
+  // And the whole decode is the input, within the grids (colours exact).
+  const auto map = match(m, whole->mesh);
+  for (const char* name : {"red", "green", "blue", "alpha"}) {
+    const VertexAttribute* in = m.find_attribute(name);
+    const VertexAttribute* out = whole->mesh.find_attribute(name);
+    ASSERT_NE(out, nullptr);
+    for (size_t v = 0; v < m.vertex_count(); ++v) ASSERT_EQ(out->values[map[v]], in->values[v]) << name << " " << v;
+  }
+}
+
+TEST(Properties, CorruptedStreamsWithPropertiesNeverCrash) {
+  StreamParams rgb;
+  rgb.properties.color = ColorSpace::kRgb8;
+  for (const auto& [m, sp] : std::vector<std::pair<Mesh, StreamParams>>{{coloured_grid(7), StreamParams{}},
+                                                                        {coloured_sphere(), rgb}}) {
+    Expected<EncodeResult> enc = encode(m, sp);
+    ASSERT_TRUE(enc);
+    std::mt19937 rng(9);
+    for (int trial = 0; trial < 300; ++trial) {
+      std::vector<uint8_t> bad = enc->bytes;
+      const size_t at = rng() % bad.size();
+      bad[at] ^= static_cast<uint8_t>(1 + rng() % 255);
+      Expected<DecodeResult> r = decode(bad);
+      if (r) {
+        EXPECT_TRUE(validate(r->mesh));
+      }
+    }
   }
 }
 

@@ -65,6 +65,9 @@ Expected<PropertyDescriptor> parse_property(ByteReader& r, uint64_t vertex_count
     uint64_t sum = 0;
     if (!r.varint(sum)) return r.status();
     if (vertex_count > 0 && sum / vertex_count > (1u << d.bits[k]) - 1) return bad(r, "root_sum too large");
+    // Every node's sum is at most the root's: below 2^60 the property coder's signed
+    // arithmetic on sums cannot overflow (a real stream stays below 2^28 × 2^24).
+    if (sum >= (uint64_t{1} << 60)) return bad(r, "root_sum too large");
     if (vertex_count == 0 && sum != 0) return bad(r, "root_sum of an empty mesh");
     d.root_sum.push_back(sum);
   }

@@ -29,6 +29,11 @@ struct DecodeIO {
     return t.decode(dec);
   }
   int64_t sgolomb(entropy::SignedGolombModel& g, int64_t /*truth*/) { return g.decode(dec); }
+  int64_t bounded(entropy::BoundedSignedGolomb& g, entropy::BoundedSignedBins& bins, int64_t /*truth*/, int64_t lo,
+                  int64_t hi) {
+    return g.decode(dec, bins, lo, hi);
+  }
+  bool ok() const { return !error && !dec.overrun(); }
   void category(CostPart p) { category(static_cast<unsigned>(p)); }
   void category(unsigned c) { dec.set_category(c); }
   void fail(const char* why) {

@@ -34,6 +34,12 @@ struct EncodeIO {
     g.encode(enc, value);
     return value;
   }
+  int64_t bounded(entropy::BoundedSignedGolomb& g, entropy::BoundedSignedBins& bins, int64_t value, int64_t lo,
+                  int64_t hi) {
+    g.encode(enc, bins, value, lo, hi);
+    return value;
+  }
+  bool ok() const { return true; }
   void category(CostPart p) { category(static_cast<unsigned>(p)); }
   void category(unsigned c) { enc.set_category(c); }
   void fail(const char*) {}  // the truth always satisfies the rules

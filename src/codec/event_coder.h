@@ -3,6 +3,8 @@
 //   int bit(BitModel&, int value)            encoder codes `value`; decoder returns what it reads
 //   uint32_t tree(TreeModel<K>&, uint32_t)   likewise for a K-bit tree symbol
 //   int64_t sgolomb(SignedGolombModel&, int64_t)
+//   int64_t bounded(BoundedSignedGolomb&, BoundedSignedBins&, int64_t, int64_t lo, int64_t hi)
+//   bool ok()                                no failure and (decoder) no byte missing so far
 //   void category(CostPart)                  cost accounting
 //   void fail(const char*)                   decoded symbols contradict the stream's rules
 // On the encoder side the value arguments are the truth; on the decoder side they are ignored.

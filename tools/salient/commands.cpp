@@ -346,6 +346,27 @@ void make_draco_compatible(Mesh& mesh) {
   mesh.attributes = std::move(kept);
 }
 
+/// Removes the vertices no triangle uses, keeping the others in order; returns how many went.
+size_t drop_unreferenced(Mesh& mesh) {
+  const size_t n = mesh.vertex_count();
+  std::vector<uint32_t> remap(n, 0);
+  for (const Triangle& t : mesh.triangles)
+    for (uint32_t v : t) remap[v] = 1;
+  uint32_t kept = 0;
+  for (size_t v = 0; v < n; ++v) {
+    if (!remap[v]) continue;
+    remap[v] = kept + 1;  // 1-based while compacting: 0 marks a dropped vertex
+    mesh.positions[kept] = mesh.positions[v];
+    for (VertexAttribute& a : mesh.attributes) a.values[kept] = a.values[v];
+    ++kept;
+  }
+  mesh.positions.resize(kept);
+  for (VertexAttribute& a : mesh.attributes) a.values.resize(kept);
+  for (Triangle& t : mesh.triangles)
+    for (uint32_t& v : t) v = remap[v] - 1;
+  return n - kept;
+}
+
 }  // namespace
 
 Status run_convert(const ConvertArgs& args) {
@@ -353,6 +374,8 @@ Status run_convert(const ConvertArgs& args) {
   if (!mesh) return mesh.status();
   if (args.positions_only) mesh->attributes.clear();
   if (args.draco_compatible) make_draco_compatible(*mesh);
+  const size_t dropped = args.drop_unreferenced ? drop_unreferenced(*mesh) : 0;
+  if (dropped > 0 && !args.quiet) note(std::to_string(dropped) + " unreferenced vertices dropped");
   SALIENT_RETURN_IF_ERROR(
       write_file_atomic(args.output, write_ply(*mesh, ply_encoding(args.ascii), args.double_positions)));
   if (!args.quiet) {

@@ -62,6 +62,7 @@ struct ConvertArgs {
   bool ascii = false;
   bool positions_only = false;    // drop every attribute
   bool draco_compatible = false;  // keep only what Draco's PLY reader takes, colours as uchar
+  bool drop_unreferenced = false; // remove vertices no face uses (Draco's mesh coder drops them)
   bool double_positions = false;  // x y z as double (Draco reads float only)
   bool quiet = false;
 };

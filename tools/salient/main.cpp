@@ -135,6 +135,8 @@ int main(int argc, char** argv) {
   convert->add_flag("--positions-only", cnv.positions_only, "Drop every vertex attribute");
   convert->add_flag("--draco-compatible", cnv.draco_compatible,
                     "Keep only normals and colours, colours as uchar (what draco_encoder reads from PLY)");
+  convert->add_flag("--drop-unreferenced", cnv.drop_unreferenced,
+                    "Remove the vertices no face uses (draco_encoder drops them; salient keeps them)");
   convert->add_flag("--double", cnv.double_positions, "Write x y z as double (Draco reads float only)");
   convert->add_flag("-q,--quiet", cnv.quiet, "Print errors only");
 
