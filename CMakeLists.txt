@@ -12,9 +12,15 @@ endif()
 option(SALIENT_BUILD_TESTS "Build the tests" ON)
 option(SALIENT_BUILD_BENCH "Build the benchmarks" ON)
 option(SALIENT_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(SALIENT_FUZZ "Build the libFuzzer targets in fuzz/ (clang; scripts/fuzz.sh)" OFF)
 
 if(SALIENT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+if(SALIENT_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -27,6 +33,8 @@ find_package(fmt REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(tinyobjloader REQUIRED)
 find_package(nlohmann_json REQUIRED)
+# Eigen (header only) for the 3x3 symmetric eigen-decompositions of the curvature tensors.
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 # Metrics (src/metrics): Embree 3 for closest points and ray casting, TBB for parallel loops,
 # stb_image_write (header only) for PNG views.
 find_package(embree 3 REQUIRED)
@@ -40,6 +48,10 @@ if(SALIENT_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
+endif()
+
+if(SALIENT_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 
 if(SALIENT_BUILD_BENCH)

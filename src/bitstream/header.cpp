@@ -65,6 +65,9 @@ Expected<PropertyDescriptor> parse_property(ByteReader& r, uint64_t vertex_count
     uint64_t sum = 0;
     if (!r.varint(sum)) return r.status();
     if (vertex_count > 0 && sum / vertex_count > (1u << d.bits[k]) - 1) return bad(r, "root_sum too large");
+    // Every node's sum is at most the root's: below 2^60 the property coder's signed
+    // arithmetic on sums cannot overflow (a real stream stays below 2^28 × 2^24).
+    if (sum >= (uint64_t{1} << 60)) return bad(r, "root_sum too large");
     if (vertex_count == 0 && sum != 0) return bad(r, "root_sum of an empty mesh");
     d.root_sum.push_back(sum);
   }
@@ -113,8 +116,13 @@ Expected<StreamHeader> parse_header(std::span<const uint8_t> bytes, const Decode
   h.params.split = static_cast<SplitMode>(split);
   if (h.params.split == SplitMode::kData) {
     uint8_t nmax = 0;
-    if (!r.u8(nmax)) return r.status();
+    uint64_t share = 0;
+    if (!r.u8(nmax) || !r.varint(share)) return r.status();
     h.params.nmax = nmax;
+    // Checked here, before the narrowing; validate() below checks the range again.
+    if (share < 1 || share > 65536)
+      return Status(StatusCode::kCorruptData, "data_share out of range", static_cast<int64_t>(r.position()));
+    h.params.data_share = static_cast<uint32_t>(share);
   }
   if (Status s = h.params.validate(); !s) return Status(StatusCode::kCorruptData, s.message(), 6);
   if (!r.varint(h.vertex_count) || !r.varint(h.triangle_count)) return r.status();
@@ -148,7 +156,10 @@ std::vector<uint8_t> write_header(const StreamHeader& h) {
   w.u16(kFormatVersion);
   w.u8(static_cast<uint8_t>(h.params.position_bits));
   w.u8(static_cast<uint8_t>(h.params.split));
-  if (h.params.split == SplitMode::kData) w.u8(static_cast<uint8_t>(h.params.nmax));
+  if (h.params.split == SplitMode::kData) {
+    w.u8(static_cast<uint8_t>(h.params.nmax));
+    w.varint(h.params.data_share);
+  }
   w.varint(h.vertex_count);
   w.varint(h.triangle_count);
   for (double o : h.origin) w.f64(o);

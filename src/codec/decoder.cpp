@@ -29,6 +29,11 @@ struct DecodeIO {
     return t.decode(dec);
   }
   int64_t sgolomb(entropy::SignedGolombModel& g, int64_t /*truth*/) { return g.decode(dec); }
+  int64_t bounded(entropy::BoundedSignedGolomb& g, entropy::BoundedSignedBins& bins, int64_t /*truth*/, int64_t lo,
+                  int64_t hi) {
+    return g.decode(dec, bins, lo, hi);
+  }
+  bool ok() const { return !error && !dec.overrun(); }
   void category(CostPart p) { category(static_cast<unsigned>(p)); }
   void category(unsigned c) { dec.set_category(c); }
   void fail(const char* why) {
@@ -126,7 +131,7 @@ Status ProgressiveDecoder::feed(std::span<const uint8_t> bytes) {
     const uint64_t plausible = 64 * s.header.payload_bytes + 1024;
     s.cx.reserve(static_cast<size_t>(std::min(s.header.vertex_count, plausible)),
                  static_cast<size_t>(std::min(s.header.triangle_count, plausible)));
-    s.order.reset(s.header.vertex_count > 0);
+    s.order.reset(s.cx, s.header.vertex_count > 0);
     if (s.header.vertex_count > 0 && s.header.payload_bytes < 4) return s.fail_corrupt("payload too short");
   }
   const uint64_t total = uint64_t{s.header.header_bytes} + s.header.payload_bytes;
@@ -207,7 +212,7 @@ bool ProgressiveDecoder::State::decode_event(codec::NodeId c, DecodeIO& io) {
   if (n1 == 0 || n1 == n) {
     if (!unit) kdtree::keep_child(p.box, cut, n1 == 0);  // (a unit cell always splits in two)
     p.history = history;
-    order.done(c);
+    order.done(cx, c);
     return true;
   }
   d.box1 = unit ? p.box : kdtree::lower_child(p.box, cut);
@@ -229,7 +234,7 @@ bool ProgressiveDecoder::State::decode_event(codec::NodeId c, DecodeIO& io) {
   if (cx.edge_count() + added_edges > 3 * header.triangle_count)
     return corrupt("more edges than the triangles allow");
   const codec::NodeId c2 = cx.apply_split(c, d, history);
-  order.done(c, c2);
+  order.done(cx, c, c2);
   return true;
 }
 

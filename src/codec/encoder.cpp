@@ -10,6 +10,7 @@
 #include "codec/kd_encoder.h"
 #include "codec/lod_mesh.h"
 #include "kdtree/cell.h"
+#include "properties/curvature.h"
 #include "properties/property.h"
 #include "properties/property_coder.h"
 
@@ -34,6 +35,12 @@ struct EncodeIO {
     g.encode(enc, value);
     return value;
   }
+  int64_t bounded(entropy::BoundedSignedGolomb& g, entropy::BoundedSignedBins& bins, int64_t value, int64_t lo,
+                  int64_t hi) {
+    g.encode(enc, bins, value, lo, hi);
+    return value;
+  }
+  bool ok() const { return true; }
   void category(CostPart p) { category(static_cast<unsigned>(p)); }
   void category(unsigned c) { enc.set_category(c); }
   void fail(const char*) {}  // the truth always satisfies the rules
@@ -90,26 +97,34 @@ Status KdEncoder::prepare(const Mesh& mesh, const StreamParams& params, const En
   // Faces: a face with a repeated vertex has no orientation and no area, and an exact
   // duplicate adds nothing: both are dropped (and counted). Opposite faces are both kept.
   tris_.clear();
-  std::vector<std::pair<std::array<uint32_t, 3>, uint32_t>> canon;
-  canon.reserve(mesh.triangles.size());
-  for (uint32_t f = 0; f < mesh.triangles.size(); ++f) {
-    Triangle t = mesh.triangles[f];
-    if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) continue;
-    std::rotate(t.begin(), std::min_element(t.begin(), t.end()), t.end());
-    canon.push_back({t, f});
+  {  // the sort keys go out of scope before curvature and the walk allocate
+    std::vector<std::pair<std::array<uint32_t, 3>, uint32_t>> canon;
+    canon.reserve(mesh.triangles.size());
+    for (uint32_t f = 0; f < mesh.triangles.size(); ++f) {
+      Triangle t = mesh.triangles[f];
+      if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) continue;
+      std::rotate(t.begin(), std::min_element(t.begin(), t.end()), t.end());
+      canon.push_back({t, f});
+    }
+    std::sort(canon.begin(), canon.end());
+    std::vector<std::array<uint32_t, 3>> unordered;
+    for (size_t i = 0; i < canon.size(); ++i) {
+      if (i > 0 && canon[i].first == canon[i - 1].first) continue;
+      tris_.push_back(mesh.triangles[canon[i].second]);
+      auto u = canon[i].first;
+      std::sort(u.begin(), u.end());
+      unordered.push_back(u);
+    }
+    dropped_ = mesh.triangles.size() - tris_.size();
+    std::sort(unordered.begin(), unordered.end());
+    header_.triangle_count = std::unique(unordered.begin(), unordered.end()) - unordered.begin();
   }
-  std::sort(canon.begin(), canon.end());
-  std::vector<std::array<uint32_t, 3>> unordered;
-  for (size_t i = 0; i < canon.size(); ++i) {
-    if (i > 0 && canon[i].first == canon[i - 1].first) continue;
-    tris_.push_back(mesh.triangles[canon[i].second]);
-    auto u = canon[i].first;
-    std::sort(u.begin(), u.end());
-    unordered.push_back(u);
-  }
-  dropped_ = mesh.triangles.size() - tris_.size();
-  std::sort(unordered.begin(), unordered.end());
-  header_.triangle_count = std::unique(unordered.begin(), unordered.end()) - unordered.begin();
+  // Curvature first, while little else is allocated: its temporaries are freed before the walk's
+  // arrays take their place and reuse the memory (peak: +5% over a colour-driven encode at 1M).
+  curvature_.clear();
+  if (params.split == SplitMode::kData)
+    for (const DriveTerm& t : options.drive)
+      if (t.kind == DriveTerm::Kind::kCurvature && curvature_.empty()) SALIENT_RETURN_IF_ERROR(compute_curvature(mesh));
 
   vt_offset_.assign(n + 1, 0);
   for (const Triangle& t : tris_)
@@ -150,7 +165,7 @@ Status KdEncoder::prepare(const Mesh& mesh, const StreamParams& params, const En
   }
   cx_.reset(root, static_cast<uint32_t>(n), root_sums);
   cx_.reserve(n, header_.triangle_count);  // the final sizes: no regrowth, no copies
-  order_.reset(n > 0);
+  order_.reset(cx_, n > 0);
   models_ = SplitModels{};
   property_models_.reset(header_.properties);
   if (params.split == SplitMode::kData) SALIENT_RETURN_IF_ERROR(prepare_drive(options));
@@ -161,8 +176,13 @@ Status KdEncoder::prepare_drive(const EncoderOptions& options) {
   // Which properties drive the cut: the options' list, or the colour (paper §4).
   std::vector<DriveTerm> terms = options.drive;
   if (terms.empty()) terms.push_back({DriveTerm::Kind::kColor, "", 1.0});
-  std::vector<std::pair<size_t, double>> chosen;  // property index, weight
+  constexpr size_t kComputed = SIZE_MAX;  // a term computed from the mesh, not a coded property
+  std::vector<std::pair<size_t, double>> chosen;  // property index (or kComputed), weight
   for (const DriveTerm& t : terms) {
+    if (t.kind == DriveTerm::Kind::kCurvature) {
+      chosen.push_back({kComputed, t.weight});
+      continue;
+    }
     const PropertyKind kind = t.kind == DriveTerm::Kind::kColor    ? PropertyKind::kColor
                               : t.kind == DriveTerm::Kind::kNormal ? PropertyKind::kNormal
                                                                    : PropertyKind::kScalar;
@@ -186,9 +206,13 @@ Status KdEncoder::prepare_drive(const EncoderOptions& options) {
   std::vector<double> mean(4);
   double out[properties::PropertyType::kMetricDims];
   for (size_t t = 0; t < chosen.size(); ++t) {
+    drive_.weights.push_back(chosen[t].second);
+    if (chosen[t].first == kComputed) {
+      for (size_t v = 0; v < n; ++v) drive_.metric[(v * chosen.size() + t) * 3] = curvature_[v];
+      continue;
+    }
     const PropertyDescriptor& d = header_.properties[chosen[t].first];
     const properties::PropertyType* type = properties::property_type(d.kind);
-    drive_.weights.push_back(chosen[t].second);
     for (size_t v = 0; v < n; ++v) {
       for (size_t j = 0; j < d.components(); ++j) mean[j] = pq_[v * stride_ + offset[chosen[t].first] + j];
       type->metric(d, mean.data(), out);
@@ -196,20 +220,32 @@ Status KdEncoder::prepare_drive(const EncoderOptions& options) {
     }
   }
   threshold_ = options.saliency_threshold;
+  curvature_ = {};  // copied into the drive's metric
+  return Status::ok();
+}
+
+Status KdEncoder::compute_curvature(const Mesh& mesh) {
+  // Curvature (paper §4.3) from the input's own positions and the faces kept by prepare(), in
+  // percent of its robust range: d = |K1 - K2| once both are clamped (properties/curvature.h).
+  // Only its metric is kept; the stream never carries it.
+  Expected<std::vector<double>> k = properties::max_principal_curvature(mesh.positions, tris_);
+  if (!k) return {k.status().code(), "--drive curvature: " + k.status().message()};
+  const double scale = properties::curvature_scale(*k, header_.cube_size);
+  curvature_.resize(k->size());
+  for (size_t v = 0; v < k->size(); ++v) curvature_[v] = static_cast<float>(properties::curvature_metric((*k)[v], scale));
   return Status::ok();
 }
 
 uint64_t KdEncoder::run(entropy::RangeEncoder& enc, uint64_t max_events, bool progress) {
   EncodeIO io{enc};
   uint64_t events = 0;
-  int reported_level = -1;
+  int reported_bucket = -1;
   while (events < max_events) {
     const NodeId c = order_.peek(cx_);
     if (!c.valid()) break;
-    if (progress && order_.level() != reported_level && order_.level() % 6 == 0) {
-      reported_level = order_.level();
-      std::fprintf(stderr, "\rencoding: level %d of about %d, %zu of %zu cells", reported_level,
-                   3 * header_.params.position_bits, cx_.node_count(), qpos_.size());
+    if (progress && order_.bucket() != reported_bucket && order_.bucket() % 8 == 0) {
+      reported_bucket = order_.bucket();
+      std::fprintf(stderr, "\rencoding: %zu of %zu cells", cx_.node_count(), qpos_.size());
     }
     ++events;
     Cell& p = cx_.cell(c);
@@ -228,7 +264,7 @@ uint64_t KdEncoder::run(entropy::RangeEncoder& enc, uint64_t max_events, bool pr
     if (n1 == 0 || n1 == n) {
       kdtree::keep_child(p.box, cut, n1 == 0);
       p.history = history;
-      order_.done(c);
+      order_.done(cx_, c);
       continue;
     }
     split_connectivity(enc, c, cut, n1, history);
@@ -239,7 +275,9 @@ uint64_t KdEncoder::run(entropy::RangeEncoder& enc, uint64_t max_events, bool pr
 
 std::pair<int, int> KdEncoder::choose_plane(NodeId c) {
   const Cell& p = cx_.cell(c);
-  if (header_.params.split != SplitMode::kData || p.count < kdtree::kDataCutMinCount) return {3, 0};
+  if (header_.params.split != SplitMode::kData ||
+      !kdtree::data_cut_allowed(p.count, header_.vertex_count, header_.params.data_share))
+    return {3, 0};
   const auto vox = kdtree::voxels_per_axis(p.box, p.count, header_.vertex_count, header_.params.position_bits,
                                            header_.params.nmax);
   if (vox[0] < 2 && vox[1] < 2 && vox[2] < 2) return {3, 0};
@@ -278,7 +316,7 @@ void KdEncoder::split_connectivity(entropy::RangeEncoder& enc, NodeId c, const k
   properties::code_properties(io, property_models_, cx_, c, header_.properties, d_);
   cx_.apply_split(c, d_, history);  // appends the second child as node c2
   begin_.push_back(b + n1);
-  order_.done(c, c2);
+  order_.done(cx_, c, c2);
 }
 
 void KdEncoder::derive_truth(NodeId c, NodeId c2, uint32_t begin, uint32_t end) {

@@ -109,6 +109,7 @@ Status run_encode(const EncodeArgs& args) {
   if (!split) return split.status();
   params.split = *split;
   params.nmax = args.nmax;
+  params.data_share = args.data_share;
   SALIENT_RETURN_IF_ERROR(parse_property_params(args, params.properties));
   SALIENT_RETURN_IF_ERROR(params.validate());
 
@@ -244,6 +245,10 @@ Status run_info(const InfoArgs& args) {
     fmt::print("{:<16}{}\n", "format_version", h.format_version);
     fmt::print("{:<16}{}\n", "position_bits", h.params.position_bits);
     fmt::print("{:<16}{}\n", "split", split_mode_name(h.params.split));
+    if (h.params.split == SplitMode::kData) {
+      fmt::print("{:<16}{}\n", "nmax", h.params.nmax);
+      fmt::print("{:<16}{}\n", "data_share", h.params.data_share);
+    }
     fmt::print("{:<16}{}\n", "vertex_count", h.vertex_count);
     fmt::print("{:<16}{}\n", "triangle_count", h.triangle_count);
     fmt::print("{:<16}{} {} {}\n", "origin", h.origin[0], h.origin[1], h.origin[2]);
@@ -272,6 +277,10 @@ Status run_info(const InfoArgs& args) {
     j.add("format_version", static_cast<unsigned>(h.format_version));
     j.add("position_bits", h.params.position_bits);
     j.add("split", split_mode_name(h.params.split));
+    if (h.params.split == SplitMode::kData) {
+      j.add("nmax", h.params.nmax);
+      j.add("data_share", static_cast<uint64_t>(h.params.data_share));
+    }
     j.add("vertex_count", h.vertex_count);
     j.add("triangle_count", h.triangle_count);
     j.add_array("origin", {h.origin[0], h.origin[1], h.origin[2]});
@@ -348,6 +357,27 @@ void make_draco_compatible(Mesh& mesh) {
   mesh.attributes = std::move(kept);
 }
 
+/// Removes the vertices no triangle uses, keeping the others in order; returns how many went.
+size_t drop_unreferenced(Mesh& mesh) {
+  const size_t n = mesh.vertex_count();
+  std::vector<uint32_t> remap(n, 0);
+  for (const Triangle& t : mesh.triangles)
+    for (uint32_t v : t) remap[v] = 1;
+  uint32_t kept = 0;
+  for (size_t v = 0; v < n; ++v) {
+    if (!remap[v]) continue;
+    remap[v] = kept + 1;  // 1-based while compacting: 0 marks a dropped vertex
+    mesh.positions[kept] = mesh.positions[v];
+    for (VertexAttribute& a : mesh.attributes) a.values[kept] = a.values[v];
+    ++kept;
+  }
+  mesh.positions.resize(kept);
+  for (VertexAttribute& a : mesh.attributes) a.values.resize(kept);
+  for (Triangle& t : mesh.triangles)
+    for (uint32_t& v : t) v = remap[v] - 1;
+  return n - kept;
+}
+
 }  // namespace
 
 Status run_convert(const ConvertArgs& args) {
@@ -355,6 +385,8 @@ Status run_convert(const ConvertArgs& args) {
   if (!mesh) return mesh.status();
   if (args.positions_only) mesh->attributes.clear();
   if (args.draco_compatible) make_draco_compatible(*mesh);
+  const size_t dropped = args.drop_unreferenced ? drop_unreferenced(*mesh) : 0;
+  if (dropped > 0 && !args.quiet) note(std::to_string(dropped) + " unreferenced vertices dropped");
   SALIENT_RETURN_IF_ERROR(
       write_file_atomic(args.output, write_ply(*mesh, ply_encoding(args.ascii), args.double_positions)));
   if (!args.quiet) {
@@ -533,6 +565,13 @@ Status run_rd(const RdArgs& args) {
   Expected<ColorSpace> space = parse_color_space(args.color);
   if (!space) return space.status();
   options.params.properties.color = *space;
+  options.params.nmax = args.nmax;
+  options.params.data_share = args.data_share;
+  Expected<std::vector<DriveTerm>> drive = parse_drive(args.drive);
+  if (!drive) return drive.status();
+  options.encoder.drive = std::move(*drive);
+  options.encoder.saliency_threshold = args.threshold;
+  SALIENT_RETURN_IF_ERROR(options.encoder.validate());
   options.eval.samples = args.samples;
   SALIENT_RETURN_IF_ERROR(options.validate());
 
