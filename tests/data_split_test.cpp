@@ -110,8 +110,9 @@ TEST(DataSplit, MiddleCutGoesBackOntoTheDyadicGrid) {
     const uint32_t step = uint32_t{2} << tz;
     const uint32_t first = (r.lo[0] / step + 1) * step;
     EXPECT_GE(first, r.hi[0]) << r.lo[0] << " " << r.hi[0] << " cut at " << cut.position;
-    if (std::has_single_bit(r.hi[0] - r.lo[0]) && r.lo[0] % (r.hi[0] - r.lo[0]) == 0)
+    if (std::has_single_bit(r.hi[0] - r.lo[0]) && r.lo[0] % (r.hi[0] - r.lo[0]) == 0) {
       EXPECT_EQ(cut.position, r.lo[0] + (r.hi[0] - r.lo[0]) / 2);
+    }
   }
 }
 
@@ -214,7 +215,9 @@ TEST(DataSplit, CorruptedStreamsNeverCrash) {
     std::vector<uint8_t> bad = enc->bytes;
     bad[rng() % bad.size()] ^= static_cast<uint8_t>(1 + rng() % 255);
     Expected<DecodeResult> r = decode(bad);
-    if (r) EXPECT_TRUE(validate(r->mesh));
+    if (r) {
+      EXPECT_TRUE(validate(r->mesh));
+    }
   }
 }
 

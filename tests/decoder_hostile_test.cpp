@@ -79,7 +79,9 @@ TEST(DecoderHostile, RandomPayloadAfterAValidHeader) {
     std::vector<uint8_t> bad(good.begin(), good.begin() + h->header_bytes);
     for (uint64_t i = 0; i < h->payload_bytes; ++i) bad.push_back(static_cast<uint8_t>(rng()));
     Expected<DecodeResult> r = decode(bad);
-    if (r) EXPECT_TRUE(validate(r->mesh));
+    if (r) {
+      EXPECT_TRUE(validate(r->mesh));
+    }
   }
 }
 

@@ -86,7 +86,9 @@ struct PropertyModels {
 
 /// The sum the counts predict for the first child: round(sum * n1 / n).
 inline uint64_t predicted_share(uint64_t sum, uint32_t n1, uint32_t n) {
-  const unsigned __int128 num = static_cast<unsigned __int128>(sum) * n1 + n / 2;
+  // 128 bits: sum * n1 can pass 2^64. (__extension__: GCC's and clang's type, which -Wpedantic flags.)
+  __extension__ using Wide = unsigned __int128;
+  const Wide num = static_cast<Wide>(sum) * n1 + n / 2;
   return static_cast<uint64_t>(num / n);
 }
 
