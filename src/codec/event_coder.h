@@ -74,8 +74,17 @@ inline double neighbour_offset(const Complex& cx, NodeId c, const kdtree::Cut& c
   return offset / half;
 }
 
-/// The deviation bucketed at {0.5, 1, 2}, from the variance.
-inline int spread_bucket(double s2) { return s2 < 0.25 ? 0 : (s2 < 1.0 ? 1 : (s2 < 4.0 ? 2 : 3)); }
+/// The deviation bucketed at {1/4, 1/2, 1, 2, 4}, from the variance (6 values).
+inline int spread_bucket(double s2) {
+  return (s2 >= 0.0625) + (s2 >= 0.25) + (s2 >= 1.0) + (s2 >= 4.0) + (s2 >= 16.0);
+}
+
+/// Where the neighbours of a multi-vertex cell lie from the cut, by |offset| at
+/// {0.12, 0.35, 0.75, 1.5} (5 values): near it the surface likely crosses the cut.
+inline int distance_bucket(double d) {
+  const double a = std::fabs(d);
+  return (a >= 0.12) + (a >= 0.35) + (a >= 0.75) + (a >= 1.5);
+}
 
 /// The cut of a cell that is not a unit cell (docs/FORMAT.md §5.1). With data-driven splits,
 /// the encoder's choice is `symbol` (0..2 an axis, 3 the middle cut, when no plane was salient
@@ -113,7 +122,7 @@ uint32_t code_count(IO& io, GeometryModels& m, const Complex& cx, NodeId c, cons
   const double d = neighbour_offset(cx, c, cut, has, spread);
   if (n == 1) {
     const int k = static_cast<int>(std::min<size_t>(p.nbrs.size(), 3));
-    const int ctx = has ? 1 + ((k - 1) * 4 + spread_bucket(spread)) * kSignedBuckets + signed_bucket(d) : 0;
+    const int ctx = has ? 1 + ((k - 1) * kSpreadBuckets + spread_bucket(spread)) * kSignedBuckets + signed_bucket(d) : 0;
     return io.bit(m.single[ctx], n1 == 0) ? 0 : 1;
   }
   const int side = !has ? 3 : (d < -0.35 ? 0 : (d > 0.35 ? 2 : 1));
@@ -123,17 +132,32 @@ uint32_t code_count(IO& io, GeometryModels& m, const Complex& cx, NodeId c, cons
   const kdtree::Box& box = cx.cell(c).box;
   const double frac = static_cast<double>(cut.position - box.lo[cut.axis]) / box.size(cut.axis);
   const int fb = frac < 0.3 ? 0 : (frac < 0.45 ? 1 : (frac <= 0.55 ? 2 : (frac <= 0.7 ? 3 : 4)));
-  if (io.bit(m.some_empty[(fb * 4 + nb) * 4 + side], n1 == 0 || n1 == n))
-    return io.bit(m.which_empty[fb * 4 + side], n1 == 0) ? 0 : n;
+  // Whether the surface leaves one child empty: unlikely when the neighbours lie near the cut,
+  // or spread far along the axis (the surface runs along it, across the cut). Which child then
+  // has them all follows the neighbours' offset, bucketed finely: with three sides, those
+  // across the cut cost 0.93 bit per such event on the 1M-vertex sphere.
+  const int empty_ctx = has ? distance_bucket(d) * kSpreadBuckets + spread_bucket(spread) : kEmptyNoNeighbours;
+  if (io.bit(m.some_empty[(fb * 4 + nb) * kEmptyContexts + empty_ctx], n1 == 0 || n1 == n))
+    return io.bit(m.which_empty[fb * (kSignedBuckets + 1) + (has ? signed_bucket(d) : kSignedBuckets)], n1 == 0) ? 0 : n;
   if (n == 2) return 1;
   const uint32_t span = n - 2;  // n1 - 1 lies in [0, span]
+  // Where the neighbours lie says where the surface goes on: more of the cell's vertices are
+  // on their side. A cell whose neighbours lie above is coded as the mirror image of one whose
+  // neighbours lie below (the upper child's count under the cut's mirrored share), so the two
+  // share their models: the sides alone split them too thinly for the smaller meshes.
+  const bool mirror = side == 2;
+  const int cs = mirror ? 0 : (side == 3 ? 2 : side);  // 0 a side, 1 across the cut, 2 none
+  const uint32_t n_near = mirror ? n - n1 : n1;  // the count of the child on the neighbours' side
+  // The share of the cell on the near side, and its bucket.
+  const int fm = mirror ? kFractionBuckets - 1 - fb : fb;
   uint32_t v;
   if (n <= kSmallCountMax) {
-    v = io.tree(m.small[fb * (kSmallCountMax - 2) + (n - 3)], n1 - 1);
+    v = io.tree(m.small[(fm * (kSmallCountMax - 2) + (n - 3)) * kCountSides + cs], n_near - 1);
   } else {
-    const uint32_t mid = fb == 2 ? span / 2 : static_cast<uint32_t>(std::floor(frac * span + 0.5));
+    const double frac_near = mirror ? 1.0 - frac : frac;
+    const uint32_t mid = fm == 2 ? span / 2 : static_cast<uint32_t>(std::floor(frac_near * span + 0.5));
     const int log = std::bit_width(n);
-    const int64_t delta = io.sgolomb(m.large[log], int64_t{n1 - 1} - mid);
+    const int64_t delta = io.sgolomb(m.large[log * kCountSides + cs], int64_t{n_near - 1} - mid);
     const int64_t value = int64_t{mid} + delta;
     v = (value < 0 || value > span) ? span + 1 : static_cast<uint32_t>(value);
   }
@@ -141,7 +165,7 @@ uint32_t code_count(IO& io, GeometryModels& m, const Complex& cx, NodeId c, cons
     io.fail("decoded count is larger than the cell's");
     return 1;
   }
-  return v + 1;
+  return mirror ? n - 1 - v : v + 1;
 }
 
 namespace detail {

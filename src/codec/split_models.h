@@ -30,13 +30,25 @@ inline int signed_bucket(double d) {
 /// Likewise for a magnitude: the number of edges {0.5, 1, 1.5, 2.5, 4} that are <= a.
 inline int abs_bucket(double a) { return (a >= 0.5) + (a >= 1.0) + (a >= 1.5) + (a >= 2.5) + (a >= 4.0); }
 
+/// Buckets of the neighbours' spread along the cut axis (`spread_bucket`, event_coder.h).
+inline constexpr int kSpreadBuckets = 6;
+/// Contexts of "one child is empty": |offset| (5 buckets) by spread, and one without neighbours.
+inline constexpr int kEmptyContexts = 5 * kSpreadBuckets + 1;
+inline constexpr int kEmptyNoNeighbours = kEmptyContexts - 1;
+/// Where the neighbours of a cell with n >= 3 vertices lie, as `code_count` folds it: 0 on one
+/// side of the cut (those above mirrored onto below), 1 across it, 2 no neighbours.
+inline constexpr int kCountSides = 3;
+
 struct GeometryModels {
-  std::array<BitModel, 1 + 3 * 4 * kSignedBuckets> single{};  // by neighbours, spread, offset  // n = 1: is the vertex in the upper child
+  // n = 1: is the vertex in the upper child; by neighbours, spread, offset
+  std::array<BitModel, 1 + 3 * kSpreadBuckets * kSignedBuckets> single{};
   // n >= 2, by where the cut lies in the cell (kFractionBuckets; middle cuts all in one):
-  std::array<BitModel, kFractionBuckets * 4 * 4> some_empty{};  // does one child get everything
-  std::array<BitModel, kFractionBuckets * 4> which_empty{};     // ... and is it the upper child
-  std::array<entropy::TreeModel<4>, kFractionBuckets *(kSmallCountMax - 2)> small{};  // n in [3, 17]: n1 - 1
-  std::array<entropy::SignedGolombModel, kMaxCountLog> large{};  // n > 17: offset from the volume share
+  std::array<BitModel, kFractionBuckets * 4 * kEmptyContexts> some_empty{};  // does one child get everything
+  std::array<BitModel, kFractionBuckets *(kSignedBuckets + 1)> which_empty{};  // ... the upper child, by offset
+  // n in [3, 17]: the count of the child on the neighbours' side, less 1
+  std::array<entropy::TreeModel<4>, kFractionBuckets *(kSmallCountMax - 2) * kCountSides> small{};
+  // n > 17: its offset from the volume share
+  std::array<entropy::SignedGolombModel, kMaxCountLog * kCountSides> large{};
 };
 
 struct ConnectivityModels {
