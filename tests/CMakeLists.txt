@@ -24,6 +24,7 @@ add_test(NAME cli_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TA
 salient_test(io_test io_test.cpp io_ply_test.cpp io_fuzz_test.cpp)
 salient_test(samples_test samples_test.cpp)
 salient_test(codec_test codec_test.cpp)
+salient_test(connectivity_context_test connectivity_context_test.cpp)
 salient_test(decoder_hostile_test decoder_hostile_test.cpp)
 salient_test(metrics_test metrics_test.cpp)
 salient_test(io_vtk_test io_vtk_test.cpp)

@@ -29,6 +29,9 @@ TEST(Codec, Sphere) { expect_lossless(testing::sphere_mesh(4), bits_params(14));
 TEST(Codec, NonManifoldFan) { expect_lossless(testing::nonmanifold_fan(), bits_params(10)); }
 TEST(Codec, TwoComponents) { expect_lossless(testing::merge(testing::sphere_mesh(2), testing::grid_mesh(5, 5), 3.0), bits_params(14)); }
 TEST(Codec, LowPrecisionMergesManyPointsIntoOneCell) { expect_lossless(testing::sphere_mesh(4), bits_params(3)); }
+// The ring directions square 31-bit centre differences (docs/FORMAT.md §5.3): in binary64, which
+// 64-bit integers could not hold at the largest precision.
+TEST(Codec, HighestPrecisionRoundTrips) { expect_lossless(testing::sphere_mesh(4), bits_params(30)); }
 
 TEST(Codec, DuplicatePositionsAreKept) {
   Mesh m = testing::grid_mesh(4, 4);

@@ -65,8 +65,11 @@ struct SplitDecisions {
   struct Neighbour {
     uint32_t edge_tris;     // triangles on its edge to the parent
     uint32_t adj, fill;     // its adjacency around the parent: start in `adj`, next free place
+    uint32_t from;          // ring walk: the neighbour whose visit pushed it, ~0 for a start
     uint8_t pushed, coded;  // walk of the ring
     uint8_t hint[2];        // per child: the direction its edge runs (event_coder.h)
+    uint8_t dir, sdir;      // ring_direction and signed_ring_direction (split_models.h)
+    uint8_t path_side;      // ring walk: the last single state on the path to it, 0 if none
   };
   std::vector<Neighbour> nb;
   std::vector<uint32_t> adj, stack;

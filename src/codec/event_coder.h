@@ -14,6 +14,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 
 #include "codec/complex.h"
 #include "codec/split_models.h"
@@ -147,16 +148,17 @@ uint32_t code_count(IO& io, GeometryModels& m, const Complex& cx, NodeId c, cons
 namespace detail {
 
 template <typename IO>
-uint8_t code_orientation(IO& io, OrientationModels& m, OrientKind kind, int pred, uint8_t value) {
+uint8_t code_orientation(IO& io, OrientationModels& m, OrientKind kind, int pred, int event_class, uint8_t value) {
   const int k = static_cast<int>(kind);
-  if (io.bit(m.both[k], value == kBoth)) return kBoth;
-  return io.bit(m.flipped[k * 3 + pred], value == kFlipped) ? kFlipped : kSame;
+  if (io.bit(m.both[(k * 3 + orientation_source(pred)) * 9 + event_class], value == kBoth)) return kBoth;
+  return io.bit(m.flipped[k * kOrientPredictions + pred], value == kFlipped) ? kFlipped : kSame;
 }
 
 /// Second image of a triangle seen both ways: the two images together must show both.
 template <typename IO>
-uint8_t code_second_orientation(IO& io, OrientationModels& m, uint8_t first, int pred, uint8_t value) {
-  if (first == kBoth) return code_orientation(io, m, OrientKind::kChild2, pred, value);
+uint8_t code_second_orientation(IO& io, OrientationModels& m, uint8_t first, int pred, int event_class,
+                                uint8_t value) {
+  if (first == kBoth) return code_orientation(io, m, OrientKind::kChild2, pred, event_class, value);
   const uint8_t single = first == kSame ? uint8_t{kFlipped} : uint8_t{kSame};
   return io.bit(m.second_both[first == kSame ? 0 : 1], value == kBoth) ? uint8_t{kBoth} : single;
 }
@@ -170,13 +172,11 @@ inline std::array<std::array<double, 3>, 3> tri_positions(const Complex& cx, con
 
 /// Orientation of a child image (child, xy[0], xy[1]) predicted from the directions already
 /// known on its edges to xy[0] and xy[1] (`hint[side]`: 1 child -> x, 2 x -> child): a consistently
-/// oriented neighbour runs a shared edge the other way. 0: no prediction, 1 kSame, 2 kFlipped.
+/// oriented neighbour runs a shared edge the other way. An orientation_class; 0: no hint.
 inline int hint_prediction(const SplitDecisions::Neighbour* nb, int side, uint32_t ia, uint32_t ib) {
   // kSame runs child -> x (neighbour ia) and y (neighbour ib) -> child.
   const uint8_t h0 = nb[ia].hint[side], h1 = nb[ib].hint[side];
-  if (h0 != 0) return h0 == 1 ? 2 : 1;
-  if (h1 != 0) return h1 == 2 ? 2 : 1;
-  return 0;
+  return orientation_class(h0 == 0 ? 0 : (h0 == 1 ? 2 : 1), h1 == 0 ? 0 : (h1 == 2 ? 2 : 1));
 }
 
 /// `n` entries of a scratch buffer that only grows: resizing to the exact size per event, with
@@ -279,7 +279,7 @@ void code_connectivity(IO& io, SplitModels& models, Complex& cx, NodeId c, int a
   };
 
   io.category(CostPart::kConnectivity);
-  d.e12 = io.bit(m.e12[std::min<size_t>(k, 3)], d.e12);
+  d.e12 = io.bit(m.e12[e12_context(k, d.n1 + d.n2)], d.e12);
 
   // Neighbours that share a triangle with c are adjacent around c; a vertex split cuts that
   // ring into two arcs, so the states of adjacent neighbours already coded predict this one.
@@ -297,42 +297,102 @@ void code_connectivity(IO& io, SplitModels& models, Complex& cx, NodeId c, int a
     adj[nb[a].fill++] = b;
     adj[nb[b].fill++] = a;
   }
+  // Where each neighbour lies seen from the cell: the angle between the cut axis and the
+  // direction to it (ring_direction). Scale-free, so it tells the side at fine levels too, where
+  // every neighbour is many half-sizes away.
+  const std::array<int64_t, 3> centre = {box.center2(0), box.center2(1), box.center2(2)};
+  const int64_t extent2 = axis < 0 ? 0 : int64_t{box.size(axis)};  // the cell's half-extent, 2x units
+  size_t first = 0;
+  double first_along2 = -1, first_dist2 = 1;
+  for (size_t j = 0; j < k; ++j) {
+    int dir = 0, sdir = kRingMiddle;
+    double along2 = 0, dist2 = 1;
+    if (axis >= 0) {
+      // In doubles: at 30-bit positions the squares overflow 64-bit integers. The rounding is
+      // the same on both sides (no contraction, see CMakeLists.txt).
+      const kdtree::Box& xb = cx.cell(nbrs[j]).box;
+      dist2 = 0;
+      for (int a = 0; a < 3; ++a) {
+        const auto v = static_cast<double>(xb.center2(a) - centre[a]);
+        dist2 += v * v;
+      }
+      const int64_t along = xb.center2(axis) - mid2;
+      along2 = static_cast<double>(along) * static_cast<double>(along);
+      dir = ring_direction(along2, dist2, std::abs(along) <= extent2);
+      sdir = signed_ring_direction(dir, along < 0);
+    }
+    nb[j].dir = static_cast<uint8_t>(dir);
+    nb[j].sdir = static_cast<uint8_t>(sdir);
+    // The walk starts at the neighbour whose direction is nearest the axis (largest cos², the
+    // first of equals): the one surest to lie on one side, so that the path side is known for
+    // all that follow. (Cross-multiplied: no division per neighbour.)
+    if (along2 * first_dist2 > first_along2 * dist2) {
+      first_along2 = along2;
+      first_dist2 = dist2;
+      first = j;
+    }
+  }
+
   // Code the neighbours walking the ring (depth first over adjacency), so that each one but
-  // the first of a ring follows one already coded. A neighbour is coded when it leaves the
-  // stack: the ones coded before it are those popped before it. Each is pushed once, so the
-  // stack holds at most k (plus the place written, without a branch, for a push not made).
+  // the first of a ring follows one already coded, its predecessor (nb[].from). A neighbour is
+  // coded when it leaves the stack. Each is pushed once, so the stack holds at most k (plus
+  // the place written, without a branch, for a push not made). The first walk starts at
+  // `first`, later ones at the remaining neighbours in list order.
   uint32_t* stack = detail::scratch(d.stack, k + 1);
-  for (size_t start = 0; start < k; ++start) {
+  constexpr uint32_t kNoNeighbour = ~uint32_t{0};  // no predecessor (a start), no successor
+  RingState ring;
+  ring.e12 = d.e12;
+  for (size_t s = 0; s < k; ++s) {
+    const size_t start = s == 0 ? first : (s - 1 < first ? s - 1 : s);
     if (nb[start].pushed) continue;
     size_t top = 0;
     stack[top++] = static_cast<uint32_t>(start);
     nb[start].pushed = 1;
+    nb[start].from = kNoNeighbour;
     while (top > 0) {
       const uint32_t j = stack[--top];
-      // One pass over j's adjacency: the union of the states of those already coded, and the
-      // ones not yet pushed go on the stack (in order; j itself is pushed and not coded).
-      // Without branches: which neighbours are done is as good as random to the predictor.
+      // One pass over j's adjacency: the union of the states of those already coded, its first
+      // partner not yet coded (the ring successor), and the ones not yet pushed go on the stack
+      // (in order; j itself is pushed and not coded). Without branches: which neighbours are
+      // done is as good as random to the predictor.
       uint8_t seen = 0;
+      uint32_t next = kNoNeighbour;
       const uint32_t end = nb[j].adj + nb[j].edge_tris;
       for (uint32_t e = nb[j].adj; e < end; ++e) {
         const uint32_t y = adj[e];
         seen |= static_cast<uint8_t>(nbr_state[y] & -nb[y].coded);
+        next = (next == kNoNeighbour && !nb[y].coded) ? y : next;
         stack[top] = y;
+        nb[y].from = nb[y].pushed ? nb[y].from : j;
         top += nb[y].pushed ^ 1u;
         nb[y].pushed = 1;
       }
-      const double dx = offset(nbrs[j]);
-      const int tcount = static_cast<int>(std::min<uint32_t>(nb[j].edge_tris, 3));
-      const int ctx = (((d.e12 ? kAbsBuckets : 0) + abs_bucket(std::fabs(dx))) * 4 + tcount) * 4 + seen;
-      if (io.bit(m.nbr_both[ctx], nbr_state[j] == 3)) {
+      const bool root = nb[j].from == kNoNeighbour;
+      ring.predecessor = root ? 0 : nbr_state[nb[j].from];
+      ring.path_side = root ? 0 : nb[nb[j].from].path_side;
+      ring.seen = seen;
+      ring.edge_tris = nb[j].edge_tris;
+      ring.remaining = static_cast<uint32_t>(k - ring.coded);
+      ring.dir = nb[j].dir;
+      ring.sdir = nb[j].sdir;
+      ring.has_successor = next != kNoNeighbour;
+      ring.successor_dir = ring.has_successor ? nb[next].dir : 0;
+      ring.successor_sdir = ring.has_successor ? nb[next].sdir : kRingMiddle;
+      if (io.bit(m.nbr_both[nbr_both_context(ring)], nbr_state[j] == 3)) {
         nbr_state[j] = 3;
+        ++ring.wings;
       } else {
-        nbr_state[j] = io.bit(m.nbr_side[signed_bucket(dx) * 4 + seen], nbr_state[j] == 2) ? 2 : 1;
+        nbr_state[j] = io.bit(m.nbr_side[nbr_side_context(ring)], nbr_state[j] == 2) ? 2 : 1;
       }
+      // The side of the last neighbour on the path from the walk's start that reaches a
+      // single child: the arc the walk is in.
+      nb[j].path_side = nbr_state[j] == 3 ? ring.path_side : nbr_state[j];
       nb[j].coded = 1;
+      ++ring.coded;
     }
   }
 
+  const int event_class = orientation_event_class(d.n1 + d.n2, ring.wings);
   for (size_t i = 0; i < tc; ++i) {
     const TriId t = tris[i];
     const auto [ia, ib] = tri_nb[i];
@@ -349,7 +409,7 @@ void code_connectivity(IO& io, SplitModels& models, Complex& cx, NodeId c, int a
     if (can1 && can2) {
       io.category(CostPart::kConnectivity);
       const double dm = 0.5 * (offset(xy[0]) + offset(xy[1]));
-      if (io.bit(m.tri_both[abs_bucket(std::fabs(dm))], child1[i] != kNone && child2[i] != kNone)) {
+      if (io.bit(m.tri_both[tri_both_context(dm, ring.wings, d.n1 + d.n2)], child1[i] != kNone && child2[i] != kNone)) {
         has1 = has2 = true;
       } else {
         const bool upper = io.bit(m.tri_side[signed_bucket(dm)], child1[i] == kNone);
@@ -363,10 +423,10 @@ void code_connectivity(IO& io, SplitModels& models, Complex& cx, NodeId c, int a
       io.category(CostPart::kOrientation);
       int pred1 = detail::hint_prediction(nb, 0, ia, ib);
       if (pred1 == 0) pred1 = predict_orientation(cx, detail::tri_positions(cx, r, c, d.box1), xy, c);
-      o1 = detail::code_orientation(io, models.orientation, OrientKind::kChild1, pred1, child1[i]);
+      o1 = detail::code_orientation(io, models.orientation, OrientKind::kChild1, pred1, event_class, child1[i]);
       int pred2 = detail::hint_prediction(nb, 1, ia, ib);
       if (pred2 == 0) pred2 = predict_orientation(cx, detail::tri_positions(cx, r, c, d.box2), xy, c);
-      o2 = detail::code_second_orientation(io, models.orientation, o1, pred2, child2[i]);
+      o2 = detail::code_second_orientation(io, models.orientation, o1, pred2, event_class, child2[i]);
     }
     child1[i] = has1 ? o1 : uint8_t{kNone};
     child2[i] = has2 ? o2 : uint8_t{kNone};
@@ -389,9 +449,8 @@ void code_connectivity(IO& io, SplitModels& models, Complex& cx, NodeId c, int a
       continue;
     }
     const NodeId x = nbrs[j];
-    const int tcount = static_cast<int>(std::min<uint32_t>(nb[j].edge_tris, 3));
     io.category(CostPart::kConnectivity);
-    if (!io.bit(m.new_tri[tcount * 3 + std::min(new_count, 2)], new_tri[j] != kNone)) {
+    if (!io.bit(m.new_tri[new_tri_context(nb[j].edge_tris, new_count, ring.wings)], new_tri[j] != kNone)) {
       new_tri[j] = kNone;
       continue;
     }
@@ -399,12 +458,12 @@ void code_connectivity(IO& io, SplitModels& models, Complex& cx, NodeId c, int a
     io.category(CostPart::kOrientation);
     // (c1, c2, x) runs x -> c1 and c2 -> x.
     const uint8_t h1 = nb[j].hint[0], h2 = nb[j].hint[1];
-    int pred = h1 == 1 ? 1 : (h1 == 2 ? 2 : (h2 == 1 ? 2 : (h2 == 2 ? 1 : 0)));
+    int pred = orientation_class(h1 == 0 ? 0 : (h1 == 1 ? 1 : 2), h2 == 0 ? 0 : (h2 == 1 ? 2 : 1));
     if (pred == 0) {
       const std::array<std::array<double, 3>, 3> pos = {center2(d.box1), center2(d.box2), center2(cx.cell(x).box)};
       pred = predict_orientation(cx, pos, {x, x}, c);
     }
-    new_tri[j] = detail::code_orientation(io, models.orientation, OrientKind::kNew, pred, new_tri[j]);
+    new_tri[j] = detail::code_orientation(io, models.orientation, OrientKind::kNew, pred, event_class, new_tri[j]);
   }
 }
 
