@@ -37,37 +37,24 @@ class Traversal {
   }
 
   /// The node of the next event, or an invalid id once every cell is a single grid point
-  /// holding a single vertex. Skipping finished cells is idempotent, so peeking twice is safe.
-  codec::NodeId peek(const codec::Complex& cx) {
-    for (;;) {
-      if (top_ < 0) return {};
-      std::vector<codec::NodeId>& q = buckets_[top_];
-      if (pos_ == q.size()) {
-        // Children never land in a larger bucket, so an empty bucket stays empty: keep its
-        // storage for the next bucket to fill rather than freeing and faulting pages again.
-        q.clear();
-        if (spare_.capacity() < q.capacity()) spare_.swap(q);
-        pos_ = 0;
-        --top_;
-        continue;
-      }
-      const codec::Cell& n = cx.cell(q[pos_]);
-      if (n.count == 1 && n.box.is_unit()) {
-        ++pos_;
-        continue;
-      }
-      return q[pos_];
-    }
+  /// holding a single vertex. Peeking twice is safe.
+  codec::NodeId peek(const codec::Complex&) const {
+    // Finished cells are never queued (push) and a queued cell changes only by its own event,
+    // so the front is always a cell with an event. Empty buckets are left behind in done().
+    if (top_ < 0) return {};
+    return buckets_[top_][pos_];
   }
 
   /// Records the event at the front as done and queues the resulting cells.
   void done(const codec::Complex& cx, codec::NodeId first, codec::NodeId second = {}) {
-    ++pos_;
     push(cx, first);
     if (second.valid()) push(cx, second);
+    // Advanced after the pushes: a child may join the front bucket itself (a unit cell's
+    // virtual split, or a cut that keeps the diagonal's bucket), and must then count in its size.
+    if (++pos_ == buckets_[top_].size()) next_bucket();
   }
 
-  /// The node `k` places after the front in its bucket (possibly finished), or invalid.
+  /// The node `k` places after the front in its bucket, or invalid.
   codec::NodeId ahead(size_t k) const {
     if (top_ < 0) return {};
     const std::vector<codec::NodeId>& q = buckets_[top_];
@@ -78,13 +65,50 @@ class Traversal {
   int bucket() const { return top_; }
 
  private:
+  // The rare paths (growing a bucket, the root) are out of line. Not forced inline: forced into
+  // the event loops it pushed the range decoder's bit reads out of line, more instructions in all.
   void push(const codec::Complex& cx, codec::NodeId id) {
-    const int k = size_bucket(cx.cell(id).box);
-    if (k >= static_cast<int>(buckets_.size())) buckets_.resize(k + 1);
-    if (k > top_) top_ = k;  // only the root: children are never larger than the front
+    // A finished cell (a single vertex on a single grid point) has no event and never changes
+    // again, as events only rewrite the cells they split: leaving it out of the queues keeps
+    // the order of the events exactly, and peek() need not look at the front's cell. The cell
+    // was just written, so the test costs no memory access.
+    const codec::Cell& n = cx.cell(id);
+    if (n.count == 1 && n.box.is_unit()) return;
+    const int k = size_bucket(n.box);
+    if (k > top_) [[unlikely]] raise(k);  // only the root: children are never larger than the front
     std::vector<codec::NodeId>& q = buckets_[k];
-    if (q.empty() && q.capacity() < spare_.capacity()) q.swap(spare_);
+    if (q.size() == q.capacity()) [[unlikely]] make_room(q);
     q.push_back(id);
+  }
+
+  [[gnu::noinline]] void raise(int k) {
+    if (k >= static_cast<int>(buckets_.size())) buckets_.resize(k + 1);
+    top_ = k;
+  }
+
+  /// Room for one more entry in a full bucket: the spare storage if it is larger, else the
+  /// vector's own doubling.
+  [[gnu::noinline]] void make_room(std::vector<codec::NodeId>& q) {
+    if (spare_.capacity() > q.capacity()) {
+      spare_.assign(q.begin(), q.end());
+      q.swap(spare_);
+      spare_.clear();
+    } else {
+      q.reserve(q.capacity() < 16 ? 16 : 2 * q.capacity());
+    }
+  }
+
+  /// Leaves the front bucket, now used up, for the largest non-empty one below it.
+  [[gnu::noinline]] void next_bucket() {
+    pos_ = 0;
+    do {
+      // Children never land in a larger bucket, so a used-up bucket stays empty: keep its
+      // storage for the next bucket to fill rather than freeing and faulting pages again.
+      std::vector<codec::NodeId>& q = buckets_[top_];
+      q.clear();
+      if (spare_.capacity() < q.capacity()) spare_.swap(q);
+      --top_;
+    } while (top_ >= 0 && buckets_[top_].empty());
   }
 
   std::vector<std::vector<codec::NodeId>> buckets_;
