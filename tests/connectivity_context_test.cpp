@@ -5,10 +5,15 @@
 #include <gtest/gtest.h>
 
 #include <cstdint>
+#include <algorithm>
+#include <random>
 #include <set>
 #include <vector>
 
+#include "codec/event_coder.h"
 #include "codec/split_models.h"
+#include "entropy/range_decoder.h"
+#include "entropy/range_encoder.h"
 
 namespace salient::codec {
 namespace {
@@ -104,6 +109,37 @@ TEST(RingContexts, StayInsideTheirModelArrays) {
   EXPECT_EQ(nbr_side_context(r), nbr_side_context(capped));
 }
 
+TEST(RingContexts, CoarseBothContextStaysInRangeAndIgnoresOnlyWhatItDrops) {
+  std::set<int> contexts;
+  std::set<std::vector<int>> tuples;
+  for (const RingState& r : all_ring_states()) {
+    const int c = nbr_both_coarse_context(r);
+    ASSERT_GE(c, 0);
+    ASSERT_LT(c, kNbrBothCoarse);
+    contexts.insert(c);
+    tuples.insert({r.e12, r.wings, static_cast<int>(r.edge_tris), r.dir, r.seen});
+  }
+  EXPECT_EQ(contexts.size(), tuples.size());
+  RingState r;
+  r.wings = 7;
+  r.edge_tris = 9;
+  RingState capped = r;
+  capped.wings = 2;
+  capped.edge_tris = 3;
+  EXPECT_EQ(nbr_both_coarse_context(r), nbr_both_coarse_context(capped));
+  EXPECT_EQ(nbr_both_root_context(r), nbr_both_root_context(capped));
+  std::set<int> roots;
+  std::set<std::vector<int>> root_tuples;
+  for (const RingState& x : all_ring_states()) {
+    const int c = nbr_both_root_context(x);
+    ASSERT_GE(c, 0);
+    ASSERT_LT(c, kNbrBothRoot);
+    roots.insert(c);
+    root_tuples.insert({x.e12, static_cast<int>(x.edge_tris), x.dir});
+  }
+  EXPECT_EQ(roots.size(), root_tuples.size());
+}
+
 TEST(RingContexts, BothContextsAreDistinct) {
   // Two feature tuples in one context would pool statistics the formula means to keep apart.
   std::set<int> contexts;
@@ -195,6 +231,153 @@ TEST(OrientationContexts, ClassesTellWhereThePredictionComesFrom) {
     }
   EXPECT_EQ(orientation_source(1), 1);
   EXPECT_EQ(orientation_source(2), 1);
+}
+
+
+// Minimal symbol ports with the two calls code_with_parent needs beyond bit() (event_coder.h).
+struct ParentEnc {
+  entropy::RangeEncoder& enc;
+  int bit(BitModel& m, int value) {
+    enc.encode(value, m);
+    return value;
+  }
+  int bit_p(uint32_t p0, int value) {
+    enc.encode_p(value, p0);
+    return value;
+  }
+  void adapt(BitModel& m, const BitModel& start, int bit) {
+    m = start;
+    m.update(bit);
+  }
+};
+struct ParentDec {
+  entropy::RangeDecoder& dec;
+  int bit(BitModel& m, int) { return dec.decode(m); }
+  int bit_p(uint32_t p0, int) { return dec.decode_p(p0); }
+  void adapt(BitModel& m, const BitModel& start, int bit) { dec.update(m, start, bit); }
+};
+
+bool same_state(const BitModel& a, const BitModel& b) {
+  return a.p0 == b.p0 && a.fast == b.fast && a.slow == b.slow && a.count == b.count && a.uses == b.uses;
+}
+
+TEST(ParentInitialisation, FirstUseStartsFromTheCoarseModelThenLeavesIt) {
+  // A coarse model trained to a skew; a fresh detailed model coded once must end as if it had
+  // started from the coarse estimates; after kParentUses bits the coarse model is left alone.
+  BitModel coarse;
+  for (int i = 0; i < 40; ++i) coarse.update(i % 8 == 0);
+  coarse.uses = 1;  // initialised: the root does not apply
+  BitModel root;
+  for (int i = 0; i < 40; ++i) root.update(i % 2 == 0);
+  const BitModel trained = coarse, root_trained = root;
+  entropy::RangeEncoder enc;
+  ParentEnc io{enc};
+  BitModel fine;
+  ASSERT_EQ(detail::code_with_parent(io, fine, coarse, root, 0), 0);
+  BitModel expect_fine = fine;
+  expect_fine.p0 = trained.p0;
+  expect_fine.fast = trained.fast;
+  expect_fine.slow = trained.slow;
+  expect_fine.count = 0;
+  expect_fine.uses = 0;
+  expect_fine.update(0);
+  EXPECT_EQ(fine.p0, expect_fine.p0);
+  EXPECT_EQ(fine.fast, expect_fine.fast);
+  EXPECT_EQ(fine.slow, expect_fine.slow);
+  EXPECT_EQ(fine.count, 1);
+  EXPECT_EQ(fine.uses, 1);
+  BitModel expect_coarse = trained;
+  expect_coarse.update(0);
+  EXPECT_EQ(coarse.p0, expect_coarse.p0);
+  BitModel expect_root = root_trained;
+  expect_root.update(0);
+  EXPECT_EQ(root.p0, expect_root.p0);
+  EXPECT_EQ(coarse.uses, 1);
+  for (int i = 1; i < kParentUses; ++i) (void)detail::code_with_parent(io, fine, coarse, root, 1);
+  EXPECT_EQ(fine.uses, kParentUses);
+  const BitModel settled = coarse, root_settled = root;
+  const BitModel before = fine;
+  (void)detail::code_with_parent(io, fine, coarse, root, 1);
+  EXPECT_EQ(coarse.p0, settled.p0);
+  EXPECT_EQ(coarse.count, settled.count);
+  EXPECT_EQ(root.p0, root_settled.p0);
+  EXPECT_EQ(root.count, root_settled.count);
+  BitModel plain = before;
+  plain.update(1);
+  EXPECT_EQ(fine.p0, plain.p0);
+  EXPECT_EQ(fine.uses, kParentUses);
+}
+
+TEST(ParentInitialisation, AFreshCoarseModelStartsFromTheRoot) {
+  BitModel root;
+  for (int i = 0; i < 30; ++i) root.update(1);
+  const BitModel root_trained = root;
+  BitModel fine, coarse;
+  entropy::RangeEncoder enc;
+  ParentEnc io{enc};
+  (void)detail::code_with_parent(io, fine, coarse, root, 1);
+  // Both fresh models started from the root's estimates, then adapted once.
+  BitModel expect = root_trained;
+  expect.count = 0;
+  expect.update(1);
+  EXPECT_EQ(coarse.p0, expect.p0);
+  EXPECT_EQ(coarse.slow, expect.slow);
+  EXPECT_EQ(fine.p0, expect.p0);
+  EXPECT_EQ(coarse.uses, 1);
+  EXPECT_EQ(fine.uses, 1);
+  EXPECT_LT(fine.p0, entropy::kProbOne / 4);  // far from the 1/2 it would have started at
+}
+
+TEST(ParentInitialisation, EncoderAndDecoderAgreeAndRollBack) {
+  // Many fine contexts sharing few coarse ones, from young to settled: the decoder reads back
+  // every bit and ends with the encoder's model states; a rolled-back run leaves every model as
+  // it was, so that a transactional retry sees the same states.
+  constexpr int kFine = 300, kCoarse = 7, kRoot = 2;
+  std::mt19937 rng(11);
+  std::vector<std::pair<int, int>> script;  // (fine context, bit)
+  for (int i = 0; i < 30000; ++i) {
+    const int f = static_cast<int>(rng() % (1 + i / 100 % kFine));
+    script.push_back({f, static_cast<int>(rng() % 100) < 10 + 8 * (f % 10)});
+  }
+  std::vector<BitModel> ef(kFine), ec(kCoarse), er(kRoot), df(kFine), dc(kCoarse), dr(kRoot);
+  entropy::RangeEncoder enc;
+  ParentEnc eio{enc};
+  for (const auto& [f, b] : script)
+    ASSERT_EQ(detail::code_with_parent(eio, ef[f], ec[f % kCoarse], er[f % kRoot], b), b);
+  const std::vector<uint8_t> bytes = enc.finish();
+  int young = 0;
+  for (const BitModel& m : ef) young += m.uses < kParentUses;
+  EXPECT_GT(young, 0);
+  EXPECT_LT(young, kFine);
+
+  entropy::RangeDecoder dec;
+  dec.set_input(bytes.data(), bytes.size());
+  dec.start();
+  entropy::ModelUndoLog log;
+  ParentDec dio{dec};
+  for (size_t i = 0; i < script.size(); ++i) {
+    const auto [f, b] = script[i];
+    if (i == script.size() / 2) {
+      // A trial run of the rest, rolled back: the models must come out as they went in.
+      const std::vector<BitModel> keep_f = df, keep_c = dc, keep_r = dr;
+      const auto checkpoint = dec.save();
+      dec.set_undo_log(&log);
+      for (size_t j = i; j < script.size(); ++j) {
+        const auto [g, c] = script[j];
+        (void)detail::code_with_parent(dio, df[g], dc[g % kCoarse], dr[g % kRoot], c);
+      }
+      log.rollback();
+      dec.set_undo_log(nullptr);
+      dec.restore(checkpoint);
+      for (int g = 0; g < kFine; ++g) ASSERT_TRUE(same_state(df[g], keep_f[g])) << g;
+      for (int g = 0; g < kCoarse; ++g) ASSERT_TRUE(same_state(dc[g], keep_c[g])) << g;
+      for (int g = 0; g < kRoot; ++g) ASSERT_TRUE(same_state(dr[g], keep_r[g])) << g;
+    }
+    ASSERT_EQ(detail::code_with_parent(dio, df[f], dc[f % kCoarse], dr[f % kRoot], 0), b) << i;
+  }
+  for (int g = 0; g < kFine; ++g) EXPECT_TRUE(same_state(df[g], ef[g])) << g;
+  for (int g = 0; g < kCoarse; ++g) EXPECT_TRUE(same_state(dc[g], ec[g])) << g;
+  for (int g = 0; g < kRoot; ++g) EXPECT_TRUE(same_state(dr[g], er[g])) << g;
 }
 
 }  // namespace

@@ -934,5 +934,105 @@ TEST(EntropyBitModel, FastThenSlowAdaptation) {
   EXPECT_NEAR(static_cast<double>(before) / kProbOne, 0.5, 0.05);
 }
 
+
+// ---------------------------------------------------------------------------------------------
+// Bits coded with a given probability (encode_p / decode_p), mixed with model-coded bits, and
+// the undo-logged update that adapts a model after such a bit.
+
+TEST(EntropyGivenProbability, RandomBitsAtRandomProbabilitiesRoundTrip) {
+  std::mt19937 rng(20261213);
+  std::uniform_int_distribution<uint32_t> prob(1, kProbOne - 1);
+  std::uniform_int_distribution<int> pick(0, 9);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  struct Coded {
+    int kind;  // 0 given probability, 1 model bit, 2 bypass byte
+    uint32_t p0;
+    int value;
+  };
+  std::vector<Coded> script;
+  for (int i = 0; i < 200000; ++i) {
+    const int kind = pick(rng) < 7 ? 0 : (pick(rng) < 8 ? 1 : 2);
+    uint32_t p0 = prob(rng);
+    // The extremes, where one symbol gets a single step of the range.
+    if (i % 97 == 0) p0 = 1;
+    if (i % 89 == 0) p0 = kProbOne - 1;
+    // Mostly the likely symbol, sometimes the unlikely one, also at the extremes.
+    const double p_zero = static_cast<double>(p0) / kProbOne;
+    const int value = kind == 2 ? static_cast<int>(rng() & 0xFF) : (unit(rng) < p_zero ? 0 : 1);
+    script.push_back({kind, p0, (i % 1000 == 0 && kind == 0) ? 1 - value : value});
+  }
+  RangeEncoder enc;
+  BitModel em;
+  for (const Coded& c : script) {
+    if (c.kind == 0) enc.encode_p(c.value, c.p0);
+    if (c.kind == 1) enc.encode(c.value, em);
+    if (c.kind == 2) enc.encode_bypass(static_cast<uint32_t>(c.value), 8);
+  }
+  const std::vector<uint8_t> bytes = enc.finish();
+  RangeDecoder dec;
+  dec.set_input(bytes.data(), bytes.size());
+  dec.start();
+  BitModel dm;
+  for (size_t i = 0; i < script.size(); ++i) {
+    const Coded& c = script[i];
+    int got = 0;
+    if (c.kind == 0) got = dec.decode_p(c.p0);
+    if (c.kind == 1) got = dec.decode(dm);
+    if (c.kind == 2) got = static_cast<int>(dec.decode_bypass(8));
+    ASSERT_EQ(got, c.value) << "symbol " << i << " p0 " << c.p0;
+  }
+  EXPECT_FALSE(dec.overrun());
+  EXPECT_EQ(dm.p0, em.p0);
+}
+
+TEST(EntropyGivenProbability, CostFollowsTheGivenProbability) {
+  // A skewed source coded at its own probability costs about its entropy; at the mirrored
+  // probability far more: the given probability is the one the engine uses.
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const uint32_t p0 = kProbOne * 9 / 10;
+  std::vector<int> bits(50000);
+  for (int& b : bits) b = unit(rng) < 0.9 ? 0 : 1;
+  RangeEncoder right, wrong;
+  for (int b : bits) {
+    right.encode_p(b, p0);
+    wrong.encode_p(b, kProbOne - p0);
+  }
+  const double entropy = -(0.9 * std::log2(0.9) + 0.1 * std::log2(0.1)) * bits.size();
+  const size_t right_bytes = right.finish().size(), wrong_bytes = wrong.finish().size();
+  EXPECT_LT(right_bytes * 8.0, entropy * 1.01 + 64);
+  EXPECT_GT(wrong_bytes, 3 * right_bytes);
+}
+
+TEST(EntropyGivenProbability, UpdateIsUndoLogged) {
+  BitModel m;
+  for (int i = 0; i < 5; ++i) m.update(i & 1);
+  const BitModel before = m;
+  RangeDecoder dec;
+  const std::vector<uint8_t> none;
+  dec.set_input(none.data(), 0);
+  dec.start();
+  ModelUndoLog log;
+  dec.set_undo_log(&log);
+  dec.update(m, m, 0);
+  BitModel other;
+  other.fast = other.slow = other.p0 = 1000;
+  dec.update(m, other, 0);  // from another model's state: what context initialisation does
+  EXPECT_GT(m.p0, 1000);
+  EXPECT_LT(m.p0, 30000);
+  EXPECT_NE(m.p0, before.p0);
+  log.rollback();
+  EXPECT_EQ(m.p0, before.p0);
+  EXPECT_EQ(m.fast, before.fast);
+  EXPECT_EQ(m.slow, before.slow);
+  EXPECT_EQ(m.count, before.count);
+  // Without a log it adapts exactly as BitModel::update does.
+  dec.set_undo_log(nullptr);
+  BitModel twin = m;
+  dec.update(m, m, 1);
+  twin.update(1);
+  EXPECT_EQ(m.p0, twin.p0);
+}
+
 }  // namespace
 }  // namespace salient::entropy

@@ -24,6 +24,8 @@ struct DecodeIO {
   const char* error = nullptr;
 
   int bit(entropy::BitModel& m, int /*truth*/) { return dec.decode(m); }
+  int bit_p(uint32_t p0, int /*truth*/) { return dec.decode_p(p0); }
+  void adapt(entropy::BitModel& m, const entropy::BitModel& start, int bit) { dec.update(m, start, bit); }
   template <int K>
   uint32_t tree(entropy::TreeModel<K>& t, uint32_t /*truth*/) {
     return t.decode(dec);

@@ -26,6 +26,14 @@ struct EncodeIO {
     enc.encode(value, m);
     return value;
   }
+  int bit_p(uint32_t p0, int value) {
+    enc.encode_p(value, p0);
+    return value;
+  }
+  void adapt(entropy::BitModel& m, const entropy::BitModel& start, int bit) {
+    m = start;
+    m.update(bit);
+  }
   template <int K>
   uint32_t tree(entropy::TreeModel<K>& t, uint32_t value) {
     t.encode(enc, value);

@@ -4,6 +4,9 @@
 //   uint32_t tree(TreeModel<K>&, uint32_t)   likewise for a K-bit tree symbol
 //   int64_t sgolomb(SignedGolombModel&, int64_t)
 //   int64_t bounded(BoundedSignedGolomb&, BoundedSignedBins&, int64_t, int64_t lo, int64_t hi)
+//   int bit_p(uint32_t p0, int value)        a bit with a given probability of a 0, no model adapted
+//   void adapt(BitModel& m, const BitModel& start, int bit)
+//                                            m = start adapted to a bit coded by bit_p (undo-logged)
 //   bool ok()                                no failure and (decoder) no byte missing so far
 //   void category(CostPart)                  cost accounting
 //   void fail(const char*)                   decoded symbols contradict the stream's rules
@@ -170,6 +173,46 @@ uint32_t code_count(IO& io, GeometryModels& m, const Complex& cx, NodeId c, cons
 }
 
 namespace detail {
+
+/// A bit with a detailed model `fine`, a coarse one `coarse` and a root one `root` (a chain of
+/// ever fewer contexts, docs/FORMAT.md §5.3.1). Met for the first time, a model starts from the
+/// estimates of the one above it, which has seen the like of it, instead of 1/2 (context
+/// initialisation from the parent). For the first kParentUses bits of `fine` all three adapt,
+/// fine first; afterwards `fine` codes alone and the others are left as they are, so that a
+/// settled context costs what it did. The first bits are coded with the given probability of
+/// the initialised state (bit_p): it must not be stored before the decoder's undo log has
+/// recorded the model, which adapt does. (Mixing fine's and coarse's probabilities by fine's
+/// use count instead, in sixteenths, gained a third of the coarse level; mixing on top of the
+/// initialisation lost a little.)
+template <typename IO>
+[[gnu::noinline]] int code_young(IO& io, BitModel& fine, BitModel& coarse, BitModel& root, int value) {
+  auto inherit = [](BitModel& m, const BitModel& parent) {
+    m.p0 = parent.p0;
+    m.fast = parent.fast;
+    m.slow = parent.slow;
+  };
+  BitModel c = coarse;
+  if (c.uses == 0) {
+    inherit(c, root);
+    c.uses = 1;  // a coarse model's `uses` only tells that it has been initialised
+  }
+  BitModel f = fine;
+  if (f.uses == 0) inherit(f, c);
+  const int bit = io.bit_p(f.p0, value);
+  ++f.uses;
+  io.adapt(fine, f, bit);
+  io.adapt(coarse, c, bit);
+  io.adapt(root, root, bit);
+  return bit;
+}
+/// The common case inline, the young one out of line, so that code_connectivity grows by little
+/// (inlined whole: 0.1% more instructions in decoding).
+template <typename IO>
+[[gnu::always_inline]] inline int code_with_parent(IO& io, BitModel& fine, BitModel& coarse, BitModel& root,
+                                                   int value) {
+  if (fine.uses >= kParentUses) [[likely]] return io.bit(fine, value);
+  return code_young(io, fine, coarse, root, value);
+}
 
 template <typename IO>
 uint8_t code_orientation(IO& io, OrientationModels& m, OrientKind kind, int pred, int event_class, uint8_t value) {
@@ -402,7 +445,9 @@ void code_connectivity(IO& io, SplitModels& models, Complex& cx, NodeId c, int a
       ring.has_successor = next != kNoNeighbour;
       ring.successor_dir = ring.has_successor ? nb[next].dir : 0;
       ring.successor_sdir = ring.has_successor ? nb[next].sdir : kRingMiddle;
-      if (io.bit(m.nbr_both[nbr_both_context(ring)], nbr_state[j] == 3)) {
+      if (detail::code_with_parent(io, m.nbr_both[nbr_both_context(ring)],
+                                   m.nbr_both_coarse[nbr_both_coarse_context(ring)],
+                                   m.nbr_both_root[nbr_both_root_context(ring)], nbr_state[j] == 3)) {
         nbr_state[j] = 3;
         ++ring.wings;
       } else {

@@ -104,6 +104,29 @@ inline int nbr_both_context(const RingState& r) {
   return (((((((r.e12 ? 3 : 0) + wings) * 3 + remaining) * 4 + ring_successor(r)) * kRingRelative + ring_relative(r)) *
                4 + tris) * 4) + r.seen;
 }
+/// The coarse context of the "both" bit (docs/FORMAT.md §5.3.1): e12, wings, triangles on the
+/// edge, the unsigned direction and the coded partners' union, a few hundred contexts that
+/// learn quickly. A detailed context met for the first time starts from its coarse model's
+/// estimates (code_with_parent, event_coder.h). (Tried with a mix of the two probabilities:
+/// without the triangles it kept half the gain, with remaining and successor instead none; the
+/// relative direction instead of the unsigned one changed nothing.)
+inline constexpr int kNbrBothCoarse = 2 * 3 * 4 * kRingDirections * 4;
+inline int nbr_both_coarse_context(const RingState& r) {
+  const int tris = static_cast<int>(std::min<uint32_t>(r.edge_tris, 3));
+  return (((((r.e12 ? 3 : 0) + std::min(r.wings, 2)) * 4 + tris) * kRingDirections + r.dir) * 4) + r.seen;
+}
+/// The root context above it, which a coarse context met for the first time starts from: e12,
+/// triangles on the edge and the unsigned direction (48 contexts; a further −0.15% of the file).
+inline constexpr int kNbrBothRoot = 2 * 4 * kRingDirections;
+inline int nbr_both_root_context(const RingState& r) {
+  const int tris = static_cast<int>(std::min<uint32_t>(r.edge_tris, 3));
+  return ((r.e12 ? 4 : 0) + tris) * kRingDirections + r.dir;
+}
+/// For the first kParentUses bits of a detailed context its coarse and root models adapt too,
+/// so that they learn what young contexts see; after that the detailed model codes alone. (8 or
+/// 16: the same size; always adapting the coarse model cost 0.05%.)
+inline constexpr uint8_t kParentUses = 8;
+
 /// "c2" bit: the predecessor's state, the path side, wings, the signed direction.
 inline int nbr_side_context(const RingState& r) {
   return ((r.predecessor * 3 + r.path_side) * 3 + std::min(r.wings, 2)) * kRingSignedDirections + r.sdir;
@@ -147,6 +170,8 @@ struct GeometryModels {
 struct ConnectivityModels {
   std::array<BitModel, 4 * 3> e12{};
   std::array<BitModel, kNbrBoth> nbr_both{};
+  std::array<BitModel, kNbrBothCoarse> nbr_both_coarse{};
+  std::array<BitModel, kNbrBothRoot> nbr_both_root{};
   std::array<BitModel, kNbrSide> nbr_side{};
   std::array<BitModel, 4 * 3 * 3> new_tri{};
   std::array<BitModel, kAbsBuckets * 3 * 3> tri_both{};

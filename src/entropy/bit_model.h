@@ -20,6 +20,7 @@ struct BitModel {
   uint16_t fast = kProbOne / 2;   // quick to follow changes
   uint16_t slow = kProbOne / 2;   // precise once settled
   uint8_t count = 0;
+  uint8_t uses = 0;  // bits coded while young (codec::code_with_parent); fills padding
 
   void update(int bit) {
     static constexpr std::array<uint8_t, 16> kShift = {2, 3, 3, 4, 4, 4, 5, 5, 5, 5, 5, 6, 6, 6, 6, 7};

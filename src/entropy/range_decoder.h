@@ -63,6 +63,30 @@ class RangeDecoder {
     return bit;
   }
   uint32_t decode_bypass(int nbits);
+  /// Decodes a bit coded with the given probability of a 0, p0 in [1, kProbOne - 1] (the
+  /// encoder's encode_p); no model is touched. Kept apart from decode(BitModel&) so that its
+  /// fast path stays as it is.
+  int decode_p(uint32_t p0) {
+    const uint32_t bound = (range_ >> kProbBits) * p0;
+    const int bit = code_ >= bound;
+    if (track_cost_) [[unlikely]] add_cost(bit ? kProbOne - p0 : p0);
+    if (bit) {
+      code_ -= bound;
+      range_ -= bound;
+    } else {
+      range_ = bound;
+    }
+    if (range_ < (1u << 24)) [[unlikely]] normalize();
+    return bit;
+  }
+  /// Sets `m` to `start` adapted to `bit`, outside of decoding (after decode_p), through the
+  /// undo log like decode. (`start` is a copy, not `m` itself, when a model is initialised
+  /// from another; it may be `m`.)
+  void update(BitModel& m, const BitModel& start, int bit) {
+    if (undo_) [[unlikely]] record_undo(m);
+    m = start;
+    m.update(bit);
+  }
 
   /// True once a byte beyond the available input was needed.
   bool overrun() const { return overrun_; }

@@ -45,6 +45,19 @@ void RangeEncoder::encode(int bit, BitModel& m) {
   normalize();
 }
 
+void RangeEncoder::encode_p(int bit, uint32_t p0) {
+  const uint32_t bound = (range_ >> kProbBits) * p0;
+  if (bit) {
+    cost_[category_] += cost_bits(kProbOne - p0);
+    low_ += bound;
+    range_ -= bound;
+  } else {
+    cost_[category_] += cost_bits(p0);
+    range_ = bound;
+  }
+  normalize();
+}
+
 void RangeEncoder::encode_bypass(uint32_t value, int nbits) {
   cost_[category_] += nbits;
   for (int i = nbits - 1; i >= 0; --i) {

@@ -16,6 +16,10 @@ class RangeEncoder {
 
   /// Codes `bit` with model `m` and adapts the model.
   void encode(int bit, BitModel& m);
+  /// Codes `bit` with the given probability of a 0, p0 in [1, kProbOne - 1], adapting nothing:
+  /// for a probability taken from a model state the caller has not stored yet, then adapts
+  /// (codec::code_with_parent).
+  void encode_p(int bit, uint32_t p0);
   /// Codes the low `nbits` bits of `value` (MSB first) with probability 1/2 each; nbits <= 24.
   void encode_bypass(uint32_t value, int nbits);
 
