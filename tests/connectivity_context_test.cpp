@@ -89,6 +89,22 @@ std::vector<RingState> all_ring_states() {
   return states;
 }
 
+// Over every ring state: each context `context` gives lies in [0, limit), and there are as many
+// distinct contexts as distinct feature tuples `features` gives (no two tuples share one).
+template <typename Context, typename Features>
+void expect_one_context_per_tuple(Context context, Features features, int limit) {
+  std::set<int> contexts;
+  std::set<std::vector<int>> tuples;
+  for (const RingState& r : all_ring_states()) {
+    const int c = context(r);
+    ASSERT_GE(c, 0);
+    ASSERT_LT(c, limit);
+    contexts.insert(c);
+    tuples.insert(features(r));
+  }
+  EXPECT_EQ(contexts.size(), tuples.size());
+}
+
 TEST(RingContexts, StayInsideTheirModelArrays) {
   for (const RingState& r : all_ring_states()) {
     ASSERT_GE(nbr_both_context(r), 0);
@@ -110,16 +126,10 @@ TEST(RingContexts, StayInsideTheirModelArrays) {
 }
 
 TEST(RingContexts, CoarseBothContextStaysInRangeAndIgnoresOnlyWhatItDrops) {
-  std::set<int> contexts;
-  std::set<std::vector<int>> tuples;
-  for (const RingState& r : all_ring_states()) {
-    const int c = nbr_both_coarse_context(r);
-    ASSERT_GE(c, 0);
-    ASSERT_LT(c, kNbrBothCoarse);
-    contexts.insert(c);
-    tuples.insert({r.e12, r.wings, static_cast<int>(r.edge_tris), r.dir, r.seen});
-  }
-  EXPECT_EQ(contexts.size(), tuples.size());
+  expect_one_context_per_tuple(
+      nbr_both_coarse_context,
+      [](const RingState& r) { return std::vector<int>{r.e12, r.wings, static_cast<int>(r.edge_tris), r.dir, r.seen}; },
+      kNbrBothCoarse);
   RingState r;
   r.wings = 7;
   r.edge_tris = 9;
@@ -128,28 +138,20 @@ TEST(RingContexts, CoarseBothContextStaysInRangeAndIgnoresOnlyWhatItDrops) {
   capped.edge_tris = 3;
   EXPECT_EQ(nbr_both_coarse_context(r), nbr_both_coarse_context(capped));
   EXPECT_EQ(nbr_both_root_context(r), nbr_both_root_context(capped));
-  std::set<int> roots;
-  std::set<std::vector<int>> root_tuples;
-  for (const RingState& x : all_ring_states()) {
-    const int c = nbr_both_root_context(x);
-    ASSERT_GE(c, 0);
-    ASSERT_LT(c, kNbrBothRoot);
-    roots.insert(c);
-    root_tuples.insert({x.e12, static_cast<int>(x.edge_tris), x.dir});
-  }
-  EXPECT_EQ(roots.size(), root_tuples.size());
+  expect_one_context_per_tuple(
+      nbr_both_root_context,
+      [](const RingState& x) { return std::vector<int>{x.e12, static_cast<int>(x.edge_tris), x.dir}; }, kNbrBothRoot);
 }
 
 TEST(RingContexts, BothContextsAreDistinct) {
   // Two feature tuples in one context would pool statistics the formula means to keep apart.
-  std::set<int> contexts;
-  std::set<std::vector<int>> tuples;
-  for (const RingState& r : all_ring_states()) {
-    contexts.insert(nbr_both_context(r));
-    tuples.insert({r.e12, r.wings, static_cast<int>(r.remaining), ring_successor(r), ring_relative(r),
-                   static_cast<int>(r.edge_tris), r.seen});
-  }
-  EXPECT_EQ(contexts.size(), tuples.size());
+  expect_one_context_per_tuple(
+      nbr_both_context,
+      [](const RingState& r) {
+        return std::vector<int>{r.e12, r.wings, static_cast<int>(r.remaining), ring_successor(r), ring_relative(r),
+                                static_cast<int>(r.edge_tris), r.seen};
+      },
+      kNbrBoth);
 }
 
 TEST(RingContexts, RelativeDirectionFollowsThePathSide) {
@@ -180,13 +182,9 @@ TEST(RingContexts, RelativeDirectionFollowsThePathSide) {
 }
 
 TEST(RingContexts, SideContextsAreDistinct) {
-  std::set<int> contexts;
-  std::set<std::vector<int>> tuples;
-  for (const RingState& r : all_ring_states()) {
-    contexts.insert(nbr_side_context(r));
-    tuples.insert({r.predecessor, r.path_side, r.wings, r.sdir});
-  }
-  EXPECT_EQ(contexts.size(), tuples.size());
+  expect_one_context_per_tuple(
+      nbr_side_context,
+      [](const RingState& r) { return std::vector<int>{r.predecessor, r.path_side, r.wings, r.sdir}; }, kNbrSide);
 }
 
 TEST(SplitContexts, SmallContextsAreDistinctAndInRange) {
