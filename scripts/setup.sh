@@ -17,8 +17,12 @@ PACKAGES=(
   libcli11-dev libfmt-dev libtinyobjloader-dev nlohmann-json3-dev libtinyxml2-dev zlib1g-dev
   libembree-dev libtbb-dev libstb-dev libeigen3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  libtinygltf-dev
+  python3-meshio python3-numpy python3-vtk9
   draco time
 )
+# Node and npm run the glTF-Validator in tests/interop; a machine with its own Node keeps it.
+command -v npm >/dev/null 2>&1 || PACKAGES+=(nodejs npm)
 # shellcheck disable=SC2206  # a space-separated list
 PACKAGES+=(${EXTRA_PACKAGES:-})
 

@@ -51,6 +51,11 @@ add_library(salient_salient
   io/read_mesh.cpp
   io/ply_reader.cpp
   io/ply_writer.cpp
+  io/write_mesh.cpp
+  io/obj_writer.cpp
+  io/gltf_writer.cpp
+  io/vtk_writer.cpp
+  io/vtp_writer.cpp
   io/off_reader.cpp
   io/obj_reader.cpp
   io/vtk_reader.cpp
@@ -65,9 +70,11 @@ target_include_directories(salient_salient
 # static library's private dependencies are linked again by every target that links it.
 find_package(tinyxml2 REQUIRED)
 find_package(ZLIB REQUIRED)
-set_target_properties(tinyxml2::tinyxml2 ZLIB::ZLIB PROPERTIES IMPORTED_GLOBAL TRUE)
+# The glTF writer serialises through tinygltf (Debian libtinygltf-dev, a shared library).
+find_package(TinyGLTF REQUIRED)
+set_target_properties(tinyxml2::tinyxml2 ZLIB::ZLIB TinyGLTF::TinyGLTF PROPERTIES IMPORTED_GLOBAL TRUE)
 target_link_libraries(salient_salient PUBLIC salient_encoder
-  PRIVATE tinyobjloader::tinyobjloader_double tinyxml2::tinyxml2 ZLIB::ZLIB)
+  PRIVATE tinyobjloader::tinyobjloader_double tinyxml2::tinyxml2 ZLIB::ZLIB TinyGLTF::TinyGLTF)
 add_library(salient::salient ALIAS salient_salient)
 
 # --- salient_metrics: surface distance, colour error and rendered views (include/salient/metrics.h),

@@ -37,3 +37,8 @@ salient_test(rd_test rd_test.cpp)
 salient_test(data_split_test data_split_test.cpp)
 salient_test(curvature_test curvature_test.cpp curvature_drive_test.cpp)
 target_link_libraries(curvature_test PRIVATE TBB::tbb)  # the test limits the thread count
+# Every output format read back by independent readers (meshio, VTK, the glTF-Validator via npm ci).
+add_test(NAME interop_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/interop/run.sh $<TARGET_FILE:salient>
+         ${CMAKE_CURRENT_BINARY_DIR}/interop ${SALIENT_SHARED_MESHES})
+set_tests_properties(interop_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
+add_test(NAME cli_interop_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_interop_test.sh $<TARGET_FILE:salient>)

@@ -68,7 +68,7 @@ inline void expect_matches_reconstruction(const Mesh& input, const StreamParams&
   codec::KdEncoder kd;
   ASSERT_TRUE(kd.prepare(input, params, options));
   entropy::RangeEncoder sink;
-  ASSERT_EQ(kd.run(sink, events, false), events);
+  ASSERT_EQ(kd.run(sink, events), events);
   const Mesh image = kd.image_mesh();
   ASSERT_EQ(image.positions, lod.positions) << "after " << events << " events";
   std::vector<std::array<uint32_t, 3>> faces;

@@ -221,7 +221,7 @@ TEST(Properties, LevelOfDetailCarriesTheCellAverage) {
     codec::KdEncoder kd;
     ASSERT_TRUE(kd.prepare(m, sp));
     entropy::RangeEncoder sink;
-    ASSERT_EQ(kd.run(sink, events, false), events);
+    ASSERT_EQ(kd.run(sink, events), events);
     const auto& node_of = kd.vertex_nodes();
     const size_t nodes = r->mesh.vertex_count();
     for (size_t a = 0; a < 3; ++a) {

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <span>
 #include <vector>
@@ -59,6 +60,9 @@ struct DecodeOptions {
   uint64_t max_events = UINT64_MAX;  // stop after this many events
   bool track_cost = true;            // fill DecodeResult::cost (a little slower)
   bool build_mesh = true;            // fill DecodeResult::mesh; if not, DecodeResult::source
+  // When set, the input is fed in about a hundred steps, each followed by a call with the bytes
+  // fed so far and the bytes to feed (the CLI draws a bar); the result is the same.
+  std::function<void(uint64_t done, uint64_t total)> progress;
   DecoderLimits limits;
 };
 

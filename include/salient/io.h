@@ -75,6 +75,50 @@ std::vector<uint8_t> write_ply(const Mesh& mesh, PlyEncoding encoding = PlyEncod
 Status write_ply_file(const std::string& path, const MeshSource& mesh,
                       PlyEncoding encoding = PlyEncoding::kBinaryLittleEndian, bool double_positions = false);
 
+/// The same bytes as write_ply, from a MeshSource, in memory (for standard output).
+std::vector<uint8_t> write_ply(const MeshSource& mesh, PlyEncoding encoding = PlyEncoding::kBinaryLittleEndian,
+                               bool double_positions = false);
+
+/// Output formats of `decode` and `convert`, chosen by the output's extension (or --format).
+enum class MeshFormat : uint8_t { kPly, kObj, kGltf, kGlb, kVtp, kVtk };
+const char* mesh_format_name(MeshFormat format);  // "ply", "obj", "gltf", "glb", "vtp", "vtk"
+Expected<MeshFormat> parse_mesh_format(const std::string& name);
+/// By the extension of `path`, case-insensitive; kInvalidArgument naming it for any other.
+Expected<MeshFormat> mesh_format_for_path(const std::string& path);
+
+struct WriteOptions {
+  MeshFormat format = MeshFormat::kPly;
+  bool ascii = false;             // PLY, VTK, VTP: text rather than binary (OBJ is text, glTF JSON)
+  bool double_positions = false;  // PLY, OBJ, VTK, VTP: x y z as double (glTF holds floats only)
+  bool colors_as_uchar = false;   // colour channels as 8-bit integers 0..255, whatever their type
+};
+
+/// What a writer could not keep; the CLI prints each note on stderr.
+struct WriteReport {
+  std::vector<std::string> notes;  // e.g. "OBJ has no slot for 'quality': not written"
+};
+
+/// Writes `mesh` in `options.format`, keeping every attribute the format can hold:
+/// - PLY: as write_ply_file.
+/// - OBJ: `v x y z r g b` (colours on 0..1, as tinyobjloader and Blender read them), `vn` normals
+///   shared by index (`f a//a ...`); alpha and other attributes are left out with a note.
+/// - glTF 2.0 (.gltf: JSON with the buffer embedded as base64; .glb: binary): POSITION (float),
+///   NORMAL (unit normals; others as custom attributes), COLOR_0 (unsigned byte or short
+///   normalized when read so, else float), every other attribute as `_NAME` in its own type where
+///   glTF has it (8/16-bit integers, float), else float with a note when a value changes; faces as
+///   32-bit indices, a point cloud as POINTS.
+/// - VTK legacy (.vtk): an UNSTRUCTURED_GRID of triangles (vertex cells for a point cloud), every
+///   attribute a point-data FIELD array of its own name and type; binary big-endian or ASCII.
+/// - VTK XML PolyData (.vtp): Polys (Verts for a point cloud), every attribute a PointData
+///   DataArray of its own name and type; raw appended data or ASCII.
+/// Integer values are rounded and clamped to their type; text numbers read back exactly.
+/// Streamed into `path` atomically (as write_file_atomic): no partial file on any error.
+Status write_mesh_file(const std::string& path, const MeshSource& mesh, const WriteOptions& options,
+                       WriteReport* report = nullptr);
+/// The same bytes in memory (for standard output).
+Expected<std::vector<uint8_t>> write_mesh_bytes(const MeshSource& mesh, const WriteOptions& options,
+                                                WriteReport* report = nullptr);
+
 /// Writes `bytes` to `path` atomically: a temporary file in the same folder, then rename, so a
 /// failure never leaves a partial output file behind.
 Status write_file_atomic(const std::string& path, const std::vector<uint8_t>& bytes);

@@ -4,6 +4,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
@@ -55,6 +56,9 @@ class MeshSource {
   /// that starts at 0 and that this advances; returns how many it wrote, 0 once all are out.
   virtual size_t triangles(size_t& cursor, std::span<Triangle> out) const = 0;
 };
+
+/// `mesh` as a MeshSource, valid while `mesh` lives and is not changed.
+std::unique_ptr<MeshSource> as_source(const Mesh& mesh);
 
 /// Checks indices are in range, attribute lengths match, coordinates are finite.
 Status validate(const Mesh& mesh);

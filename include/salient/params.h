@@ -3,6 +3,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -30,7 +31,8 @@ Expected<ColorSpace> parse_color_space(const std::string& name);
 /// How per-vertex properties are quantized; each attribute of the input becomes part of a
 /// colour, a normal or a scalar property (nothing is dropped).
 struct PropertyParams {
-  ColorSpace color = ColorSpace::kLuv;
+  // rgb8 by default: 8-bit colours come back exactly (as Draco returns them); kLuv on request.
+  ColorSpace color = ColorSpace::kRgb8;
   std::array<int, 3> color_bits = {9, 6, 6};  // L, u, v (kLuv only)
   int normal_bits = 10;                       // per octahedral coordinate
   int scalar_bits = 16;
@@ -67,7 +69,9 @@ struct DriveTerm {
 Expected<std::vector<DriveTerm>> parse_drive(const std::string& spec);
 
 struct EncoderOptions {
-  bool progress = false;  // print a progress indication on stderr
+  // Called now and then with the cells split so far and the vertex count they tend to (the
+  // CLI draws a bar); empty: no calls.
+  std::function<void(uint64_t done, uint64_t total)> progress;
   // kData: what drives the cut (empty: the colour, when there is one) and the saliency below
   // which the middle cut is kept (in just-noticeable units: 1 = ΔE 1 in L*u*v*, 1 degree of
   // normal, 1% of a scalar's range, 1% of the curvature's robust range).

@@ -258,7 +258,18 @@ Expected<DecodeResult> decode(std::span<const uint8_t> bytes, const DecodeOption
   decoder.set_event_limit(options.max_events);
   decoder.set_cost_tracking(options.track_cost);
   const size_t used = static_cast<size_t>(std::min<uint64_t>(bytes.size(), options.max_bytes));
-  SALIENT_RETURN_IF_ERROR(decoder.feed(bytes.first(used)));
+  if (options.progress) {
+    // Feeding in steps gives the same events: an event waits until all its bytes are there.
+    const size_t step = std::max<size_t>(used / 100, size_t{1} << 16);
+    for (size_t fed = 0; fed < used;) {
+      const size_t n = std::min(step, used - fed);
+      SALIENT_RETURN_IF_ERROR(decoder.feed(bytes.subspan(fed, n)));
+      fed += n;
+      options.progress(fed, used);
+    }
+  } else {
+    SALIENT_RETURN_IF_ERROR(decoder.feed(bytes.first(used)));
+  }
   if (!decoder.has_header()) return Status(StatusCode::kTruncated, "input ends inside the stream header", 0);
   DecodeResult r;
   r.header = decoder.header();

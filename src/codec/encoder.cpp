@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 
 #include "bitstream/header.h"
 #include "codec/event_coder.h"
@@ -244,17 +243,14 @@ Status KdEncoder::compute_curvature(const Mesh& mesh) {
   return Status::ok();
 }
 
-uint64_t KdEncoder::run(entropy::RangeEncoder& enc, uint64_t max_events, bool progress) {
+uint64_t KdEncoder::run(entropy::RangeEncoder& enc, uint64_t max_events,
+                        const std::function<void(uint64_t, uint64_t)>& progress) {
   EncodeIO io{enc};
   uint64_t events = 0;
-  int reported_bucket = -1;
   while (events < max_events) {
     const NodeId c = order_.peek(cx_);
     if (!c.valid()) break;
-    if (progress && order_.bucket() != reported_bucket && order_.bucket() % 8 == 0) {
-      reported_bucket = order_.bucket();
-      std::fprintf(stderr, "\rencoding: %zu of %zu cells", cx_.node_count(), qpos_.size());
-    }
+    if (progress && (events & 0xffff) == 0) progress(std::min<uint64_t>(cx_.node_count(), qpos_.size()), qpos_.size());
     ++events;
     Cell& p = cx_.cell(c);
     const uint32_t n = p.count, b = begin_[c.value];
@@ -277,7 +273,7 @@ uint64_t KdEncoder::run(entropy::RangeEncoder& enc, uint64_t max_events, bool pr
     }
     split_connectivity(enc, c, cut, n1, history);
   }
-  if (progress) std::fprintf(stderr, "\rencoding: done, %llu events%40s\n", static_cast<unsigned long long>(events), "");
+  if (progress) progress(qpos_.size(), qpos_.size());
   return events;
 }
 

@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <unordered_map>
 #include <vector>
 
@@ -27,7 +28,8 @@ class KdEncoder {
   Status prepare(const Mesh& mesh, const StreamParams& params, const EncoderOptions& options = {});
 
   /// Codes up to `max_events` further events; returns the number coded.
-  uint64_t run(entropy::RangeEncoder& enc, uint64_t max_events, bool progress);
+  uint64_t run(entropy::RangeEncoder& enc, uint64_t max_events,
+              const std::function<void(uint64_t, uint64_t)>& progress = nullptr);
 
   const StreamHeader& header() const { return header_; }
   uint64_t dropped_triangles() const { return dropped_; }

@@ -47,7 +47,7 @@ class Out {
   /// Makes room for `n` more bytes (a line's worth: a line never straddles two blocks).
   void room(size_t n) {
     if (len_ + n <= buf_.size()) return;
-    if (file_) flush();
+    if (file_) (void)flush();  // a failure sticks: the final flush() returns it
     if (len_ + n > buf_.size()) buf_.resize(std::max({len_ + n, 2 * buf_.size(), buf_.capacity()}));
   }
 
@@ -126,27 +126,6 @@ class Out {
   std::vector<uint8_t> buf_;  // bytes [0, len_) are written, the rest is room
   size_t len_ = 0;
   Status status_;
-};
-
-// A Mesh as a source, so that write_ply and write_ply_file share one writer.
-class MeshAsSource final : public MeshSource {
- public:
-  explicit MeshAsSource(const Mesh& mesh) : mesh_(mesh) {}
-  size_t vertex_count() const override { return mesh_.positions.size(); }
-  size_t triangle_count() const override { return mesh_.triangles.size(); }
-  const std::vector<VertexAttribute>& attributes() const override { return mesh_.attributes; }
-  void positions(size_t first, std::span<Position> out) const override {
-    std::copy_n(mesh_.positions.begin() + static_cast<ptrdiff_t>(first), out.size(), out.begin());
-  }
-  size_t triangles(size_t& cursor, std::span<Triangle> out) const override {
-    const size_t n = std::min(out.size(), mesh_.triangles.size() - cursor);
-    std::copy_n(mesh_.triangles.begin() + static_cast<ptrdiff_t>(cursor), n, out.begin());
-    cursor += n;
-    return n;
-  }
-
- private:
-  const Mesh& mesh_;
 };
 
 // A PLY header token cannot hold blanks; an attribute name that has them is written with '_'.
@@ -240,7 +219,14 @@ std::vector<uint8_t> write_ply(const Mesh& mesh, PlyEncoding encoding, bool doub
   Out out(ascii, nullptr);
   const size_t per_vertex = 3 * 8 + 8 * mesh.attributes.size();
   out.reserve(1024 + mesh.positions.size() * per_vertex + mesh.triangles.size() * 13);
-  write_body(out, MeshAsSource(mesh), ascii, double_positions);
+  write_body(out, *as_source(mesh), ascii, double_positions);
+  return out.take();
+}
+
+std::vector<uint8_t> write_ply(const MeshSource& mesh, PlyEncoding encoding, bool double_positions) {
+  const bool ascii = encoding == PlyEncoding::kAscii;
+  Out out(ascii, nullptr);
+  write_body(out, mesh, ascii, double_positions);
   return out.take();
 }
 

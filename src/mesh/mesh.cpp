@@ -1,6 +1,8 @@
 #include "salient/mesh.h"
 
+#include <algorithm>
 #include <cmath>
+#include <memory>
 
 namespace salient {
 
@@ -23,6 +25,32 @@ const VertexAttribute* Mesh::find_attribute(const std::string& name) const {
     if (a.name == name) return &a;
   return nullptr;
 }
+
+namespace {
+
+class MeshAsSource final : public MeshSource {
+ public:
+  explicit MeshAsSource(const Mesh& mesh) : mesh_(mesh) {}
+  size_t vertex_count() const override { return mesh_.positions.size(); }
+  size_t triangle_count() const override { return mesh_.triangles.size(); }
+  const std::vector<VertexAttribute>& attributes() const override { return mesh_.attributes; }
+  void positions(size_t first, std::span<Position> out) const override {
+    std::copy_n(mesh_.positions.begin() + static_cast<ptrdiff_t>(first), out.size(), out.begin());
+  }
+  size_t triangles(size_t& cursor, std::span<Triangle> out) const override {
+    const size_t n = std::min(out.size(), mesh_.triangles.size() - cursor);
+    std::copy_n(mesh_.triangles.begin() + static_cast<ptrdiff_t>(cursor), n, out.begin());
+    cursor += n;
+    return n;
+  }
+
+ private:
+  const Mesh& mesh_;
+};
+
+}  // namespace
+
+std::unique_ptr<MeshSource> as_source(const Mesh& mesh) { return std::make_unique<MeshAsSource>(mesh); }
 
 Status validate(const Mesh& mesh) {
   const size_t n = mesh.positions.size();

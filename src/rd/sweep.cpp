@@ -62,7 +62,7 @@ Expected<RdResult> rd_sweep(const Mesh& mesh, const RdOptions& options) {
     StreamParams params = options.params;
     params.split = split;
     EncoderOptions encoder = options.encoder;
-    encoder.progress = false;  // the sweep reports its own progress
+    encoder.progress = nullptr;  // the sweep reports its own progress
     Expected<EncodeResult> encoded = encode(mesh, params, encoder);
     if (!encoded) return encoded.status();
     const std::span<const uint8_t> stream(encoded->bytes);

@@ -16,7 +16,10 @@
 
 #include <fmt/format.h>
 
+#include "attribute_select.h"
 #include "json_writer.h"
+#include "output_format.h"
+#include "progress.h"
 #include "salient/decoder.h"
 #include "salient/encoder.h"
 #include "metrics/json_number.h"
@@ -31,7 +34,7 @@
 namespace salient::cli {
 namespace {
 
-// Inputs at least this large get a progress indication while encoding (unless --quiet).
+// Inputs at least this large get a progress bar while encoding or decoding (progress_wanted).
 constexpr size_t kProgressVertices = 100000;
 
 // Bits per vertex, always over the vertices of the full mesh (README, "Bits per vertex").
@@ -53,19 +56,6 @@ std::vector<std::string> attribute_names(const Mesh& mesh) {
   for (const VertexAttribute& a : mesh.attributes) names.push_back(a.name);
   return names;
 }
-
-// Reads a mesh file and prints what the reader noticed (unless quiet).
-Expected<Mesh> read_input_mesh(const std::string& path, bool quiet) {
-  ReadReport report;
-  Expected<Mesh> mesh = read_mesh(path, &report);
-  if (!mesh) return mesh;
-  if (!quiet) {
-    for (const std::string& n : report.notes) note(fmt::format("{}: {}", path, n));
-  }
-  return mesh;
-}
-
-Expected<std::vector<uint8_t>> read_stream(const std::string& path) { return read_file(path); }
 
 PlyEncoding ply_encoding(bool ascii) { return ascii ? PlyEncoding::kAscii : PlyEncoding::kBinaryLittleEndian; }
 
@@ -115,13 +105,19 @@ Status run_encode(const EncodeArgs& args) {
 
   Expected<Mesh> mesh = read_input_mesh(args.input, args.quiet);
   if (!mesh) return mesh.status();
+  Expected<std::vector<std::string>> skipped = select_attributes(*mesh, args.skip, args.keep);
+  if (!skipped) return skipped.status();
 
   if (!args.quiet) {
+    if (!skipped->empty()) note("left out of the stream: " + join(*skipped));
     if (args.draco_level) note(fmt::format("-cl {} has no effect: salient has one compression level", *args.draco_level));
   }
 
   EncoderOptions options;
-  options.progress = !args.quiet && mesh->vertex_count() >= kProgressVertices;
+  if (progress_wanted(args.quiet) && mesh->vertex_count() >= kProgressVertices)
+    options.progress = [](uint64_t done, uint64_t total) {
+      draw_progress_bar("encode", done, total, fmt::format("{}/{} cells", done, total));
+    };
   Expected<std::vector<DriveTerm>> drive = parse_drive(args.drive);
   if (!drive) return drive.status();
   options.drive = std::move(*drive);
@@ -130,8 +126,9 @@ Status run_encode(const EncodeArgs& args) {
 
   Expected<EncodeResult> result = encode(*mesh, params, options);
   if (!result) return result.status();
-  SALIENT_RETURN_IF_ERROR(write_file_atomic(args.output, result->bytes));
+  SALIENT_RETURN_IF_ERROR(write_bytes_output(args.output, result->bytes));
 
+  FILE* summary = summary_stream(args.output);
   const uint64_t vertices = mesh->vertex_count();
   const uint64_t faces = mesh->triangles.size();
   const uint64_t bytes = result->bytes.size();
@@ -160,9 +157,9 @@ Status run_encode(const EncodeArgs& args) {
     const StreamHeader header = *read_header(result->bytes);
     for (size_t p = 0; p < header.properties.size(); ++p)
       j.add(header.properties[p].label() + "_bpv", bpv(cost.property_bits[p], vertices));
-    fmt::print("{}", j.str());
+    fmt::print(summary, "{}", j.str());
   } else if (!args.quiet) {
-    fmt::print("encoded {} vertices, {} faces into {} bytes: {:.3f} bpv (geometry {:.3f}, connectivity {:.3f}, "
+    fmt::print(summary, "encoded {} vertices, {} faces into {} bytes: {:.3f} bpv (geometry {:.3f}, connectivity {:.3f}, "
                "orientation {:.3f}) -> {}\n",
                vertices, faces, bytes, bpv(8.0 * static_cast<double>(bytes), vertices),
                bpv(part_bits(cost, CostPart::kGeometry), vertices),
@@ -171,7 +168,12 @@ Status run_encode(const EncodeArgs& args) {
     const StreamHeader header = *read_header(result->bytes);
     for (size_t p = 0; p < header.properties.size(); ++p) {
       const PropertyDescriptor& d = header.properties[p];
-      fmt::print("  {}: {:.3f} bpv\n", d.label(), bpv(cost.property_bits[p], vertices));
+      fmt::print(summary, "  {}: {:.3f} bpv\n", d.label(), bpv(cost.property_bits[p], vertices));
+      if (d.kind == PropertyKind::kColor && d.color_space == ColorSpace::kRgb8)
+        for (const SourceAttribute& src : d.sources)
+          if (src.type != ScalarType::kUInt8)
+            note(fmt::format("'{}' is {}: coded with 8 bits (--color rgb8; --color luv codes it in CIE L*u*v*)", src.name,
+                             ply_type_name(src.type)));
       if (d.kind == PropertyKind::kScalar && d.sources[0].name == "nx")
         note("nx ny nz are not unit vectors: kept as three scalars (--normals-as-directions codes their directions)");
     }
@@ -180,7 +182,10 @@ Status run_encode(const EncodeArgs& args) {
 }
 
 Status run_decode(const DecodeArgs& args) {
-  Expected<std::vector<uint8_t>> bytes = read_stream(args.input);
+  Expected<WriteOptions> write_options =
+      mesh_output_options(args.output, args.format, args.ascii, args.colors_uchar);
+  if (!write_options) return write_options.status();
+  Expected<std::vector<uint8_t>> bytes = read_input_bytes(args.input);
   if (!bytes) return bytes.status();
   const std::span<const uint8_t> all(*bytes);
 
@@ -202,10 +207,15 @@ Status run_decode(const DecodeArgs& args) {
                               header->header_bytes));
   }
 
+  if (progress_wanted(args.quiet) && header->vertex_count >= kProgressVertices)
+    options.progress = [](uint64_t done, uint64_t total) {
+      draw_progress_bar("decode", done, total, fmt::format("{}/{} bytes", done, total));
+    };
   Expected<DecodeResult> result = decode(all, options);
   if (!result) return result.status();
   const MeshSource& mesh = *result->source;
-  SALIENT_RETURN_IF_ERROR(write_ply_file(args.output, mesh, ply_encoding(args.ascii)));
+  SALIENT_RETURN_IF_ERROR(write_mesh_output(args.output, mesh, *write_options, args.quiet));
+  FILE* summary = summary_stream(args.output);
 
   const uint64_t full_vertices = header->vertex_count;
   if (args.json) {
@@ -221,9 +231,9 @@ Status run_decode(const DecodeArgs& args) {
     j.add("bpv", bpv(8.0 * static_cast<double>(result->bytes_used), full_vertices));
     j.add("events", result->events);
     j.add("complete", result->complete);
-    fmt::print("{}", j.str());
+    fmt::print(summary, "{}", j.str());
   } else if (!args.quiet) {
-    fmt::print("decoded {} of {} vertices, {} faces from {} of {} bytes ({:.3f} bpv), {} events, {} -> {}\n",
+    fmt::print(summary, "decoded {} of {} vertices, {} faces from {} of {} bytes ({:.3f} bpv), {} events, {} -> {}\n",
                mesh.vertex_count(), full_vertices, mesh.triangle_count(), result->bytes_used,
                bytes->size(), bpv(8.0 * static_cast<double>(result->bytes_used), full_vertices), result->events,
                result->complete ? "complete" : "partial", args.output);
@@ -232,7 +242,7 @@ Status run_decode(const DecodeArgs& args) {
 }
 
 Status run_info(const InfoArgs& args) {
-  Expected<std::vector<uint8_t>> bytes = read_stream(args.input);
+  Expected<std::vector<uint8_t>> bytes = read_input_bytes(args.input);
   if (!bytes) return bytes.status();
   const std::span<const uint8_t> all(*bytes);
   Expected<StreamHeader> header = read_header(all);
@@ -256,7 +266,7 @@ Status run_info(const InfoArgs& args) {
     fmt::print("{:<16}{}\n", "header_bytes", h.header_bytes);
     for (const PropertyDescriptor& d : h.properties) {
       std::string bits;
-      for (uint8_t b : d.bits) bits += (bits.empty() ? "" : ",") + std::to_string(b);
+      for (uint8_t b : d.bits) bits += fmt::format("{}{}", bits.empty() ? "" : ",", b);
       fmt::print("{:<16}{} bits {}{}\n", "property", d.label(), bits,
                  d.kind == PropertyKind::kColor ? std::string(" ") + color_space_name(d.color_space) : "");
     }
@@ -381,16 +391,19 @@ size_t drop_unreferenced(Mesh& mesh) {
 }  // namespace
 
 Status run_convert(const ConvertArgs& args) {
+  Expected<WriteOptions> write_options =
+      mesh_output_options(args.output, args.format, args.ascii, args.colors_uchar);
+  if (!write_options) return write_options.status();
+  write_options->double_positions = args.double_positions;
   Expected<Mesh> mesh = read_input_mesh(args.input, args.quiet);
   if (!mesh) return mesh.status();
   if (args.positions_only) mesh->attributes.clear();
   if (args.draco_compatible) make_draco_compatible(*mesh);
   const size_t dropped = args.drop_unreferenced ? drop_unreferenced(*mesh) : 0;
   if (dropped > 0 && !args.quiet) note(std::to_string(dropped) + " unreferenced vertices dropped");
-  SALIENT_RETURN_IF_ERROR(
-      write_file_atomic(args.output, write_ply(*mesh, ply_encoding(args.ascii), args.double_positions)));
+  SALIENT_RETURN_IF_ERROR(write_mesh_output(args.output, *as_source(*mesh), *write_options, args.quiet));
   if (!args.quiet) {
-    fmt::print("converted {} vertices, {} faces{}{} -> {}\n", mesh->vertex_count(), mesh->triangles.size(),
+    fmt::print(summary_stream(args.output), "converted {} vertices, {} faces{}{} -> {}\n", mesh->vertex_count(), mesh->triangles.size(),
                mesh->attributes.empty() ? "" : ", attributes ", join(attribute_names(*mesh)), args.output);
   }
   return Status::ok();
@@ -540,16 +553,6 @@ std::optional<DracoReference> run_draco(const Mesh& mesh, int position_bits, uin
   return reference;
 }
 
-// A text bar on stderr, redrawn in place: "rd [#####.....]  3/14 middle: 2 bpv".
-void progress_bar(size_t done, size_t total, const std::string& what) {
-  constexpr size_t kWidth = 30;
-  const size_t filled = total ? std::min(kWidth, kWidth * done / total) : kWidth;
-  fmt::print(stderr, "\rrd [{}{}] {:>3}/{} {:<28}", std::string(filled, '#'), std::string(kWidth - filled, '.'), done,
-             total, what);
-  if (done >= total) fmt::print(stderr, "\n");
-  std::fflush(stderr);
-}
-
 }  // namespace
 
 Status run_rd(const RdArgs& args) {
@@ -581,7 +584,7 @@ Status run_rd(const RdArgs& args) {
   bool bar_open = false;
   if (!args.quiet) {
     options.progress = [&bar_open](size_t done, size_t total, const std::string& what) {
-      progress_bar(done, total, what);
+      draw_progress_bar("rd", done, total, fmt::format("{:>3}/{} {}", done, total, what));
       bar_open = done < total;
     };
   }

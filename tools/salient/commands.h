@@ -21,8 +21,10 @@ struct EncodeArgs {
   int position_bits = 14;         // --qp (Draco's -qp)
   std::string split = "middle";   // --split
   std::optional<int> draco_level; // --cl: accepted for Draco users, has no effect
-  std::string color = "luv";      // --color luv|rgb8
+  std::string color = "rgb8";     // --color rgb8|luv (rgb8: 8-bit colours come back exactly)
   std::string color_bits = "9,6,6";  // --color-bits L,u,v
+  std::vector<std::string> skip;  // --skip NAME,...: attributes left out (Draco: NORMAL, COLOR, GENERIC)
+  std::vector<std::string> keep;  // --keep NAME,...: the only attributes coded
   int normal_bits = 10;           // --qn
   std::vector<std::string> scalar_bits;  // --qs B and/or --qs NAME=B
   bool normals_as_directions = false;    // --normals-as-directions
@@ -39,7 +41,9 @@ struct DecodeArgs {
   std::string output;
   std::optional<uint64_t> bytes;  // decode this prefix of the stream
   std::optional<double> bpv;      // or bpv × vertex_count / 8 bytes of it
+  std::string format;             // --format: ply|obj|gltf|glb|vtp|vtk (default: the extension)
   bool ascii = false;
+  bool colors_uchar = false;      // --colors-uchar: colour channels as uchar 0..255
   bool quiet = false;
   bool json = false;
 };
@@ -60,7 +64,9 @@ struct SampleArgs {
 struct ConvertArgs {
   std::string input;
   std::string output;
+  std::string format;             // --format, as for decode
   bool ascii = false;
+  bool colors_uchar = false;      // --colors-uchar, as for decode
   bool positions_only = false;    // drop every attribute
   bool draco_compatible = false;  // keep only what Draco's PLY reader takes, colours as uchar
   bool drop_unreferenced = false; // remove vertices no face uses (Draco's mesh coder drops them)
@@ -87,7 +93,7 @@ struct RdArgs {
   std::vector<std::string> splits = {"middle"};      // --split a,b: one stream per split mode
   std::vector<double> rates = {1, 2, 3, 4, 6, 8};    // --rates: bits per vertex of the full mesh
   int position_bits = 14;                            // --qp
-  std::string color = "luv";                         // --color luv|rgb8
+  std::string color = "rgb8";                        // --color rgb8|luv, as for encode
   std::string drive;                                 // --drive, as for encode
   int nmax = 8;                                      // --nmax
   uint32_t data_share = 8;                           // --data-share

@@ -66,8 +66,9 @@ int main(int argc, char** argv) {
   // --- encode
   cli::EncodeArgs enc;
   CLI::App* encode = app.add_subcommand("encode", "Encode a PLY, OFF, OBJ, VTK or VTP mesh into a progressive .spm stream");
-  encode->add_option("input,-i,--input", enc.input, "Input mesh (.ply, .off, .obj, .vtk, .vtp)")->required();
-  encode->add_option("-o,--output", enc.output, "Output stream (.spm)")->required();
+  encode->add_option("input,-i,--input", enc.input, "Input mesh (.ply, .off, .obj, .vtk, .vtp; - for standard input)")
+      ->required();
+  encode->add_option("-o,--output", enc.output, "Output stream (.spm; - for standard output)")->required();
   encode->add_option("--qp", enc.position_bits, "Bits per coordinate over the bounding cube (Draco's -qp)")
       ->capture_default_str();
   encode->add_option("--split", enc.split, "Split policy of the kd-tree")
@@ -75,8 +76,15 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   encode->add_option("--cl", enc.draco_level, "Draco's compression level; accepted and ignored")
       ->check(CLI::Range(0, 10));
-  encode->add_option("--color", enc.color, "Colour quantization: luv (CIE L*u*v*, the paper's) or rgb8 (exact for 8-bit)")
+  encode->add_option("--color", enc.color, "Colour quantization: rgb8 (exact for 8-bit) or luv (CIE L*u*v*, the paper's)")
       ->capture_default_str();
+  CLI::Option* skip_opt = encode->add_option("--skip", enc.skip,
+                                             "Attributes to leave out, comma-separated: names, or Draco's NORMAL, "
+                                             "COLOR, GENERIC")
+                              ->delimiter(',');
+  encode->add_option("--keep", enc.keep, "The only attributes to code, comma-separated (names or NORMAL, COLOR, GENERIC)")
+      ->delimiter(',')
+      ->excludes(skip_opt);
   encode->add_option("--color-bits", enc.color_bits, "Bits of L, u and v with --color luv")->capture_default_str();
   encode->add_option("--qn", enc.normal_bits, "Bits per octahedral coordinate of normals")->capture_default_str();
   encode->add_option("--qs", enc.scalar_bits, "Bits of scalar properties: B for all, NAME=B for one (repeatable)");
@@ -97,9 +105,15 @@ int main(int argc, char** argv) {
 
   // --- decode
   cli::DecodeArgs dec;
-  CLI::App* decode = app.add_subcommand("decode", "Decode a .spm stream, or a prefix of it, into a PLY mesh");
-  decode->add_option("input,-i,--input", dec.input, "Input stream (.spm)")->required();
-  decode->add_option("-o,--output", dec.output, "Output mesh (.ply)")->required();
+  CLI::App* decode = app.add_subcommand("decode", "Decode a .spm stream, or a prefix of it, into a PLY, OBJ, glTF, "
+                                                  "VTP or VTK mesh");
+  decode->add_option("input,-i,--input", dec.input, "Input stream (.spm; - for standard input)")->required();
+  decode->add_option("-o,--output", dec.output,
+                     "Output mesh; the format by its extension (.ply, .obj, .gltf, .glb, .vtp, .vtk); - for standard "
+                     "output (PLY unless --format)")
+      ->required();
+  decode->add_option("--format", dec.format, "Output format, whatever the extension: ply, obj, gltf, glb, vtp, vtk");
+  decode->add_flag("--colors-uchar", dec.colors_uchar, "Write colours as uchar 0..255 whatever type they were read in");
   CLI::Option* bytes_opt =
       decode->add_option("--bytes", dec.bytes, "Use only the first N bytes of the stream")->check(CLI::NonNegativeNumber);
   CLI::Option* bpv_opt = decode->add_option("--bpv", dec.bpv,
@@ -107,14 +121,14 @@ int main(int argc, char** argv) {
                                             "of the full mesh)")
                              ->check(CLI::NonNegativeNumber);
   bytes_opt->excludes(bpv_opt);
-  decode->add_flag("--ascii", dec.ascii, "Write ASCII PLY instead of binary");
+  decode->add_flag("--ascii", dec.ascii, "Write ASCII (PLY, VTK, VTP) instead of binary");
   decode->add_flag("-q,--quiet", dec.quiet, "Print errors only");
   decode->add_flag("--json", dec.json, "Print the summary as one JSON object");
 
   // --- info
   cli::InfoArgs inf;
   CLI::App* info = app.add_subcommand("info", "Print the header fields of a .spm stream and where its bits went");
-  info->add_option("input,-i,--input", inf.input, "Input stream (.spm)")->required();
+  info->add_option("input,-i,--input", inf.input, "Input stream (.spm; - for standard input)")->required();
   info->add_flag("--json", inf.json, "Print one JSON object");
 
   // --- sample
@@ -132,10 +146,17 @@ int main(int argc, char** argv) {
 
   // --- convert
   cli::ConvertArgs cnv;
-  CLI::App* convert = app.add_subcommand("convert", "Read a PLY, OFF, OBJ, VTK or VTP mesh and write it as PLY");
-  convert->add_option("input,-i,--input", cnv.input, "Input mesh (.ply, .off, .obj, .vtk, .vtp)")->required();
-  convert->add_option("-o,--output", cnv.output, "Output mesh (.ply)")->required();
-  convert->add_flag("--ascii", cnv.ascii, "Write ASCII PLY instead of binary");
+  CLI::App* convert = app.add_subcommand("convert", "Read a PLY, OFF, OBJ, VTK or VTP mesh and write it as PLY, OBJ, "
+                                                    "glTF, VTP or VTK");
+  convert->add_option("input,-i,--input", cnv.input, "Input mesh (.ply, .off, .obj, .vtk, .vtp; - for standard input)")
+      ->required();
+  convert->add_option("-o,--output", cnv.output,
+                      "Output mesh; the format by its extension (.ply, .obj, .gltf, .glb, .vtp, .vtk); - for standard "
+                      "output (PLY unless --format)")
+      ->required();
+  convert->add_option("--format", cnv.format, "Output format, whatever the extension: ply, obj, gltf, glb, vtp, vtk");
+  convert->add_flag("--colors-uchar", cnv.colors_uchar, "Write colours as uchar 0..255 whatever type they were read in");
+  convert->add_flag("--ascii", cnv.ascii, "Write ASCII (PLY, VTK, VTP) instead of binary");
   convert->add_flag("--positions-only", cnv.positions_only, "Drop every vertex attribute");
   convert->add_flag("--draco-compatible", cnv.draco_compatible,
                     "Keep only normals and colours, colours as uchar (what draco_encoder reads from PLY)");
@@ -191,7 +212,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   rd->add_option("--qp", rda.position_bits, "Bits per coordinate over the bounding cube (Draco's -qp)")
       ->capture_default_str();
-  rd->add_option("--color", rda.color, "Colour quantization: luv or rgb8")->capture_default_str();
+  rd->add_option("--color", rda.color, "Colour quantization: rgb8 or luv")->capture_default_str();
   rd->add_option("--drive", rda.drive, "With --split data: what drives the cut, as for encode (default: color)");
   rd->add_option("--nmax", rda.nmax, "With --split data: the most voxels per axis (N_max, 2..16)")->capture_default_str();
   rd->add_option("--data-share", rda.data_share,
