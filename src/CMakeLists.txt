@@ -1,3 +1,5 @@
+include(GNUInstallDirs)
+
 # Three library targets (docs/style.md, "Encoder / decoder / shared"): the decoder never links
 # encoder code, so the WASM decoder stays small.
 
@@ -19,7 +21,7 @@ add_library(salient_decoder
   properties/scalar.cpp
 )
 target_include_directories(salient_decoder
-  PUBLIC ${PROJECT_SOURCE_DIR}/include
+  PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${PROJECT_SOURCE_DIR}/src)
 # The decoder's cache hints (Complex::prefetch_*) are loops that do nothing but prefetch. Under
 # the C++ forward-progress rule (-ffinite-loops, on by default) GCC 12 deletes such loops
@@ -40,7 +42,7 @@ add_library(salient_encoder
   properties/curvature_surface.cpp
 )
 target_include_directories(salient_encoder
-  PUBLIC ${PROJECT_SOURCE_DIR}/include
+  PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(salient_encoder PUBLIC salient_decoder PRIVATE Eigen3::Eigen TBB::tbb)
 add_library(salient::encoder ALIAS salient_encoder)
@@ -63,7 +65,7 @@ add_library(salient_salient
   mesh/samples.cpp
 )
 target_include_directories(salient_salient
-  PUBLIC ${PROJECT_SOURCE_DIR}/include
+  PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${PROJECT_SOURCE_DIR}/src)
 # The VTK XML reader parses XML with tinyxml2 and inflates zlib-compressed arrays with zlib (both
 # Debian-packaged: libtinyxml2-dev, zlib1g-dev). Their imported targets are made global because a
@@ -88,7 +90,7 @@ add_library(salient_metrics
   metrics/eval.cpp
 )
 target_include_directories(salient_metrics
-  PUBLIC ${PROJECT_SOURCE_DIR}/include
+  PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${PROJECT_SOURCE_DIR}/src ${STB_INCLUDE_DIR})
 target_link_libraries(salient_metrics PUBLIC salient_decoder PRIVATE embree TBB::tbb fmt::fmt)
 target_link_libraries(salient_salient PUBLIC salient_metrics)
@@ -104,3 +106,22 @@ set(SALIENT_RD_SOURCES
 target_sources(salient_salient PRIVATE ${SALIENT_RD_SOURCES})
 target_include_directories(salient_salient PRIVATE ${STB_INCLUDE_DIR})
 target_link_libraries(salient_salient PRIVATE embree fmt::fmt nlohmann_json::nlohmann_json)
+
+# --- cmake --install: the public headers, the libraries and a CMake package, so that another
+# project says find_package(salient CONFIG REQUIRED) and links salient::decoder (tests/consumer).
+set_target_properties(salient_decoder PROPERTIES EXPORT_NAME decoder)
+set_target_properties(salient_encoder PROPERTIES EXPORT_NAME encoder)
+set_target_properties(salient_salient PROPERTIES EXPORT_NAME salient)
+set_target_properties(salient_metrics PROPERTIES EXPORT_NAME metrics)
+install(TARGETS salient_decoder salient_encoder salient_salient salient_metrics EXPORT salientTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/salient DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+set(SALIENT_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/salient)
+install(EXPORT salientTargets NAMESPACE salient:: DESTINATION ${SALIENT_CMAKE_DIR})
+include(CMakePackageConfigHelpers)
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/salientConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/salientConfig.cmake INSTALL_DESTINATION ${SALIENT_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/salientConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/salientConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/salientConfigVersion.cmake
+        DESTINATION ${SALIENT_CMAKE_DIR})

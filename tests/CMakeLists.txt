@@ -42,3 +42,6 @@ add_test(NAME interop_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/interop/run.
          ${CMAKE_CURRENT_BINARY_DIR}/interop ${SALIENT_SHARED_MESHES})
 set_tests_properties(interop_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
 add_test(NAME cli_interop_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_interop_test.sh $<TARGET_FILE:salient>)
+# cmake --install, then an outside project built against the installed package (tests/consumer).
+add_test(NAME consumer_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${PROJECT_BINARY_DIR}
+         $<TARGET_FILE:salient> ${CMAKE_CURRENT_BINARY_DIR}/consumer)
