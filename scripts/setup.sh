@@ -18,7 +18,7 @@ PACKAGES=(
   libembree-dev libtbb-dev libstb-dev libeigen3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libtinygltf-dev
-  python3-meshio python3-numpy python3-vtk9
+  python3-meshio python3-numpy python3-vtk9 pybind11-dev python3-dev python3-matplotlib
   draco time
 )
 # Node and npm run the glTF-Validator in tests/interop; a machine with its own Node keeps it.

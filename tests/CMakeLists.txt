@@ -45,3 +45,7 @@ add_test(NAME cli_interop_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_inte
 # cmake --install, then an outside project built against the installed package (tests/consumer).
 add_test(NAME consumer_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${PROJECT_BINARY_DIR}
          $<TARGET_FILE:salient> ${CMAKE_CURRENT_BINARY_DIR}/consumer)
+# The Python module (bindings/python), built by the test in a position-independent build of its own.
+add_test(NAME python_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python/run.sh ${PROJECT_SOURCE_DIR}
+         $<TARGET_FILE:salient> ${CMAKE_CURRENT_BINARY_DIR}/python ${SALIENT_SHARED_MESHES})
+set_tests_properties(python_test PROPERTIES TIMEOUT 1200)
