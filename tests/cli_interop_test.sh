@@ -60,6 +60,13 @@ expect "--keep red,green,blue: the stream has the colour" grep -q 'color(red,gre
 "$SALIENT" encode "$WORK/scalar.ply" -o "$WORK/generic.spm" --skip GENERIC -q
 "$SALIENT" info "$WORK/generic.spm" > "$WORK/generic.info"
 expect "--skip GENERIC drops the scalar" bash -c "! grep -q 'scalar(temperature)' '$WORK/generic.info'"
+printf 'NOFF\n4 2 0\n0 0 0 0 0 1\n1 0 0 0 0 1\n0 1 0 0 0 1\n1 1 0 0 0 1\n3 0 1 2\n3 1 3 2\n' > "$WORK/normals.off"
+"$SALIENT" encode "$WORK/normals.off" -o "$WORK/normals.spm" -q
+"$SALIENT" info "$WORK/normals.spm" > "$WORK/normals.info"
+expect "a NOFF mesh's stream has its normals" grep -q 'normal(nx,ny,nz)' "$WORK/normals.info"
+"$SALIENT" encode "$WORK/normals.off" -o "$WORK/nonormals.spm" --skip NORMAL -q
+"$SALIENT" info "$WORK/nonormals.spm" > "$WORK/nonormals.info"
+expect "--skip NORMAL: the stream has no normals" bash -c "! grep -q 'nx' '$WORK/nonormals.info'"
 "$SALIENT" encode "$WORK/painted.ply" -o "$WORK/bad.spm" --skip bogus 2> "$WORK/bad.err"
 rc=$?
 expect "--skip of an attribute the input lacks is an invalid argument (exit 2, got $rc)" test "$rc" -eq 2

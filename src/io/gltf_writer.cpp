@@ -13,6 +13,7 @@
 //   which glTF vertex attributes cannot hold, as float, with a note when a value changes.
 // Each bufferView starts on 4 bytes and strides of 1- or 2-byte elements are padded to 4, as
 // the specification requires of vertex attributes.
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstring>

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "io/mesh_writers.h"
+#include "io/ply_header.h"
 
 namespace salient::io {
 namespace {
@@ -25,20 +26,6 @@ const char* xml_type_name(ScalarType t) {
     case ScalarType::kFloat64: return "Float64";
   }
   return "Float64";
-}
-
-size_t type_size(ScalarType t) {
-  switch (t) {
-    case ScalarType::kInt8:
-    case ScalarType::kUInt8: return 1;
-    case ScalarType::kInt16:
-    case ScalarType::kUInt16: return 2;
-    case ScalarType::kInt32:
-    case ScalarType::kUInt32:
-    case ScalarType::kFloat32: return 4;
-    case ScalarType::kFloat64: return 8;
-  }
-  return 8;
 }
 
 std::string xml_escape(const std::string& s) {
@@ -121,7 +108,7 @@ class Writer {
 
  private:
   ArrayPlan plan(ScalarType t, const std::string& what, uint64_t values) {
-    return plan(t, xml_type_name(t), type_size(t), what, values);
+    return plan(t, xml_type_name(t), io_detail::scalar_size(t), what, values);
   }
   ArrayPlan index_plan(const std::string& what, uint64_t values) {
     return wide_ ? plan(ScalarType::kFloat64, "Int64", 8, what, values) : plan(ScalarType::kInt32, "Int32", 4, what, values);

@@ -10,6 +10,7 @@
 #include "io/atomic_file.h"
 #include "io/block_sink.h"
 #include "io/mesh_writers.h"
+#include "properties/property.h"
 #include "salient/io.h"
 
 namespace salient {
@@ -27,34 +28,15 @@ std::string lower(std::string s) {
   return s;
 }
 
-bool is_color_name(const std::string& name) {
-  for (const char* c : {"red", "green", "blue", "alpha", "r", "g", "b", "a", "diffuse_red", "diffuse_green",
-                        "diffuse_blue", "diffuse_alpha"})
-    if (name == c) return true;
-  return false;
-}
-
-double type_max(ScalarType t) {
-  switch (t) {
-    case ScalarType::kInt8: return 127;
-    case ScalarType::kUInt8: return 255;
-    case ScalarType::kInt16: return 32767;
-    case ScalarType::kUInt16: return 65535;
-    case ScalarType::kInt32: return 2147483647.0;
-    case ScalarType::kUInt32: return 4294967295.0;
-    case ScalarType::kFloat32:
-    case ScalarType::kFloat64: return 1.0;
-  }
-  return 1.0;
-}
-
 // The source with its colour channels as uchar 0..255 (WriteOptions::colors_as_uchar): readers
 // such as Open3D take any PLY colour as 0..255, so float colours on 0..1 would show black.
 class UcharColors final : public MeshSource {
  public:
   explicit UcharColors(const MeshSource& base) : base_(base), attributes_(base.attributes()) {
-    for (VertexAttribute& a : attributes_) {
-      if (!is_color_name(a.name) || a.type == ScalarType::kUInt8) continue;
+    for (int k : io::attribute_roles(attributes_).color) {
+      if (k < 0) continue;
+      VertexAttribute& a = attributes_[static_cast<size_t>(k)];
+      if (a.type == ScalarType::kUInt8) continue;
       for (size_t v = 0; v < a.values.size(); ++v)
         a.values[v] = std::round(std::clamp(io::color_unit(a, v), 0.0, 1.0) * 255.0);
       a.type = ScalarType::kUInt8;
@@ -175,7 +157,7 @@ AttributeRoles attribute_roles(const std::vector<VertexAttribute>& attributes) {
 
 double color_unit(const VertexAttribute& channel, size_t vertex) {
   const double v = vertex < channel.values.size() ? channel.values[vertex] : 0.0;
-  return v / type_max(channel.type);
+  return v / properties::type_max(channel.type);
 }
 
 }  // namespace io
