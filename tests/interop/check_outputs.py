@@ -13,6 +13,7 @@ Usage: check_outputs.py SALIENT VALIDATE_MJS NODE_MODULES WORKDIR MESH...
 Prints one line per mesh, then "N passed, N failed"; exits non-zero on any failure.
 """
 import base64
+import concurrent.futures
 import json
 import os
 import struct
@@ -24,7 +25,8 @@ import numpy as np
 import vtk
 from vtk.util.numpy_support import vtk_to_numpy
 
-SALIENT, VALIDATE, NODE_MODULES, WORK = sys.argv[1:5]
+SALIENT, VALIDATE, NODE_MODULES, BASE = sys.argv[1:5]
+WORK = BASE  # the folder of the mesh being checked (check_mesh)
 MESHES = sys.argv[5:]
 QP = 14
 
@@ -258,27 +260,36 @@ def check_obj_round_trip(path, P, F, A, what):
             expect(np.allclose(bA[n] * scale, A[n], atol=1e-4 * scale), f"{what} (salient): colour '{n}' differs")
 
 
-def main():
+def check_mesh(mesh):
+    """One mesh, in a folder of its own; returns the line to print and whether it passed."""
+    global WORK
+    name = os.path.basename(mesh)
+    WORK = os.path.join(BASE, name)
     os.makedirs(WORK, exist_ok=True)
-    passed = failed = 0
-    for mesh in MESHES:
-        name = os.path.basename(mesh)
-        try:
-            spm = os.path.join(WORK, "stream.spm")
-            run("encode", mesh, "-o", spm, "--qp", str(QP), "-q")
-            copy = os.path.join(WORK, "input.ply")
-            run("convert", mesh, "-o", copy, "--double", "-q")
-            input_mesh = read_ply(copy)
-            check_level(spm, [], input_mesh, True)
-            # A prefix: the header and half of the events' bytes.
-            info = json.loads(run("info", spm, "--json").stdout)
-            half = info["header_bytes"] + (info["file_bytes"] - info["header_bytes"]) // 2
-            check_level(spm, ["--bytes", str(half)], input_mesh, False)
-            print(f"ok   {name}")
-            passed += 1
-        except Failure as e:
-            print(f"FAIL {name}: {e}")
-            failed += 1
+    try:
+        spm = os.path.join(WORK, "stream.spm")
+        run("encode", mesh, "-o", spm, "--qp", str(QP), "-q")
+        copy = os.path.join(WORK, "input.ply")
+        run("convert", mesh, "-o", copy, "--double", "-q")
+        input_mesh = read_ply(copy)
+        check_level(spm, [], input_mesh, True)
+        # A prefix: the header and half of the events' bytes.
+        info = json.loads(run("info", spm, "--json").stdout)
+        half = info["header_bytes"] + (info["file_bytes"] - info["header_bytes"]) // 2
+        check_level(spm, ["--bytes", str(half)], input_mesh, False)
+        return f"ok   {name}", True
+    except Failure as e:
+        return f"FAIL {name}: {e}", False
+
+
+def main():
+    # Two meshes at a time: the machine has two cores, and each check mostly waits on a process.
+    with concurrent.futures.ProcessPoolExecutor(max_workers=2) as pool:
+        results = list(pool.map(check_mesh, MESHES))
+    for line, _ in results:
+        print(line)
+    passed = sum(ok for _, ok in results)
+    failed = len(results) - passed
     print(f"{passed} passed, {failed} failed")
     return 1 if failed else 0
 
