@@ -1,15 +1,15 @@
 # Three library targets (docs/style.md, "Encoder / decoder / shared"): the decoder never links
 # encoder code, so the WASM decoder stays small.
 
-# --- salient::decoder: core, entropy engine, stream format, shared kd-tree/complex, decoder.
+# --- salient::decoder: core, entropy engine, stream format, shared complex/kd-tree, decoder.
 add_library(salient_decoder
   core/status.cpp
   mesh/mesh.cpp
   entropy/bit_model.cpp
   entropy/range_decoder.cpp
   bitstream/header.cpp
-  codec/params.cpp
-  codec/complex.cpp
+  core/params.cpp
+  complex/complex.cpp
   codec/split_models.cpp
   codec/decoder.cpp
   codec/lod_mesh.cpp

@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "codec/complex.h"
+#include "complex/complex.h"
 #include "codec/event_coder.h"
 #include "codec/split_models.h"
 #include "entropy/range_decoder.h"
@@ -68,7 +68,7 @@ Complex two_nodes(uint32_t cell_x, uint32_t nbr_x, uint32_t n) {
   d.n1 = n;
   d.n2 = 1;
   d.e12 = true;
-  cx.apply_split(NodeId(0), d, kdtree::kNoAxisHistory);
+  cx.apply_split(NodeId(0), d, complex::kNoAxisHistory);
   return cx;
 }
 

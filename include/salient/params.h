@@ -27,6 +27,10 @@ enum class ColorSpace : uint8_t {
 const char* color_space_name(ColorSpace space);
 Expected<ColorSpace> parse_color_space(const std::string& name);
 
+/// The most bits per coordinate (StreamParams::position_bits) and per property component.
+inline constexpr int kMaxPositionBits = 30;
+inline constexpr int kMaxPropertyBits = 24;
+
 /// How per-vertex properties are quantized; each attribute of the input becomes part of a
 /// colour, a normal or a scalar property (nothing is dropped).
 struct PropertyParams {

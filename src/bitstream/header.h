@@ -13,8 +13,6 @@ namespace salient::bitstream {
 
 inline constexpr uint8_t kMagic[4] = {'S', 'P', 'M', '1'};
 inline constexpr uint16_t kFormatVersion = 4;
-inline constexpr int kMaxPositionBits = 30;
-inline constexpr int kMaxPropertyBits = 24;
 
 /// Parses and checks a header; on success header_bytes is set.
 Expected<StreamHeader> parse_header(std::span<const uint8_t> bytes, const DecoderLimits& limits);

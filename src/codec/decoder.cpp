@@ -5,7 +5,7 @@
 #include <limits>
 
 #include "bitstream/header.h"
-#include "codec/complex.h"
+#include "complex/complex.h"
 #include "codec/event_coder.h"
 #include "codec/lod_mesh.h"
 #include "codec/split_models.h"
@@ -162,7 +162,7 @@ Status ProgressiveDecoder::State::run() {
   dec.set_undo_log(final_data ? nullptr : &undo);
   DecodeIO io{dec};
   while (!complete && events < event_limit) {
-    const codec::NodeId c = order.peek(cx);
+    const codec::NodeId c = order.peek();
     if (!c.valid()) {
       if (cx.tri_count() != header.triangle_count)
         return fail_corrupt("stream gives " + std::to_string(cx.tri_count()) + " triangles, header says " +

@@ -80,8 +80,8 @@ Status KdEncoder::prepare(const Mesh& mesh, const StreamParams& params, const En
   header_.params = params;
   header_.vertex_count = n;
 
-  // Quantization over the bounding cube (codec brief §1): grid point q stands for the cell
-  // [q, q + 1) of side cube_size / 2^B, dequantized at its centre.
+  // Quantization over the bounding cube (docs/FORMAT.md §2, origin and cube_size): grid point q
+  // stands for the cell [q, q + 1) of side cube_size / 2^B, dequantized at its centre.
   std::array<double, 3> lo{0, 0, 0}, hi{0, 0, 0};
   if (n > 0) lo = hi = mesh.positions[0];
   for (const Position& p : mesh.positions)
@@ -249,7 +249,7 @@ uint64_t KdEncoder::run(entropy::RangeEncoder& enc, uint64_t max_events, bool pr
   uint64_t events = 0;
   int reported_bucket = -1;
   while (events < max_events) {
-    const NodeId c = order_.peek(cx_);
+    const NodeId c = order_.peek();
     if (!c.valid()) break;
     if (progress && order_.bucket() != reported_bucket && order_.bucket() % 8 == 0) {
       reported_bucket = order_.bucket();

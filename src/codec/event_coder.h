@@ -19,7 +19,7 @@
 #include <cstdint>
 #include <cstdlib>
 
-#include "codec/complex.h"
+#include "complex/complex.h"
 #include "codec/split_models.h"
 #include "kdtree/cell.h"
 #include "kdtree/data_cut.h"
@@ -288,7 +288,7 @@ inline void last_places(const NodeId* list, size_t k, const std::array<NodeId, 2
 
 }  // namespace detail
 
-/// Codes the connectivity of a split of `c` into two non-empty children (codec brief §4).
+/// Codes the connectivity of a split of `c` into two non-empty children (docs/FORMAT.md §5.3).
 /// `axis` is the cut axis, or -1 for a virtual split of a unit cell. `d` holds the truth on
 /// the encoder side and receives the decisions on the decoder side (sized by the caller).
 template <typename IO>

@@ -9,7 +9,7 @@
 #include <unordered_map>
 #include <vector>
 
-#include "codec/complex.h"
+#include "complex/complex.h"
 #include "codec/split_models.h"
 #include "entropy/range_encoder.h"
 #include "kdtree/saliency.h"

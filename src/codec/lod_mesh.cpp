@@ -30,7 +30,7 @@ LodSource::LodSource(const Complex& cx, const StreamHeader& header) : cx_(cx), h
 void LodSource::positions(size_t first, std::span<Position> out) const {
   const BigVector<Cell>& cells = cx_.cells();
   for (size_t i = 0; i < out.size(); ++i) {
-    const kdtree::Box& box = cells[first + i].box;
+    const Box& box = cells[first + i].box;
     for (int a = 0; a < 3; ++a) out[i][a] = world_coordinate(header_, a, static_cast<double>(box.center2(a)));
   }
 }

@@ -1,11 +1,14 @@
 // The mesh of the current level of detail, from a complex (shared by decoder and encoder tests).
 #pragma once
 
-#include "codec/complex.h"
+#include "complex/complex.h"
 #include "salient/mesh.h"
 #include "salient/stream_info.h"
 
 namespace salient::codec {
+
+// The codec works on the shared complex's cells, nodes and triangles throughout.
+using namespace complex;
 
 /// The level of detail of `cx` as a MeshSource, read straight from the complex: one vertex per
 /// node at its cell centre in world coordinates; every triangle record once per orientation it

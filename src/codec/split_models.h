@@ -1,4 +1,4 @@
-// Context models of a split event and the context derivations (codec brief §3–4). Shared:
+// Context models of a split event and the context derivations (docs/FORMAT.md §5). Shared:
 // encoder and decoder own one SplitModels each and derive every context index with the
 // functions here, from what the decoder already knows.
 #pragma once
@@ -8,12 +8,14 @@
 #include <cmath>
 #include <cstdint>
 
-#include "codec/complex.h"
+#include "complex/complex.h"
 #include "entropy/binarization.h"
 #include "entropy/bit_model.h"
 
 namespace salient::codec {
 
+// The codec works on the shared complex's cells, nodes and triangles throughout.
+using namespace complex;
 using entropy::BitModel;
 
 inline constexpr int kSignedBuckets = 10;
@@ -224,11 +226,5 @@ struct SplitModels {
 /// prediction, 1 as stored, 2 flipped. Consistently oriented surfaces make this nearly free.
 int predict_orientation(const Complex& cx, const std::array<std::array<double, 3>, 3>& tri,
                         const std::array<NodeId, 2>& around, NodeId skip);
-
-/// Twice the centre of a box, as doubles.
-inline std::array<double, 3> center2(const kdtree::Box& b) {
-  return {static_cast<double>(b.center2(0)), static_cast<double>(b.center2(1)),
-          static_cast<double>(b.center2(2))};
-}
 
 }  // namespace salient::codec

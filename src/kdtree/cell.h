@@ -1,22 +1,14 @@
-// Cells of the kd-tree and the middle cut (shared by encoder and decoder).
+// Cuts of the kd-tree's cells and the middle cut (shared by encoder and decoder).
 #pragma once
 
-#include <array>
 #include <bit>
 #include <cstdint>
 
+#include "complex/cell.h"
+
 namespace salient::kdtree {
 
-/// A box of grid points [lo, hi) per axis, in quantized integer coordinates.
-struct Box {
-  std::array<uint32_t, 3> lo{};
-  std::array<uint32_t, 3> hi{};
-
-  uint32_t size(int axis) const { return hi[axis] - lo[axis]; }
-  bool is_unit() const { return size(0) == 1 && size(1) == 1 && size(2) == 1; }
-  /// Twice the centre along `axis`: exact in integers (docs/FORMAT.md §3, "2x units").
-  int64_t center2(int axis) const { return int64_t{lo[axis]} + hi[axis]; }
-};
+using complex::Box;
 
 /// A cut: grid points with coordinate < `position` along `axis` go to the first child.
 struct Cut {

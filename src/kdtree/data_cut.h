@@ -37,11 +37,11 @@ inline uint32_t plane_position(const Box& b, int axis, int voxels, int k) {
   return b.lo[axis] + static_cast<uint32_t>(uint64_t{static_cast<uint32_t>(k)} * b.size(axis) / static_cast<uint32_t>(voxels));
 }
 
-/// Axis history for the plane-axis context: the axes of a node's last two cuts, 3 = none.
+/// Axis history for the plane-axis context: the axes of a node's last two cuts, 3 = none
+/// (complex::kNoAxisHistory before the first).
 inline uint8_t next_axis_history(uint8_t history, int axis) {
   return static_cast<uint8_t>(axis * 4 + (history >> 2));
 }
-inline constexpr uint8_t kNoAxisHistory = 15;
 
 /// Cells with fewer vertices take the middle cut, inferred. The paper stops at one vertex
 /// (§3.1); measured here, off-centre cuts of small cells cost more in the finest levels' bits

@@ -14,7 +14,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "codec/complex.h"
+#include "complex/complex.h"
 
 namespace salient::kdtree {
 
@@ -29,16 +29,16 @@ inline int size_bucket(const Box& b) {
 
 class Traversal {
  public:
-  void reset(const codec::Complex& cx, bool has_root) {
+  void reset(const complex::Complex& cx, bool has_root) {
     buckets_.clear();
     pos_ = 0;
     top_ = -1;
-    if (has_root) push(cx, codec::NodeId(0));
+    if (has_root) push(cx, complex::NodeId(0));
   }
 
   /// The node of the next event, or an invalid id once every cell is a single grid point
   /// holding a single vertex. Peeking twice is safe.
-  codec::NodeId peek(const codec::Complex&) const {
+  complex::NodeId peek() const {
     // Finished cells are never queued (push) and a queued cell changes only by its own event,
     // so the front is always a cell with an event. Empty buckets are left behind in done().
     if (top_ < 0) return {};
@@ -46,7 +46,7 @@ class Traversal {
   }
 
   /// Records the event at the front as done and queues the resulting cells.
-  void done(const codec::Complex& cx, codec::NodeId first, codec::NodeId second = {}) {
+  void done(const complex::Complex& cx, complex::NodeId first, complex::NodeId second = {}) {
     push(cx, first);
     if (second.valid()) push(cx, second);
     // Advanced after the pushes: a child may join the front bucket itself (a unit cell's
@@ -55,10 +55,10 @@ class Traversal {
   }
 
   /// The node `k` places after the front in its bucket, or invalid.
-  codec::NodeId ahead(size_t k) const {
+  complex::NodeId ahead(size_t k) const {
     if (top_ < 0) return {};
-    const std::vector<codec::NodeId>& q = buckets_[top_];
-    return pos_ + k < q.size() ? q[pos_ + k] : codec::NodeId();
+    const std::vector<complex::NodeId>& q = buckets_[top_];
+    return pos_ + k < q.size() ? q[pos_ + k] : complex::NodeId();
   }
 
   /// How far the walk is, for progress reports: the bucket being split (falls towards 0).
@@ -67,16 +67,16 @@ class Traversal {
  private:
   // The rare paths (growing a bucket, the root) are out of line. Not forced inline: forced into
   // the event loops it pushed the range decoder's bit reads out of line, more instructions in all.
-  void push(const codec::Complex& cx, codec::NodeId id) {
+  void push(const complex::Complex& cx, complex::NodeId id) {
     // A finished cell (a single vertex on a single grid point) has no event and never changes
     // again, as events only rewrite the cells they split: leaving it out of the queues keeps
     // the order of the events exactly, and peek() need not look at the front's cell. The cell
     // was just written, so the test costs no memory access.
-    const codec::Cell& n = cx.cell(id);
+    const complex::Cell& n = cx.cell(id);
     if (n.count == 1 && n.box.is_unit()) return;
     const int k = size_bucket(n.box);
     if (k > top_) [[unlikely]] raise(k);  // only the root: children are never larger than the front
-    std::vector<codec::NodeId>& q = buckets_[k];
+    std::vector<complex::NodeId>& q = buckets_[k];
     if (q.size() == q.capacity()) [[unlikely]] make_room(q);
     q.push_back(id);
   }
@@ -88,7 +88,7 @@ class Traversal {
 
   /// Room for one more entry in a full bucket: the spare storage if it is larger, else the
   /// vector's own doubling.
-  [[gnu::noinline]] void make_room(std::vector<codec::NodeId>& q) {
+  [[gnu::noinline]] void make_room(std::vector<complex::NodeId>& q) {
     if (spare_.capacity() > q.capacity()) {
       spare_.assign(q.begin(), q.end());
       q.swap(spare_);
@@ -104,15 +104,15 @@ class Traversal {
     do {
       // Children never land in a larger bucket, so a used-up bucket stays empty: keep its
       // storage for the next bucket to fill rather than freeing and faulting pages again.
-      std::vector<codec::NodeId>& q = buckets_[top_];
+      std::vector<complex::NodeId>& q = buckets_[top_];
       q.clear();
       if (spare_.capacity() < q.capacity()) spare_.swap(q);
       --top_;
     } while (top_ >= 0 && buckets_[top_].empty());
   }
 
-  std::vector<std::vector<codec::NodeId>> buckets_;
-  std::vector<codec::NodeId> spare_;
+  std::vector<std::vector<complex::NodeId>> buckets_;
+  std::vector<complex::NodeId> spare_;
   size_t pos_ = 0;  // front of buckets_[top_]
   int top_ = -1;
 };

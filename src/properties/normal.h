@@ -1,4 +1,4 @@
-// Normal: nx, ny, nz, octahedral quantization (codec brief §5).
+// Normal: nx, ny, nz, octahedral quantization (docs/FORMAT.md §2.1).
 #pragma once
 
 #include "properties/property.h"

@@ -1,4 +1,4 @@
-// Per-vertex properties (paper §3.2, codec brief §5): what each type supplies, in one place.
+// Per-vertex properties (paper §3.2, docs/FORMAT.md §2.1 and §5.6): what each type supplies, in one place.
 //
 // A property is quantized to C non-negative integer components per vertex. The stream carries,
 // for every cell, the SUM of its vertices' quantized components: the parent's value is the

@@ -1,7 +1,7 @@
 // The property part of a split event (docs/FORMAT.md §5.6), shared by encoder and decoder like
 // the rest of src/codec/event_coder.h. For every component of every property, the first
 // child's sum is coded as its offset from a prediction, within the range the two children can
-// hold; the second child's sum is the rest, so it costs nothing (codec brief §5).
+// hold; the second child's sum is the rest, so it costs nothing.
 //
 // What the decoder knows when it reaches the properties of a split: the parent's sums, both
 // children's counts and boxes, the neighbours' sums and boxes, and (connectivity comes first)
@@ -26,8 +26,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "codec/complex.h"
-#include "codec/split_models.h"
+#include "complex/complex.h"
 #include "entropy/binarization.h"
 #include "salient/stream_info.h"
 
@@ -172,16 +171,16 @@ inline double apply_slopes(const std::array<double, kMaxComponents>& beta, size_
 /// squares, positions in 2x grid units), evaluated between the two children's centres; the
 /// count share when there is nothing to fit. Plain double arithmetic in a fixed order: both
 /// sides must round identically (docs/FORMAT.md §5).
-inline void forecast_first_sums(PropertyModels& m, const codec::Complex& cx, codec::NodeId c,
-                                const codec::SplitDecisions& d, const std::vector<PropertyDescriptor>& props) {
+inline void forecast_first_sums(PropertyModels& m, const complex::Complex& cx, complex::NodeId c,
+                                const complex::SplitDecisions& d, const std::vector<PropertyDescriptor>& props) {
   const size_t stride = cx.property_stride();
   m.forecast.assign(stride, {});
   if (stride == 0) return;
   const uint64_t* parent = cx.sums(c);
   const uint32_t n = d.n1 + d.n2;
-  const codec::Node& p = cx.node(c);
+  const complex::Node& p = cx.node(c);
   const size_t nbrs = p.nbrs.size();
-  const auto pc = codec::center2(cx.cell(c).box), c1 = codec::center2(d.box1), c2 = codec::center2(d.box2);
+  const auto pc = complex::center2(cx.cell(c).box), c1 = complex::center2(d.box1), c2 = complex::center2(d.box2);
   const double sep[3] = {c1[0] - c2[0], c1[1] - c2[1], c1[2] - c2[2]};
   const bool fit = (sep[0] != 0 || sep[1] != 0 || sep[2] != 0) && nbrs >= 3;
   // Normal equations of the fit: A g = b_k for every component k.
@@ -195,8 +194,8 @@ inline void forecast_first_sums(PropertyModels& m, const codec::Complex& cx, cod
   for (size_t k = 0; k < stride; ++k) m.forecast[k].parent_mean = real(parent[k]) / pn;
   uint32_t count1 = 0, count2 = 0;  // neighbours joined to one child only
   for (size_t x = 0; x < nbrs; ++x) {
-    const codec::NodeId id = p.nbrs[x];
-    const auto px = codec::center2(cx.cell(id).box);
+    const complex::NodeId id = p.nbrs[x];
+    const auto px = complex::center2(cx.cell(id).box);
     const double dx[3] = {px[0] - pc[0], px[1] - pc[1], px[2] - pc[2]};
     if (fit)
       for (int i = 0; i < 3; ++i)
@@ -274,8 +273,8 @@ inline void forecast_first_sums(PropertyModels& m, const codec::Complex& cx, cod
 }
 
 template <typename IO>
-void code_properties(IO& io, PropertyModels& m, const codec::Complex& cx, codec::NodeId c,
-                     const std::vector<PropertyDescriptor>& props, codec::SplitDecisions& d) {
+void code_properties(IO& io, PropertyModels& m, const complex::Complex& cx, complex::NodeId c,
+                     const std::vector<PropertyDescriptor>& props, complex::SplitDecisions& d) {
   if (props.empty()) return;
   forecast_first_sums(m, cx, c, d, props);
   const size_t stride = cx.property_stride();

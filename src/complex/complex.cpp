@@ -1,12 +1,12 @@
-#include "codec/complex.h"
+#include "complex/complex.h"
 
 #include <algorithm>
 #include <cassert>
 #include <cstdint>
 
-namespace salient::codec {
+namespace salient::complex {
 
-void Complex::reset(const kdtree::Box& root, uint32_t count, const std::vector<uint64_t>& root_sums) {
+void Complex::reset(const Box& root, uint32_t count, const std::vector<uint64_t>& root_sums) {
   nodes_.clear();
   marks_.clear();
   cells_.clear();
@@ -139,4 +139,4 @@ NodeId Complex::apply_split(NodeId c, const SplitDecisions& d, uint8_t history) 
   return c2;
 }
 
-}  // namespace salient::codec
+}  // namespace salient::complex

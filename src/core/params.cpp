@@ -4,7 +4,6 @@
 #include <cstdlib>
 #include <string>
 
-#include "bitstream/header.h"
 #include "salient/stream_info.h"
 
 namespace salient {
@@ -39,8 +38,9 @@ Expected<ColorSpace> parse_color_space(const std::string& name) {
 
 Status PropertyParams::validate() const {
   auto check = [](const std::string& what, int bits) -> Status {
-    if (bits < 1 || bits > 24)
-      return {StatusCode::kInvalidArgument, what + " bits must be in [1, 24], got " + std::to_string(bits)};
+    if (bits < 1 || bits > kMaxPropertyBits)
+      return {StatusCode::kInvalidArgument, what + " bits must be in [1, " + std::to_string(kMaxPropertyBits) +
+                                                "], got " + std::to_string(bits)};
     return Status::ok();
   };
   for (int b : color_bits) SALIENT_RETURN_IF_ERROR(check("colour", b));
@@ -95,9 +95,9 @@ Status StreamParams::validate() const {
   if (nmax < 2 || nmax > 16) return {StatusCode::kInvalidArgument, "nmax must be in [2, 16], got " + std::to_string(nmax)};
   if (data_share < 1 || data_share > 65536)
     return {StatusCode::kInvalidArgument, "data share must be in [1, 65536], got " + std::to_string(data_share)};
-  if (position_bits < 1 || position_bits > bitstream::kMaxPositionBits)
+  if (position_bits < 1 || position_bits > kMaxPositionBits)
     return {StatusCode::kInvalidArgument,
-            "position bits must be in [1, " + std::to_string(bitstream::kMaxPositionBits) + "], got " +
+            "position bits must be in [1, " + std::to_string(kMaxPositionBits) + "], got " +
                 std::to_string(position_bits)};
   return Status::ok();
 }

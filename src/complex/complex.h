@@ -1,5 +1,5 @@
-// The coarse simplicial complex at the current level of detail (codec brief §4), shared by
-// encoder and decoder: both apply the same split decisions through the same code, so both walk
+// The coarse simplicial complex at the current level of detail (docs/FORMAT.md §3, §5.3–5.5),
+// shared by encoder and decoder: both apply the same split decisions through the same code, so both walk
 // stars in the same order and derive the same contexts.
 //
 // A node is a non-empty kd-tree cell. Its id survives splits that leave one child empty (the
@@ -15,11 +15,10 @@
 
 #include "core/huge_page_allocator.h"
 #include "core/small_vector.h"
+#include "complex/cell.h"
 #include "core/strong_id.h"
-#include "kdtree/cell.h"
-#include "kdtree/data_cut.h"
 
-namespace salient::codec {
+namespace salient::complex {
 
 using NodeId = StrongId<struct NodeTag>;
 using TriId = StrongId<struct TriTag>;
@@ -27,15 +26,6 @@ using TriId = StrongId<struct TriTag>;
 /// Orientation state of a coarse triangle relative to its stored vertex order (a, b, c):
 /// kSame: some preimage runs a->b->c; kFlipped: some runs a->c->b; both bits: both occur.
 enum Orientation : uint8_t { kNone = 0, kSame = 1, kFlipped = 2, kBoth = 3 };
-
-/// Where a node is and how many vertices it holds. Kept apart from the adjacency lists in a
-/// compact array: the geometry contexts read the cells of all neighbours at every level, and
-/// 28-byte records miss the cache far less than whole nodes.
-struct Cell {
-  kdtree::Box box;
-  uint32_t count = 0;    // input vertices in the cell
-  uint8_t history = kdtree::kNoAxisHistory;  // axes of the last two cuts (kdtree::next_axis_history)
-};
 
 inline constexpr uint32_t kInlineEntries = 8;  // per adjacency list, inside the node
 
@@ -49,10 +39,10 @@ struct Tri {
   uint8_t orient = kSame;
 };
 
-/// What one split with two non-empty children changes (codec brief §4). Vectors are indexed
+/// What one split with two non-empty children changes (docs/FORMAT.md §5.5). Vectors are indexed
 /// like the parent's `nbrs` and `tris` as they were before the split.
 struct SplitDecisions {
-  kdtree::Box box1, box2;
+  Box box1, box2;
   uint32_t n1 = 0, n2 = 0;
   bool e12 = false;                  // edge between the two children
   std::vector<uint8_t> nbr_state;    // per neighbour: bit 0 edge to child 1, bit 1 to child 2
@@ -61,14 +51,14 @@ struct SplitDecisions {
   std::vector<uint8_t> child2;       // per triangle: Orientation of its child-2 image, kNone if absent
   std::vector<uint64_t> sums1;  // per property component: the sum over the first child
 
-  // Scratch of the event coder (event_coder.h), in buffers that only grow.
+  // Scratch of the event coder (codec/event_coder.h), in buffers that only grow.
   struct Neighbour {
     uint32_t edge_tris;     // triangles on its edge to the parent
     uint32_t adj, fill;     // its adjacency around the parent: start in `adj`, next free place
     uint32_t from;          // ring walk: the neighbour whose visit pushed it, ~0 for a start
     uint8_t pushed, coded;  // walk of the ring
-    uint8_t hint[2];        // per child: the direction its edge runs (event_coder.h)
-    uint8_t dir, sdir;      // ring_direction and signed_ring_direction (split_models.h)
+    uint8_t hint[2];        // per child: the direction its edge runs (codec/event_coder.h)
+    uint8_t dir, sdir;      // ring_direction and signed_ring_direction (codec/split_models.h)
     uint8_t path_side;      // ring walk: the last single state on the path to it, 0 if none
   };
   std::vector<Neighbour> nb;
@@ -94,7 +84,7 @@ class Complex {
  public:
   /// Starts from the root cell holding all `count` vertices (no node if count == 0), whose
   /// property component sums are `root_sums`.
-  void reset(const kdtree::Box& root, uint32_t count, const std::vector<uint64_t>& root_sums = {});
+  void reset(const Box& root, uint32_t count, const std::vector<uint64_t>& root_sums = {});
   /// Reserves room for this many nodes and triangles: growing the big arrays by doubling
   /// touched every page again and again (page faults were 15% of a 1M-vertex decode).
   void reserve(size_t nodes, size_t tris);
@@ -176,4 +166,4 @@ class Complex {
   std::vector<NodeId> fans_;  // scratch of apply_split
 };
 
-}  // namespace salient::codec
+}  // namespace salient::complex
