@@ -10,7 +10,7 @@
 #include <set>
 #include <vector>
 
-#include "codec/event_coder.h"
+#include "codec/connectivity_coder.h"
 #include "codec/split_models.h"
 #include "entropy/range_decoder.h"
 #include "entropy/range_encoder.h"
@@ -232,7 +232,7 @@ TEST(OrientationContexts, ClassesTellWhereThePredictionComesFrom) {
 }
 
 
-// Minimal symbol ports with the two calls code_with_parent needs beyond bit() (event_coder.h).
+// Minimal symbol ports with the two calls code_with_parent needs beyond bit() (geometry_coder.h).
 struct ParentEnc {
   entropy::RangeEncoder& enc;
   int bit(BitModel& m, int value) {

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "complex/complex.h"
-#include "codec/event_coder.h"
+#include "codec/geometry_coder.h"
 #include "codec/split_models.h"
 #include "entropy/range_decoder.h"
 #include "entropy/range_encoder.h"
@@ -17,7 +17,7 @@
 namespace salient::codec {
 namespace {
 
-// Minimal symbol ports over the range coder, as the encoder's and decoder's (event_coder.h).
+// Minimal symbol ports over the range coder, as the encoder's and decoder's (geometry_coder.h).
 struct Enc {
   entropy::RangeEncoder& enc;
   int bit(BitModel& m, int value) {

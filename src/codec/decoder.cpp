@@ -6,7 +6,8 @@
 
 #include "bitstream/header.h"
 #include "complex/complex.h"
-#include "codec/event_coder.h"
+#include "codec/connectivity_coder.h"
+#include "codec/geometry_coder.h"
 #include "codec/lod_mesh.h"
 #include "codec/split_models.h"
 #include "entropy/range_decoder.h"
@@ -63,6 +64,7 @@ struct ProgressiveDecoder::State {
   codec::Complex cx;
   kdtree::Traversal order;
   codec::SplitDecisions d;
+  codec::ConnectivityScratch scratch;
   CostReport cost;
 
   Status run();
@@ -222,7 +224,7 @@ bool ProgressiveDecoder::State::decode_event(codec::NodeId c, DecodeIO& io) {
   d.n1 = n1;
   d.n2 = n - n1;
   d.reset(cx.node(c).nbrs.size(), cx.node(c).tris.size());
-  codec::code_connectivity(io, models, cx, c, cut.axis, d);
+  codec::code_connectivity(io, models, cx, c, cut.axis, d, scratch);
   if (!io.error) properties::code_properties(io, property_models, cx, c, header.properties, d);
   if (dec.overrun()) return true;
   if (io.error) return corrupt(io.error);

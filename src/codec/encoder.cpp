@@ -6,7 +6,8 @@
 #include <cstdio>
 
 #include "bitstream/header.h"
-#include "codec/event_coder.h"
+#include "codec/connectivity_coder.h"
+#include "codec/geometry_coder.h"
 #include "codec/kd_encoder.h"
 #include "codec/lod_mesh.h"
 #include "kdtree/cell.h"
@@ -317,7 +318,7 @@ void KdEncoder::split_connectivity(entropy::RangeEncoder& enc, NodeId c, const k
   for (uint32_t i = b + n1; i < b + n; ++i) vnode_[perm_[i]] = c2;
   derive_truth(c, c2, b, b + n);
   EncodeIO io{enc};
-  code_connectivity(io, models_, cx_, c, axis, d_);
+  code_connectivity(io, models_, cx_, c, axis, d_, scratch_);
   d_.sums1.assign(stride_, 0);
   for (uint32_t i = b; i < b + n1; ++i)
     for (size_t k = 0; k < stride_; ++k) d_.sums1[k] += pq_[size_t{perm_[i]} * stride_ + k];

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "complex/complex.h"
+#include "codec/connectivity_coder.h"
 #include "codec/split_models.h"
 #include "entropy/range_encoder.h"
 #include "kdtree/saliency.h"
@@ -71,6 +72,7 @@ class KdEncoder {
   properties::PropertyModels property_models_;
   kdtree::Traversal order_;
   SplitDecisions d_;
+  ConnectivityScratch scratch_;
   std::unordered_map<uint64_t, uint32_t> tri_index_;  // (x, y) -> index in the parent's tris
 };
 

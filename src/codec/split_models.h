@@ -34,7 +34,7 @@ inline int signed_bucket(double d) {
 /// Likewise for a magnitude: the number of edges {0.5, 1, 1.5, 2.5, 4} that are <= a.
 inline int abs_bucket(double a) { return (a >= 0.5) + (a >= 1.0) + (a >= 1.5) + (a >= 2.5) + (a >= 4.0); }
 
-/// Buckets of the neighbours' spread along the cut axis (`spread_bucket`, event_coder.h).
+/// Buckets of the neighbours' spread along the cut axis (`spread_bucket`, geometry_coder.h).
 inline constexpr int kSpreadBuckets = 6;
 /// Contexts of "one child is empty": |offset| (5 buckets) by spread, and one without neighbours.
 inline constexpr int kEmptyContexts = 5 * kSpreadBuckets + 1;
@@ -66,7 +66,7 @@ inline int signed_ring_direction(int dir, bool below) { return below ? kRingMidd
 /// A signed direction turned towards a child: 10 = far on its side, 0 = far on the other.
 inline int toward_child(int sdir, int child) { return child == 2 ? sdir : 2 * kRingMiddle - sdir; }
 
-/// What the decoder knows when it reaches a neighbour in the ring walk (event_coder.h).
+/// What the decoder knows when it reaches a neighbour in the ring walk (connectivity_coder.h).
 struct RingState {
   bool e12 = false;
   int wings = 0;          // neighbours with state 3 so far in the event
@@ -109,7 +109,7 @@ inline int nbr_both_context(const RingState& r) {
 /// The coarse context of the "both" bit (docs/FORMAT.md §5.3.1): e12, wings, triangles on the
 /// edge, the unsigned direction and the coded partners' union, a few hundred contexts that
 /// learn quickly. A detailed context met for the first time starts from its coarse model's
-/// estimates (code_with_parent, event_coder.h). (Tried with a mix of the two probabilities:
+/// estimates (code_with_parent, connectivity_coder.h). (Tried with a mix of the two probabilities:
 /// without the triangles it kept half the gain, with remaining and successor instead none; the
 /// relative direction instead of the unsigned one changed nothing.)
 inline constexpr int kNbrBothCoarse = 2 * 3 * 4 * kRingDirections * 4;

@@ -51,20 +51,6 @@ struct SplitDecisions {
   std::vector<uint8_t> child2;       // per triangle: Orientation of its child-2 image, kNone if absent
   std::vector<uint64_t> sums1;  // per property component: the sum over the first child
 
-  // Scratch of the event coder (codec/event_coder.h), in buffers that only grow.
-  struct Neighbour {
-    uint32_t edge_tris;     // triangles on its edge to the parent
-    uint32_t adj, fill;     // its adjacency around the parent: start in `adj`, next free place
-    uint32_t from;          // ring walk: the neighbour whose visit pushed it, ~0 for a start
-    uint8_t pushed, coded;  // walk of the ring
-    uint8_t hint[2];        // per child: the direction its edge runs (codec/event_coder.h)
-    uint8_t dir, sdir;      // ring_direction and signed_ring_direction (codec/split_models.h)
-    uint8_t path_side;      // ring walk: the last single state on the path to it, 0 if none
-  };
-  std::vector<Neighbour> nb;
-  std::vector<uint32_t> adj, stack;
-  std::vector<std::array<uint32_t, 2>> tri_nb;  // per triangle: its other corners' neighbour indices
-
   void reset(size_t nbr_count, size_t tri_count) {
     // resize() then a fill: assign() was an out-of-line call each, on every split.
     static_assert(kNone == 0);

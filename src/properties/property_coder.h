@@ -1,7 +1,7 @@
 // The property part of a split event (docs/FORMAT.md §5.6), shared by encoder and decoder like
-// the rest of src/codec/event_coder.h. For every component of every property, the first
-// child's sum is coded as its offset from a prediction, within the range the two children can
-// hold; the second child's sum is the rest, so it costs nothing.
+// the geometry and connectivity coders of src/codec. For every component of every property, the
+// first child's sum is coded as its offset from a prediction, within the range the two children
+// can hold; the second child's sum is the rest, so it costs nothing.
 //
 // What the decoder knows when it reaches the properties of a split: the parent's sums, both
 // children's counts and boxes, the neighbours' sums and boxes, and (connectivity comes first)
@@ -272,8 +272,10 @@ inline void forecast_first_sums(PropertyModels& m, const complex::Complex& cx, c
   }
 }
 
+/// Out of line: where the compiler chose to inline it into the decoder's event, a decode took
+/// 1.7% more instructions.
 template <typename IO>
-void code_properties(IO& io, PropertyModels& m, const complex::Complex& cx, complex::NodeId c,
+[[gnu::noinline]] void code_properties(IO& io, PropertyModels& m, const complex::Complex& cx, complex::NodeId c,
                      const std::vector<PropertyDescriptor>& props, complex::SplitDecisions& d) {
   if (props.empty()) return;
   forecast_first_sums(m, cx, c, d, props);
