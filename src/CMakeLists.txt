@@ -33,6 +33,7 @@ add_library(salient::decoder ALIAS salient_decoder)
 
 # --- salient::encoder: everything the encoder adds.
 add_library(salient_encoder
+  core/encoder_options.cpp
   entropy/range_encoder.cpp
   codec/encoder.cpp
   kdtree/saliency.cpp

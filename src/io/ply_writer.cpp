@@ -47,7 +47,7 @@ class Out {
   /// Makes room for `n` more bytes (a line's worth: a line never straddles two blocks).
   void room(size_t n) {
     if (len_ + n <= buf_.size()) return;
-    if (file_) flush();
+    if (file_) (void)flush();  // a failure sticks: the last flush() reports it
     if (len_ + n > buf_.size()) buf_.resize(std::max({len_ + n, 2 * buf_.size(), buf_.capacity()}));
   }
 

@@ -1,6 +1,8 @@
 add_executable(salient
   main.cpp
   commands.cpp
+  info.cpp
+  draco.cpp
 )
 target_include_directories(salient PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(salient PRIVATE salient::salient CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)

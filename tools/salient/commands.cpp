@@ -9,13 +9,10 @@
 #include <string>
 #include <vector>
 
-#include <fcntl.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <fmt/format.h>
 
+#include "cli_util.h"
+#include "draco.h"
 #include "json_writer.h"
 #include "salient/decoder.h"
 #include "salient/encoder.h"
@@ -33,19 +30,6 @@ namespace {
 
 // Inputs at least this large get a progress indication while encoding (unless --quiet).
 constexpr size_t kProgressVertices = 100000;
-
-// Bits per vertex, always over the vertices of the full mesh (README, "Bits per vertex").
-double bpv(double bits, uint64_t vertices) { return vertices ? bits / static_cast<double>(vertices) : 0.0; }
-
-double part_bits(const CostReport& cost, CostPart part) { return cost.bits[static_cast<size_t>(part)]; }
-
-void note(const std::string& text) { fmt::print(stderr, "note: {}\n", text); }
-
-std::string join(const std::vector<std::string>& items) {
-  std::string s;
-  for (size_t i = 0; i < items.size(); ++i) s += (i ? ", " : "") + items[i];
-  return s;
-}
 
 std::vector<std::string> attribute_names(const Mesh& mesh) {
   std::vector<std::string> names;
@@ -231,99 +215,6 @@ Status run_decode(const DecodeArgs& args) {
   return Status::ok();
 }
 
-Status run_info(const InfoArgs& args) {
-  Expected<std::vector<uint8_t>> bytes = read_stream(args.input);
-  if (!bytes) return bytes.status();
-  const std::span<const uint8_t> all(*bytes);
-  Expected<StreamHeader> header = read_header(all);
-  if (!header) return header.status();
-  const StreamHeader& h = *header;
-
-  // Text output shows the header even when the payload turns out to be corrupt; JSON output is
-  // all or nothing.
-  if (!args.json) {
-    fmt::print("{:<16}{}\n", "format_version", h.format_version);
-    fmt::print("{:<16}{}\n", "position_bits", h.params.position_bits);
-    fmt::print("{:<16}{}\n", "split", split_mode_name(h.params.split));
-    if (h.params.split == SplitMode::kData) {
-      fmt::print("{:<16}{}\n", "nmax", h.params.nmax);
-      fmt::print("{:<16}{}\n", "data_share", h.params.data_share);
-    }
-    fmt::print("{:<16}{}\n", "vertex_count", h.vertex_count);
-    fmt::print("{:<16}{}\n", "triangle_count", h.triangle_count);
-    fmt::print("{:<16}{} {} {}\n", "origin", h.origin[0], h.origin[1], h.origin[2]);
-    fmt::print("{:<16}{}\n", "cube_size", h.cube_size);
-    fmt::print("{:<16}{}\n", "header_bytes", h.header_bytes);
-    for (const PropertyDescriptor& d : h.properties) {
-      std::string bits;
-      for (uint8_t b : d.bits) bits += (bits.empty() ? "" : ",") + std::to_string(b);
-      fmt::print("{:<16}{} bits {}{}\n", "property", d.label(), bits,
-                 d.kind == PropertyKind::kColor ? std::string(" ") + color_space_name(d.color_space) : "");
-    }
-    fmt::print("{:<16}{}\n", "payload_bytes", h.payload_bytes);
-    fmt::print("{:<16}{}\n", "file_bytes", bytes->size());
-    std::fflush(stdout);
-  }
-
-  Expected<DecodeResult> result = decode(all);
-  if (!result) return result.status();
-  const CostReport& cost = result->cost;
-  const double file_bits = 8.0 * static_cast<double>(bytes->size());
-  const uint64_t v = h.vertex_count;
-
-  if (args.json) {
-    JsonObject j;
-    j.add("input", args.input);
-    j.add("format_version", static_cast<unsigned>(h.format_version));
-    j.add("position_bits", h.params.position_bits);
-    j.add("split", split_mode_name(h.params.split));
-    if (h.params.split == SplitMode::kData) {
-      j.add("nmax", h.params.nmax);
-      j.add("data_share", static_cast<uint64_t>(h.params.data_share));
-    }
-    j.add("vertex_count", h.vertex_count);
-    j.add("triangle_count", h.triangle_count);
-    j.add_array("origin", {h.origin[0], h.origin[1], h.origin[2]});
-    j.add("cube_size", h.cube_size);
-    j.add("header_bytes", static_cast<uint64_t>(h.header_bytes));
-    std::vector<std::string> labels;
-    for (const PropertyDescriptor& d : h.properties) labels.push_back(d.label());
-    j.add("properties", labels);
-    j.add("payload_bytes", h.payload_bytes);
-    j.add("file_bytes", static_cast<uint64_t>(bytes->size()));
-    j.add("events", result->events);
-    j.add("complete", result->complete);
-    for (size_t p = 0; p < static_cast<size_t>(CostPart::kCount); ++p) {
-      const auto part = static_cast<CostPart>(p);
-      j.add(fmt::format("{}_bits", cost_part_name(part)), part_bits(cost, part));
-      j.add(fmt::format("{}_bpv", cost_part_name(part)), bpv(part_bits(cost, part), v));
-    }
-    for (size_t p = 0; p < h.properties.size(); ++p) {
-      j.add(h.properties[p].label() + "_bits", cost.property_bits[p]);
-      j.add(h.properties[p].label() + "_bpv", bpv(cost.property_bits[p], v));
-    }
-    j.add("total_bits", cost.total());
-    j.add("total_bpv", bpv(cost.total(), v));
-    j.add("file_bpv", bpv(file_bits, v));
-    fmt::print("{}", j.str());
-    return Status::ok();
-  }
-
-  fmt::print("{:<16}{}{}\n", "events", result->events, result->complete ? " (complete)" : " (incomplete)");
-  fmt::print("cost (information content of the decoded events, bpv over vertex_count):\n");
-  for (size_t p = 0; p < static_cast<size_t>(CostPart::kCount); ++p) {
-    const auto part = static_cast<CostPart>(p);
-    fmt::print("  {:<14}{:>14.1f} bits {:>9.3f} bpv\n", cost_part_name(part), part_bits(cost, part),
-               bpv(part_bits(cost, part), v));
-  }
-  for (size_t p = 0; p < h.properties.size(); ++p)
-    fmt::print("  {:<14}{:>14.1f} bits {:>9.3f} bpv\n", h.properties[p].label(), cost.property_bits[p],
-               bpv(cost.property_bits[p], v));
-  fmt::print("  {:<14}{:>14.1f} bits {:>9.3f} bpv\n", "total", cost.total(), bpv(cost.total(), v));
-  fmt::print("  {:<14}{:>14.1f} bits {:>9.3f} bpv\n", "file", file_bits, bpv(file_bits, v));
-  return Status::ok();
-}
-
 Status run_sample(const SampleArgs& args) {
   Expected<SampleKind> kind = parse_sample_kind(args.kind);
   if (!kind) return kind.status();
@@ -337,48 +228,6 @@ Status run_sample(const SampleArgs& args) {
   }
   return Status::ok();
 }
-
-namespace {
-
-// What `convert --draco-compatible` does, and what `rd` feeds draco_encoder: Draco's PLY reader
-// takes nx ny nz and red green blue alpha (uchar); it drops the rest.
-void make_draco_compatible(Mesh& mesh) {
-  std::vector<VertexAttribute> kept;
-  for (VertexAttribute& a : mesh.attributes) {
-    const bool normal = a.name == "nx" || a.name == "ny" || a.name == "nz";
-    const bool colour = a.name == "red" || a.name == "green" || a.name == "blue" || a.name == "alpha";
-    if (!normal && !colour) continue;
-    if (colour && a.type != ScalarType::kUInt8) {
-      for (double& v : a.values) v = std::round(std::clamp(v, 0.0, 1.0) * 255.0);
-      a.type = ScalarType::kUInt8;
-    }
-    kept.push_back(std::move(a));
-  }
-  mesh.attributes = std::move(kept);
-}
-
-/// Removes the vertices no triangle uses, keeping the others in order; returns how many went.
-size_t drop_unreferenced(Mesh& mesh) {
-  const size_t n = mesh.vertex_count();
-  std::vector<uint32_t> remap(n, 0);
-  for (const Triangle& t : mesh.triangles)
-    for (uint32_t v : t) remap[v] = 1;
-  uint32_t kept = 0;
-  for (size_t v = 0; v < n; ++v) {
-    if (!remap[v]) continue;
-    remap[v] = kept + 1;  // 1-based while compacting: 0 marks a dropped vertex
-    mesh.positions[kept] = mesh.positions[v];
-    for (VertexAttribute& a : mesh.attributes) a.values[kept] = a.values[v];
-    ++kept;
-  }
-  mesh.positions.resize(kept);
-  for (VertexAttribute& a : mesh.attributes) a.values.resize(kept);
-  for (Triangle& t : mesh.triangles)
-    for (uint32_t& v : t) v = remap[v] - 1;
-  return n - kept;
-}
-
-}  // namespace
 
 Status run_convert(const ConvertArgs& args) {
   Expected<Mesh> mesh = read_input_mesh(args.input, args.quiet);
@@ -395,11 +244,6 @@ Status run_convert(const ConvertArgs& args) {
   }
   return Status::ok();
 }
-
-namespace {
-
-
-}  // namespace
 
 Status run_eval(const EvalArgs& args) {
   EvalOptions options;
@@ -486,59 +330,6 @@ Status run_eval(const EvalArgs& args) {
 }
 
 namespace {
-
-// Draco's settings for the reference point of `salient rd`: the same -qp, its best level.
-constexpr int kDracoLevel = 10;
-
-// Runs `draco_encoder -i IN.ply -o OUT.drc -qp QP -cl 10` on the draco-compatible conversion of
-// `mesh` in a temporary folder (removed afterwards), its output discarded. nullopt, with a note
-// unless quiet, when draco_encoder is not on PATH or fails: the sweep goes on without it.
-std::optional<DracoReference> run_draco(const Mesh& mesh, int position_bits, uint64_t vertex_count, bool quiet) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  std::string tmpl = (fs::temp_directory_path(ec) / "salient_rd_XXXXXX").string();
-  if (ec || ::mkdtemp(tmpl.data()) == nullptr) {
-    if (!quiet) note("no Draco reference: cannot create a temporary folder");
-    return std::nullopt;
-  }
-  const fs::path dir = tmpl;
-  const std::string in = (dir / "in.ply").string(), out = (dir / "out.drc").string();
-  std::optional<DracoReference> reference;
-  Mesh converted = mesh;
-  make_draco_compatible(converted);
-  if (write_file_atomic(in, write_ply(converted)).is_ok()) {
-    const std::string qp = std::to_string(position_bits), cl = std::to_string(kDracoLevel);
-    std::vector<std::string> argv_s = {"draco_encoder", "-i", in, "-o", out, "-qp", qp, "-cl", cl};
-    std::vector<char*> argv;
-    for (std::string& a : argv_s) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
-    posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, "/dev/null", O_WRONLY, 0);
-    pid_t pid = 0;
-    const int spawned = posix_spawnp(&pid, "draco_encoder", &actions, nullptr, argv.data(), environ);
-    posix_spawn_file_actions_destroy(&actions);
-    int wstatus = 0;
-    if (spawned != 0) {
-      if (!quiet) note("no Draco reference: draco_encoder is not on PATH");
-    } else if (waitpid(pid, &wstatus, 0) != pid || !WIFEXITED(wstatus) || WEXITSTATUS(wstatus) != 0) {
-      if (!quiet) note("no Draco reference: draco_encoder failed");
-    } else {
-      const uintmax_t size = fs::file_size(out, ec);
-      if (!ec && size > 0) {
-        reference = DracoReference{size, bpv(8.0 * static_cast<double>(size), vertex_count), position_bits, kDracoLevel};
-      } else if (!quiet) {
-        note("no Draco reference: draco_encoder wrote nothing");
-      }
-    }
-  } else if (!quiet) {
-    note("no Draco reference: cannot write its input");
-  }
-  fs::remove_all(dir, ec);
-  return reference;
-}
 
 // A text bar on stderr, redrawn in place: "rd [#####.....]  3/14 middle: 2 bpv".
 void progress_bar(size_t done, size_t total, const std::string& what) {

@@ -5,31 +5,48 @@
 // (notes, progress) and stdout (one summary line, or one JSON object with --json).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "salient/metrics.h"
+#include "salient/params.h"
+#include "salient/rd.h"
 #include "salient/status.h"
 
 namespace salient::cli {
 
+/// "9,6,6": colour bits as --color-bits spells them.
+inline std::string color_bits_text(const std::array<int, 3>& bits) {
+  return std::to_string(bits[0]) + "," + std::to_string(bits[1]) + "," + std::to_string(bits[2]);
+}
+
+/// The names of split modes, as --split spells them.
+inline std::vector<std::string> split_mode_names(const std::vector<SplitMode>& modes) {
+  std::vector<std::string> names;
+  for (SplitMode m : modes) names.push_back(split_mode_name(m));
+  return names;
+}
+
+// The defaults of the flags are the option structs' own (include/salient/params.h).
+
 struct EncodeArgs {
   std::string input;
   std::string output;
-  int position_bits = 14;         // --qp (Draco's -qp)
-  std::string split = "middle";   // --split
-  std::optional<int> draco_level; // --cl: accepted for Draco users, has no effect
-  std::string color = "luv";      // --color luv|rgb8
-  std::string color_bits = "9,6,6";  // --color-bits L,u,v
-  int normal_bits = 10;           // --qn
-  std::vector<std::string> scalar_bits;  // --qs B and/or --qs NAME=B
-  bool normals_as_directions = false;    // --normals-as-directions
-  std::string drive;                     // --drive color[=W],normal[=W],scalar:NAME[=W]
-  int nmax = 8;                          // --nmax
-  uint32_t data_share = 8;               // --data-share
-  double threshold = 2.0;                // --threshold
+  int position_bits = StreamParams{}.position_bits;                  // --qp (Draco's -qp)
+  std::string split = split_mode_name(StreamParams{}.split);         // --split
+  std::optional<int> draco_level;  // --cl: accepted for Draco users, has no effect
+  std::string color = color_space_name(PropertyParams{}.color);      // --color luv|rgb8
+  std::string color_bits = color_bits_text(PropertyParams{}.color_bits);  // --color-bits L,u,v
+  int normal_bits = PropertyParams{}.normal_bits;                    // --qn
+  std::vector<std::string> scalar_bits;                              // --qs B and/or --qs NAME=B
+  bool normals_as_directions = PropertyParams{}.normals_as_directions;  // --normals-as-directions
+  std::string drive;  // --drive color[=W],normal[=W],scalar:NAME[=W]
+  int nmax = StreamParams{}.nmax;                                    // --nmax
+  uint32_t data_share = StreamParams{}.data_share;                   // --data-share
+  double threshold = EncoderOptions{}.saliency_threshold;            // --threshold
   bool quiet = false;             // only errors on stderr, nothing on stdout
   bool json = false;              // summary as one JSON object
 };
@@ -84,14 +101,14 @@ struct EvalArgs {
 struct RdArgs {
   std::string input;
   std::string output_dir;                            // -o DIR
-  std::vector<std::string> splits = {"middle"};      // --split a,b: one stream per split mode
-  std::vector<double> rates = {1, 2, 3, 4, 6, 8};    // --rates: bits per vertex of the full mesh
-  int position_bits = 14;                            // --qp
-  std::string color = "luv";                         // --color luv|rgb8
+  std::vector<std::string> splits = split_mode_names(RdOptions{}.splits);  // --split a,b: one stream each
+  std::vector<double> rates = RdOptions{}.rates;     // --rates: bits per vertex of the full mesh
+  int position_bits = StreamParams{}.position_bits;  // --qp
+  std::string color = color_space_name(PropertyParams{}.color);  // --color luv|rgb8
   std::string drive;                                 // --drive, as for encode
-  int nmax = 8;                                      // --nmax
-  uint32_t data_share = 8;                           // --data-share
-  double threshold = 2.0;                            // --threshold
+  int nmax = StreamParams{}.nmax;                    // --nmax
+  uint32_t data_share = StreamParams{}.data_share;   // --data-share
+  double threshold = EncoderOptions{}.saliency_threshold;  // --threshold
   uint64_t samples = EvalOptions().samples;          // --samples: area samples per surface
   bool no_draco = false;                             // --no-draco: skip draco_encoder
   bool quiet = false;                                // no progress bar, no summary
