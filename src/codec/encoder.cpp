@@ -5,7 +5,8 @@
 #include <cmath>
 
 #include "bitstream/header.h"
-#include "codec/event_coder.h"
+#include "codec/connectivity_coder.h"
+#include "codec/geometry_coder.h"
 #include "codec/kd_encoder.h"
 #include "codec/lod_mesh.h"
 #include "kdtree/cell.h"
@@ -79,8 +80,8 @@ Status KdEncoder::prepare(const Mesh& mesh, const StreamParams& params, const En
   header_.params = params;
   header_.vertex_count = n;
 
-  // Quantization over the bounding cube (codec brief §1): grid point q stands for the cell
-  // [q, q + 1) of side cube_size / 2^B, dequantized at its centre.
+  // Quantization over the bounding cube (docs/FORMAT.md §2, origin and cube_size): grid point q
+  // stands for the cell [q, q + 1) of side cube_size / 2^B, dequantized at its centre.
   std::array<double, 3> lo{0, 0, 0}, hi{0, 0, 0};
   if (n > 0) lo = hi = mesh.positions[0];
   for (const Position& p : mesh.positions)
@@ -248,7 +249,7 @@ uint64_t KdEncoder::run(entropy::RangeEncoder& enc, uint64_t max_events,
   EncodeIO io{enc};
   uint64_t events = 0;
   while (events < max_events) {
-    const NodeId c = order_.peek(cx_);
+    const NodeId c = order_.peek();
     if (!c.valid()) break;
     if (progress && (events & 0xffff) == 0) progress(std::min<uint64_t>(cx_.node_count(), qpos_.size()), qpos_.size());
     ++events;
@@ -313,7 +314,7 @@ void KdEncoder::split_connectivity(entropy::RangeEncoder& enc, NodeId c, const k
   for (uint32_t i = b + n1; i < b + n; ++i) vnode_[perm_[i]] = c2;
   derive_truth(c, c2, b, b + n);
   EncodeIO io{enc};
-  code_connectivity(io, models_, cx_, c, axis, d_);
+  code_connectivity(io, models_, cx_, c, axis, d_, scratch_);
   d_.sums1.assign(stride_, 0);
   for (uint32_t i = b; i < b + n1; ++i)
     for (size_t k = 0; k < stride_; ++k) d_.sums1[k] += pq_[size_t{perm_[i]} * stride_ + k];

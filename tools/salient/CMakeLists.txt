@@ -4,6 +4,8 @@ add_executable(salient
   output_format.cpp
   attribute_select.cpp
   progress.cpp
+  info.cpp
+  draco.cpp
 )
 target_include_directories(salient PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(salient PRIVATE salient::salient CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)

@@ -1,10 +1,9 @@
+// The option types of include/salient/params.h that both sides use; the encoder-only ones are
+// in encoder_options.cpp.
 #include "salient/params.h"
 
-#include <cmath>
-#include <cstdlib>
 #include <string>
 
-#include "bitstream/header.h"
 #include "salient/stream_info.h"
 
 namespace salient {
@@ -39,8 +38,9 @@ Expected<ColorSpace> parse_color_space(const std::string& name) {
 
 Status PropertyParams::validate() const {
   auto check = [](const std::string& what, int bits) -> Status {
-    if (bits < 1 || bits > 24)
-      return {StatusCode::kInvalidArgument, what + " bits must be in [1, 24], got " + std::to_string(bits)};
+    if (bits < 1 || bits > kMaxPropertyBits)
+      return {StatusCode::kInvalidArgument, what + " bits must be in [1, " + std::to_string(kMaxPropertyBits) +
+                                                "], got " + std::to_string(bits)};
     return Status::ok();
   };
   for (int b : color_bits) SALIENT_RETURN_IF_ERROR(check("colour", b));
@@ -50,54 +50,14 @@ Status PropertyParams::validate() const {
   return Status::ok();
 }
 
-Expected<std::vector<DriveTerm>> parse_drive(const std::string& spec) {
-  std::vector<DriveTerm> out;
-  size_t start = 0;
-  while (start <= spec.size()) {
-    const size_t comma = spec.find(',', start);
-    std::string item = spec.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
-    start = comma == std::string::npos ? spec.size() + 1 : comma + 1;
-    if (item.empty()) continue;
-    DriveTerm t;
-    if (const size_t eq = item.find('='); eq != std::string::npos) {
-      char* end = nullptr;
-      t.weight = std::strtod(item.c_str() + eq + 1, &end);
-      if (end == item.c_str() + eq + 1 || *end != 0 || !(t.weight > 0) || !std::isfinite(t.weight))
-        return Status(StatusCode::kInvalidArgument, "drive weight must be a positive finite number in '" + item + "'");
-      item.resize(eq);
-    }
-    if (item == "color" || item == "colour") {
-      t.kind = DriveTerm::Kind::kColor;
-    } else if (item == "normal") {
-      t.kind = DriveTerm::Kind::kNormal;
-    } else if (item.rfind("scalar:", 0) == 0 && item.size() > 7) {
-      t.kind = DriveTerm::Kind::kScalar;
-      t.name = item.substr(7);
-    } else if (item == "curvature") {
-      t.kind = DriveTerm::Kind::kCurvature;
-    } else {
-      return Status(StatusCode::kInvalidArgument, "unknown drive '" + item +
-                                                      "' (known: color, normal, scalar:NAME, curvature, each with an "
-                                                      "optional =WEIGHT)");
-    }
-    out.push_back(t);
-  }
-  return out;
-}
-
-Status EncoderOptions::validate() const {
-  if (!(saliency_threshold >= 0)) return {StatusCode::kInvalidArgument, "the saliency threshold must be >= 0"};
-  return Status::ok();
-}
-
 Status StreamParams::validate() const {
   SALIENT_RETURN_IF_ERROR(properties.validate());
   if (nmax < 2 || nmax > 16) return {StatusCode::kInvalidArgument, "nmax must be in [2, 16], got " + std::to_string(nmax)};
   if (data_share < 1 || data_share > 65536)
     return {StatusCode::kInvalidArgument, "data share must be in [1, 65536], got " + std::to_string(data_share)};
-  if (position_bits < 1 || position_bits > bitstream::kMaxPositionBits)
+  if (position_bits < 1 || position_bits > kMaxPositionBits)
     return {StatusCode::kInvalidArgument,
-            "position bits must be in [1, " + std::to_string(bitstream::kMaxPositionBits) + "], got " +
+            "position bits must be in [1, " + std::to_string(kMaxPositionBits) + "], got " +
                 std::to_string(position_bits)};
   return Status::ok();
 }
