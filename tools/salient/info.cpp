@@ -101,7 +101,7 @@ std::vector<CostRow> cost_rows(const StreamHeader& h, const CostReport& cost, si
 }  // namespace
 
 Status run_info(const InfoArgs& args) {
-  Expected<std::vector<uint8_t>> bytes = read_input_bytes(args.input)  // "-": standard input;
+  Expected<std::vector<uint8_t>> bytes = read_input_bytes(args.input);  // "-": standard input
   if (!bytes) return bytes.status();
   const std::span<const uint8_t> all(*bytes);
   Expected<StreamHeader> header = read_header(all);
