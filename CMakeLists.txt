@@ -40,6 +40,8 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(embree 3 REQUIRED)
 find_package(TBB REQUIRED)
 find_path(STB_INCLUDE_DIR stb/stb_image_write.h REQUIRED)
+# meshoptimizer's simplifier draws the reference line of `salient rd` (src/rd/reference.cpp).
+find_package(meshoptimizer REQUIRED)
 
 add_subdirectory(src)
 add_subdirectory(tools/salient)

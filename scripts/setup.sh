@@ -15,7 +15,7 @@ JOBS=${JOBS:-$(nproc 2>/dev/null || echo 2)}
 PACKAGES=(
   build-essential cmake ninja-build
   libcli11-dev libfmt-dev libtinyobjloader-dev nlohmann-json3-dev libtinyxml2-dev zlib1g-dev
-  libembree-dev libtbb-dev libstb-dev libeigen3-dev
+  libembree-dev libtbb-dev libstb-dev libeigen3-dev libmeshoptimizer-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   draco time
 )

@@ -91,9 +91,10 @@ target_link_libraries(salient_salient PUBLIC salient_metrics)
 set(SALIENT_RD_SOURCES
   rd/canvas.cpp
   rd/plot.cpp
+  rd/reference.cpp
   rd/report.cpp
   rd/sweep.cpp
 )
 target_sources(salient_salient PRIVATE ${SALIENT_RD_SOURCES})
 target_include_directories(salient_salient PRIVATE ${STB_INCLUDE_DIR})
-target_link_libraries(salient_salient PRIVATE embree fmt::fmt nlohmann_json::nlohmann_json)
+target_link_libraries(salient_salient PRIVATE embree fmt::fmt nlohmann_json::nlohmann_json meshoptimizer::meshoptimizer)

@@ -179,8 +179,9 @@ expect "rd with an unknown split mode: no output folder" out_is_empty
 run rd_small rd "$WORK/painted.ply" -o "$WORK/rd" --rates 1,4 --samples 2000 --no-draco --quiet
 expect "rd on the painted sample exits 0 (got $rc)" test "$rc" -eq 0
 expect "rd --quiet prints nothing" test ! -s "$WORK/rd_small.out" -a ! -s "$WORK/rd_small.err"
-expect "rd.csv has a header and rows 1, 4, full" test "$(cut -d, -f1,2 "$WORK/rd/rd.csv" 2>/dev/null | tr '\n' ' ')" = \
-  "split,rate_bpv middle,1 middle,4 middle,full "
+expect "rd.csv has a header, rows 1, 4, full and the references at 1, 4" \
+  test "$(cut -d, -f1,2 "$WORK/rd/rd.csv" 2>/dev/null | tr '\n' ' ')" = \
+  "split,rate_bpv middle,1 middle,4 middle,full simplified,1 simplified,4 "
 for f in rd.json rd_hausdorff.png rd_color_dE.png rd_ssim.png side_by_side_1.png side_by_side_4.png \
   side_by_side_full.png; do
   expect "rd wrote $f" test -s "$WORK/rd/$f"

@@ -382,6 +382,26 @@ TEST(MetricsEval, ColourInterpolatedAtClosestPoint) {
   EXPECT_NEAR(r.hausdorff_abs, 0.01, 1e-9);
 }
 
+TEST(MetricsEval, ScalarErrorIsTheMeanDifferenceOverTheRange) {
+  // A field linear in x is interpolated exactly by any triangulation: b's field is a's plus 0.3
+  // everywhere, over a's range 2, so the error is 0.15 at every sample.
+  auto field = [](Mesh m, double offset) {
+    std::vector<double> t;
+    for (const Position& p : m.positions) t.push_back(2 * p[0] + offset);
+    m.attributes = {{"temperature", ScalarType::kFloat32, t}};
+    return m;
+  };
+  const Mesh a = field(plane(9, 0), 0), b = field(plane(4, 0), 0.3);
+  EvalOptions o = fast_options();
+  EXPECT_TRUE(std::isnan(eval_ok(a, b, o).scalar_err)) << "no scalar asked for";
+  o.scalar = "temperature";
+  EXPECT_NEAR(eval_ok(a, b, o).scalar_err, 0.15, 1e-9);
+  EXPECT_NEAR(eval_ok(a, field(plane(4, 0), 0), o).scalar_err, 0, 1e-9);
+  EXPECT_TRUE(std::isnan(eval_ok(a, plane(4, 0), o).scalar_err)) << "b lacks the attribute";
+  o.scalar = "pressure";
+  EXPECT_TRUE(std::isnan(eval_ok(a, b, o).scalar_err));
+}
+
 // --- rendering and image metrics
 
 TEST(MetricsRender, SquareSeenFromAbove) {

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -18,6 +19,7 @@
 #include <stb/stb_image.h>
 
 #include "metrics/render.h"
+#include "rd/reference.h"
 #include "salient/decoder.h"
 #include "salient/encoder.h"
 #include "salient/metrics.h"
@@ -95,17 +97,19 @@ TEST(RdTest, CsvHasOneRowPerSplitAndRate) {
   const RdResult& r = sweep();
   ASSERT_EQ(r.rates, (std::vector<double>{1, 2, 4, 8}));
   const auto rows = parse_csv(rd_csv(r));
-  ASSERT_EQ(rows.size(), 1 + r.splits.size() * 5);
+  ASSERT_EQ(rows.size(), 1 + r.splits.size() * (5 + 4)) << "levels at 4 rates and full, references at 4 rates";
   EXPECT_EQ(rows[0], (std::vector<std::string>{"split", "rate_bpv", "bytes", "vertices", "faces", "hausdorff", "rms",
-                                                "color_dE", "psnr", "ssim"}));
+                                                "color_dE", "psnr", "ssim", "scalar_err", "reference_of"}));
   const char* labels[] = {"1", "2", "4", "8", "full"};
   for (size_t s = 0; s < r.splits.size(); ++s)
     for (size_t i = 0; i < 5; ++i) {
       const auto& row = rows[1 + s * 5 + i];
-      ASSERT_EQ(row.size(), 10u);
+      ASSERT_EQ(row.size(), 12u);
       EXPECT_EQ(row[0], split_mode_name(r.splits[s]));
       EXPECT_EQ(row[1], labels[i]);
       for (size_t k = 5; k < 10; ++k) EXPECT_FALSE(row[k].empty()) << "column " << rows[0][k] << " of a coloured mesh";
+      EXPECT_EQ(row[10], "") << "no scalar measured";
+      EXPECT_EQ(row[11], "") << "a level, not a reference";
     }
 }
 
@@ -195,7 +199,6 @@ TEST(RdTest, ReportFilesExistAndDecode) {
   const fs::path dir = fs::temp_directory_path() / ("salient_rd_test_" + std::to_string(::getpid())) / "nested";
   ASSERT_TRUE(write_rd_report(r, dir.string()).is_ok());
 
-  const int panels = 1 + static_cast<int>(r.splits.size());
   struct Expect {
     std::string name;
     int w, h;
@@ -203,9 +206,12 @@ TEST(RdTest, ReportFilesExistAndDecode) {
   std::vector<Expect> pngs = {{"rd_hausdorff.png", kRdPlotWidth, kRdPlotHeight},
                               {"rd_color_dE.png", kRdPlotWidth, kRdPlotHeight},
                               {"rd_ssim.png", kRdPlotWidth, kRdPlotHeight}};
-  for (const char* label : {"1", "2", "4", "8", "full"})
+  for (const char* label : {"1", "2", "4", "8", "full"}) {
+    // The original, each split mode's level and, below the full stream, the reference.
+    const int panels = 1 + static_cast<int>(r.splits.size()) + (std::string(label) == "full" ? 0 : 1);
     pngs.push_back({std::string("side_by_side_") + label + ".png", panels * kPicture + (panels - 1) * kRdPictureGap,
                     kRdCaptionHeight + kPicture});
+  }
   for (const Expect& e : pngs) {
     int w = 0, h = 0, n = 0;
     unsigned char* data = stbi_load((dir / e.name).c_str(), &w, &h, &n, 3);
@@ -251,6 +257,8 @@ TEST(RdTest, PlotsShowSeriesAndTheDracoLine) {
   EXPECT_NE(nlohmann::json::parse(rd_json(r))["draco"]["bpv"], nullptr);
   // Without colours the ΔE plot says so instead of plotting nothing silently.
   for (RdPoint& p : r.points) p.color_dE = EvalResult::kNaN;
+  EXPECT_TRUE(has_color(rd_plot(r, RdMetric::kColorDeltaE), 31, 119, 180)) << "the references' line is left";
+  for (RdPoint& p : r.references) p.color_dE = EvalResult::kNaN;
   EXPECT_FALSE(has_color(rd_plot(r, RdMetric::kColorDeltaE), 31, 119, 180));
 }
 
@@ -264,6 +272,122 @@ TEST(RdTest, SideBySideShowsTheLevelsFromOneViewpoint) {
         ASSERT_EQ(img.rgb[(static_cast<size_t>(y + kRdCaptionHeight) * img.width + x) * 3 + c],
                   r.original_picture.rgb[(static_cast<size_t>(y) * kPicture + x) * 3 + c]);
   EXPECT_NE(r.points[0].picture.rgb, r.original_picture.rgb) << "1 bpv looks different from the input";
+}
+
+// --- the simplifier's reference line
+
+TEST(RdReferenceTest, ReachesAboutTheRequestedVertexCount) {
+  for (uint64_t target : {40, 150, 420, 900}) {
+    Expected<rd::SimplifiedMesh> s = rd::simplify_to_vertex_count(painted(), target);
+    ASSERT_TRUE(s) << s.status().to_string();
+    const double tolerance = std::max(2.0, rd::kReferenceTolerance * static_cast<double>(target));
+    EXPECT_LE(std::abs(static_cast<double>(s->mesh.vertex_count()) - static_cast<double>(target)), tolerance)
+        << "target " << target << " after " << s->attempts << " attempts";
+    EXPECT_GT(s->mesh.triangles.size(), s->mesh.vertex_count()) << "a closed surface, not scattered triangles";
+  }
+  // At or above the input's count: the input itself.
+  Expected<rd::SimplifiedMesh> all = rd::simplify_to_vertex_count(painted(), painted().vertex_count() + 10);
+  ASSERT_TRUE(all);
+  EXPECT_EQ(all->mesh.positions, painted().positions);
+  EXPECT_EQ(all->mesh.triangles.size(), painted().triangles.size());
+}
+
+TEST(RdReferenceTest, KeepsOriginalVerticesWithTheirProperties) {
+  const Mesh& in = painted();
+  ASSERT_FALSE(in.attributes.empty());
+  Expected<rd::SimplifiedMesh> s = rd::simplify_to_vertex_count(in, 300);
+  ASSERT_TRUE(s) << s.status().to_string();
+  const Mesh& out = s->mesh;
+  ASSERT_TRUE(validate(out).is_ok());
+  ASSERT_EQ(s->original_vertex.size(), out.vertex_count());
+  ASSERT_EQ(out.attributes.size(), in.attributes.size());
+  // Looked up by position in the input, independently of original_vertex.
+  std::map<Position, size_t> where;
+  for (size_t v = 0; v < in.vertex_count(); ++v) where.emplace(in.positions[v], v);
+  std::vector<bool> used(out.vertex_count(), false);
+  for (const Triangle& t : out.triangles)
+    for (uint32_t v : t) used[v] = true;
+  for (size_t k = 0; k < out.vertex_count(); ++k) {
+    EXPECT_TRUE(used[k]) << "vertex " << k << " is unreferenced";
+    auto it = where.find(out.positions[k]);
+    ASSERT_NE(it, where.end()) << "vertex " << k << " is not an input vertex";
+    EXPECT_EQ(it->second, s->original_vertex[k]);
+    if (k > 0) EXPECT_LT(s->original_vertex[k - 1], s->original_vertex[k]) << "in the input's order, once each";
+    for (size_t a = 0; a < in.attributes.size(); ++a) {
+      EXPECT_EQ(out.attributes[a].name, in.attributes[a].name);
+      EXPECT_EQ(out.attributes[a].type, in.attributes[a].type);
+      EXPECT_EQ(out.attributes[a].values[k], in.attributes[a].values[it->second]) << in.attributes[a].name;
+    }
+  }
+}
+
+TEST(RdReferenceTest, RejectsWhatItCannotSimplify) {
+  Mesh cloud = painted();
+  cloud.triangles.clear();
+  EXPECT_EQ(rd::simplify_to_vertex_count(cloud, 100).status().code(), StatusCode::kInvalidArgument);
+  EXPECT_EQ(rd::simplify_to_vertex_count(painted(), 2).status().code(), StatusCode::kInvalidArgument);
+}
+
+TEST(RdReferenceTest, OneReferencePerLevelInCsvAndJson) {
+  const RdResult& r = sweep();
+  ASSERT_EQ(r.references.size(), r.splits.size() * r.rates.size());
+  const auto rows = parse_csv(rd_csv(r));
+  const size_t first = 1 + r.points.size();
+  ASSERT_EQ(rows.size(), first + r.references.size());
+  const nlohmann::json j = nlohmann::json::parse(rd_json(r));
+  ASSERT_EQ(j["references"].size(), r.references.size());
+  for (size_t s = 0; s < r.splits.size(); ++s)
+    for (size_t i = 0; i < r.rates.size(); ++i) {
+      const RdPoint& level = r.points[s * (r.rates.size() + 1) + i];
+      const RdPoint& ref = r.references[s * r.rates.size() + i];
+      const auto& row = rows[first + s * r.rates.size() + i];
+      const auto& o = j["references"][s * r.rates.size() + i];
+      EXPECT_EQ(row[0], "simplified");
+      EXPECT_EQ(row[1], rd_rate_label(level));
+      EXPECT_EQ(row[2], std::to_string(level.bytes)) << "drawn at the rate of the level it matches";
+      EXPECT_EQ(row[11], split_mode_name(r.splits[s]));
+      EXPECT_EQ(o["reference_of"], split_mode_name(r.splits[s]));
+      EXPECT_EQ(o["target_vertices"], level.vertices);
+      EXPECT_EQ(o["vertices"], ref.vertices);
+      EXPECT_EQ(row[3], std::to_string(ref.vertices));
+      const double tolerance = std::max(2.0, rd::kReferenceTolerance * static_cast<double>(level.vertices));
+      EXPECT_LE(std::abs(static_cast<double>(ref.vertices) - static_cast<double>(level.vertices)), tolerance + 1);
+      EXPECT_TRUE(std::isfinite(ref.color_dE) && std::isfinite(ref.ssim)) << "measured like the levels";
+      EXPECT_GT(ref.hausdorff, 0);
+    }
+  // The finest level's reference is closer to the input than the coarsest's.
+  EXPECT_LT(r.references[r.rates.size() - 1].hausdorff, r.references[0].hausdorff);
+}
+
+TEST(RdReferenceTest, NoReferenceSkipsIt) {
+  RdOptions o = small_options();
+  o.splits = {SplitMode::kMiddle};
+  o.rates = {2};
+  o.eval.views = 0;
+  o.reference = false;
+  Expected<RdResult> r = rd_sweep(painted(), o);
+  ASSERT_TRUE(r) << r.status().to_string();
+  EXPECT_TRUE(r->references.empty());
+  EXPECT_EQ(parse_csv(rd_csv(*r)).size(), 3u) << "header, 2 bpv, full";
+  EXPECT_EQ(rd_side_by_side(*r, 0).width, 2 * kPicture + kRdPictureGap);
+}
+
+TEST(RdTest, ScalarErrorOfADrivenField) {
+  RdOptions o = small_options();
+  o.splits = {SplitMode::kMiddle};
+  o.rates = {1, 4};
+  o.eval.views = 0;
+  o.eval.scalar = "temperature";
+  o.reference = false;
+  const Mesh field = make_sample(SampleKind::kScalar, 1500);
+  Expected<RdResult> r = rd_sweep(field, o);
+  ASSERT_TRUE(r) << r.status().to_string();
+  ASSERT_EQ(r->points.size(), 3u);
+  EXPECT_GT(r->points[0].scalar_err, r->points[2].scalar_err) << "1 bpv is coarser than the full stream";
+  EXPECT_LT(r->points[2].scalar_err, 0.01) << "the full stream keeps the field";
+  const auto rows = parse_csv(rd_csv(*r));
+  EXPECT_FALSE(rows[1][10].empty());
+  EXPECT_EQ(nlohmann::json::parse(rd_json(*r))["scalar"], "temperature");
 }
 
 TEST(RenderMeshViewTest, MatchesEvaluateViews) {

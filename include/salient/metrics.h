@@ -9,6 +9,7 @@
 
 #include <cstdint>
 #include <limits>
+#include <string>
 #include <vector>
 
 #include "salient/mesh.h"
@@ -34,6 +35,9 @@ struct EvalOptions {
   bool render_colors = true;
   /// Keep the rendered images in EvalResult (views_a, views_b), for example to write them as PNG.
   bool keep_images = false;
+  /// A scalar vertex attribute (e.g. "temperature") to compare: EvalResult::scalar_err. Empty:
+  /// none.
+  std::string scalar;
 
   /// kInvalidArgument unless samples is in 1..1e9, views in 0..10 and image_size in 16..4096.
   Status validate() const;
@@ -70,6 +74,11 @@ struct EvalResult {
   double color_dE = kNaN;
   double color_dE_forward = kNaN;
   double color_dE_backward = kNaN;
+
+  /// With EvalOptions::scalar: the mean |s_a − s_b| between the scalar at each area sample and
+  /// at its closest point on the other mesh (interpolated barycentrically), over both sample
+  /// sets, divided by the range (max − min) of a's values. NaN when either mesh lacks it.
+  double scalar_err = kNaN;
 
   /// Over all views' 8-bit RGB values: 10 log10(255² / MSE) in dB; +infinity for identical
   /// images; NaN when nothing was rendered (views = 0, or a mesh without triangles).

@@ -27,6 +27,10 @@ struct RdOptions {
   EvalOptions eval;     // how each level is measured (keep_images is ignored)
   int picture_size = 256;  // width = height of each panel of the side-by-side pictures
   int picture_view = 6;    // which view of EvalOptions (6: the diagonal (1,1,1))
+  /// The reference line (issue 10): each decoded level below the full stream is matched by the
+  /// input simplified to as many vertices by meshoptimizer's meshopt_simplify, measured the same
+  /// way. Needs triangles; a point cloud gets none.
+  bool reference = true;
   /// Called after each step (an encode or a measured level): steps done, steps in all, and
   /// what was just done. May be empty.
   std::function<void(size_t done, size_t total, const std::string& what)> progress;
@@ -37,9 +41,13 @@ struct RdOptions {
   Status validate() const;
 };
 
-/// One measured level of detail.
+/// One measured level of detail, or its simplifier reference.
 struct RdPoint {
+  /// The split mode of the stream decoded; for a reference, of the level whose vertex count it
+  /// matches (its rate_bpv and bytes are that level's, so it is drawn at that level's rate).
   SplitMode split = SplitMode::kMiddle;
+  bool reference = false;
+  uint64_t target_vertices = 0;  // a reference's target: the matched level's vertex count
   bool full = false;     // the whole stream (rate "full"); rate_bpv is then the stream's bpv
   double rate_bpv = 0;   // the requested rate
   uint64_t bytes = 0;    // the prefix decoded (at most the stream's size)
@@ -50,6 +58,7 @@ struct RdPoint {
   double color_dE = EvalResult::kNaN;
   double psnr = EvalResult::kNaN;  // +inf for identical views
   double ssim = EvalResult::kNaN;
+  double scalar_err = EvalResult::kNaN;  // with RdOptions::eval.scalar
   RgbImage picture;  // the level rendered from RdOptions::picture_view, for the side-by-side
 };
 
@@ -70,6 +79,10 @@ struct RdResult {
   std::vector<uint64_t> stream_bytes;  // per split mode
   /// Split-major: for each split mode, one point per rate in `rates`, then the full stream.
   std::vector<RdPoint> points;
+  /// Split-major too: for each split mode, one reference per rate (none for the full stream);
+  /// empty without RdOptions::reference.
+  std::vector<RdPoint> references;
+  std::string scalar;         // RdOptions::eval.scalar: what scalar_err measures (empty: none)
   RgbImage original_picture;  // the input, rendered like RdPoint::picture
   std::optional<DracoReference> draco;
 };
@@ -80,33 +93,38 @@ Expected<RdResult> rd_sweep(const Mesh& mesh, const RdOptions& options);
 /// "full" for the full stream, else the rate as the shortest text that reads back ("1", "1.5").
 std::string rd_rate_label(const RdPoint& point);
 
-/// CSV text: a header line "split,rate_bpv,bytes,vertices,faces,hausdorff,rms,color_dE,psnr,ssim"
-/// and one line per point; NaN is written as an empty field, +inf PSNR as "inf".
+/// CSV text: a header line
+/// "split,rate_bpv,bytes,vertices,faces,hausdorff,rms,color_dE,psnr,ssim,scalar_err,reference_of"
+/// and one line per point, then one per reference, whose split is "simplified" and whose
+/// reference_of is the split mode of the level it matches (empty for the levels); NaN is written
+/// as an empty field, +inf PSNR as "inf".
 std::string rd_csv(const RdResult& result);
 /// JSON text (nlohmann-json): the input's counts, the rates, each split's stream size, every
-/// point (NaN as null, +inf PSNR as 999 as in `salient eval --json`) and Draco's size or null.
+/// point (NaN as null, +inf PSNR as 999 as in `salient eval --json`), the references (each with
+/// "reference_of" and "target_vertices"), the scalar measured or null, and Draco's size or null.
 std::string rd_json(const RdResult& result);
 
-enum class RdMetric : uint8_t { kHausdorff, kColorDeltaE, kSsim };
+enum class RdMetric : uint8_t { kHausdorff, kColorDeltaE, kSsim, kScalarError };
 
 constexpr int kRdPlotWidth = 800;
 constexpr int kRdPlotHeight = 520;
 
 /// A kRdPlotWidth × kRdPlotHeight plot of the metric against the rate: one line per split mode,
-/// axes with tick labels, a legend, and Draco's rate as a dashed vertical line when known.
+/// axes with tick labels, a legend, and Draco's rate as a dashed vertical line when known. Each
+/// split mode's references are a dashed line of its colour with hollow markers.
 /// Hausdorff uses a logarithmic axis when every value is positive.
 RgbImage rd_plot(const RdResult& result, RdMetric metric);
 
 /// The side-by-side picture for rate index `rate` (0..rates.size(); rates.size() is "full"):
-/// the input, then each split mode's level, left to right, each captioned above. Size:
-/// (1 + splits) × picture_size + splits × kRdPictureGap wide, kRdCaptionHeight + picture_size
-/// high.
+/// the input, then each split mode's level, then (for a rate with references) the reference
+/// matching the first split mode's level, left to right, each captioned above. Size: panels ×
+/// picture_size + (panels − 1) × kRdPictureGap wide, kRdCaptionHeight + picture_size high.
 constexpr int kRdPictureGap = 4;
 constexpr int kRdCaptionHeight = 40;
 RgbImage rd_side_by_side(const RdResult& result, size_t rate);
 
-/// Writes rd.csv, rd.json, rd_hausdorff.png, rd_color_dE.png, rd_ssim.png and
-/// side_by_side_<rate label>.png into `dir` (created if needed). Everything is encoded in memory
+/// Writes rd.csv, rd.json, rd_hausdorff.png, rd_color_dE.png, rd_ssim.png, rd_scalar_err.png (when a
+/// scalar was measured) and side_by_side_<rate label>.png into `dir` (created if needed). Everything is encoded in memory
 /// first and each file is written atomically, so an error leaves no partial file behind.
 Status write_rd_report(const RdResult& result, const std::string& dir);
 

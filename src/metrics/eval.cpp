@@ -58,14 +58,38 @@ struct Direction {
   double sum_squares = 0;  // over the area samples
   uint64_t count = 0;      // area samples
   double mean_delta_e = EvalResult::kNaN;
+  double mean_scalar_difference = EvalResult::kNaN;
 };
 
-Direction measure(const SurfaceSamples& samples, const Mesh& from, const std::vector<Rgb>* from_colors,
-                  const MeshScene& to, const std::vector<Rgb>* to_colors) {
+// What is compared at a sample and its closest point besides the distance: colours and one
+// scalar attribute, each null when a mesh lacks it.
+struct Fields {
+  const std::vector<Rgb>* colors = nullptr;
+  const std::vector<double>* scalar = nullptr;
+};
+
+// A scalar at a place on a mesh, interpolated barycentrically as color_at() does colours.
+double scalar_at(const Mesh& mesh, const std::vector<double>& values, const SurfacePoint& where, bool on_triangles) {
+  if (!on_triangles) return values[where.primitive];
+  const Triangle& t = mesh.triangles[where.primitive];
+  return where.weights[0] * values[t[0]] + where.weights[1] * values[t[1]] + where.weights[2] * values[t[2]];
+}
+
+double mean(const std::vector<double>& v) {
+  double sum = 0;
+  for (double x : v) sum += x;
+  return sum / static_cast<double>(v.size());
+}
+
+Direction measure(const SurfaceSamples& samples, const Mesh& from, const Fields& from_fields, const MeshScene& to,
+                  const Fields& to_fields) {
   const size_t n = samples.points.size();
   std::vector<double> distance(n);
+  const std::vector<Rgb>* from_colors = from_fields.colors;
+  const std::vector<Rgb>* to_colors = to_fields.colors;
   std::vector<double> delta_e(from_colors && to_colors ? samples.area_count : 0);
   const bool colors = !delta_e.empty();
+  std::vector<double> scalar_difference(from_fields.scalar && to_fields.scalar ? samples.area_count : 0);
   // Each sample's answer is written to its own slot and summed below in index order, so the
   // result does not depend on the number of threads.
   tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 512), [&](const tbb::blocked_range<size_t>& r) {
@@ -77,6 +101,10 @@ Direction measure(const SurfaceSamples& samples, const Mesh& from, const std::ve
         const Lab y = srgb_to_lab(color_at(to.mesh(), *to_colors, cp.where, to.has_triangles()));
         delta_e[i] = delta_e76(x, y);
       }
+      if (!scalar_difference.empty() && i < samples.area_count) {
+        scalar_difference[i] = std::abs(scalar_at(from, *from_fields.scalar, samples.where[i], samples.on_triangles) -
+                                        scalar_at(to.mesh(), *to_fields.scalar, cp.where, to.has_triangles()));
+      }
     }
   });
   Direction d;
@@ -85,11 +113,8 @@ Direction measure(const SurfaceSamples& samples, const Mesh& from, const std::ve
     if (i < samples.area_count) d.sum_squares += distance[i] * distance[i];
   }
   d.count = samples.area_count;
-  if (colors) {
-    double sum = 0;
-    for (double e : delta_e) sum += e;
-    d.mean_delta_e = sum / static_cast<double>(delta_e.size());
-  }
+  if (colors) d.mean_delta_e = mean(delta_e);
+  if (!scalar_difference.empty()) d.mean_scalar_difference = mean(scalar_difference);
   return d;
 }
 
@@ -140,8 +165,12 @@ Expected<EvalResult> evaluate(const Mesh& a, const Mesh& b, const EvalOptions& o
   // Different streams for the two meshes (the constant is 2^64 / golden ratio).
   const SurfaceSamples samples_a = sample_surface(a, options.samples, options.seed);
   const SurfaceSamples samples_b = sample_surface(b, options.samples, options.seed ^ 0x9E3779B97F4A7C15ull);
-  const Direction fwd = measure(samples_a, a, ca, **scene_b, cb);
-  const Direction bwd = measure(samples_b, b, cb, **scene_a, ca);
+  const VertexAttribute* scalar_a = options.scalar.empty() ? nullptr : a.find_attribute(options.scalar);
+  const VertexAttribute* scalar_b = options.scalar.empty() ? nullptr : b.find_attribute(options.scalar);
+  const Direction fwd = measure(samples_a, a, {ca, scalar_a ? &scalar_a->values : nullptr}, **scene_b,
+                                {cb, scalar_b ? &scalar_b->values : nullptr});
+  const Direction bwd = measure(samples_b, b, {cb, scalar_b ? &scalar_b->values : nullptr}, **scene_a,
+                                {ca, scalar_a ? &scalar_a->values : nullptr});
   SALIENT_RETURN_IF_ERROR((*device)->take_error("measuring distances"));
 
   const double inv = 1.0 / r.diagonal;
@@ -161,6 +190,17 @@ Expected<EvalResult> evaluate(const Mesh& a, const Mesh& b, const EvalOptions& o
     r.color_dE =
         (fwd.mean_delta_e * static_cast<double>(fwd.count) + bwd.mean_delta_e * static_cast<double>(bwd.count)) /
         static_cast<double>(fwd.count + bwd.count);
+  }
+  if (scalar_a && scalar_b) {
+    // Relative to the original's range, so fields of any unit compare; 0 for a constant field
+    // reproduced exactly, +inf for a constant one that was not.
+    const auto [lo, hi] = std::minmax_element(scalar_a->values.begin(), scalar_a->values.end());
+    const double mean_difference = (fwd.mean_scalar_difference * static_cast<double>(fwd.count) +
+                                    bwd.mean_scalar_difference * static_cast<double>(bwd.count)) /
+                                   static_cast<double>(fwd.count + bwd.count);
+    const double range = *hi - *lo;
+    r.scalar_err = range > 0 ? mean_difference / range
+                   : mean_difference > 0 ? std::numeric_limits<double>::infinity() : 0.0;
   }
 
   if (options.views > 0 && (*scene_a)->has_triangles() && (*scene_b)->has_triangles()) {

@@ -22,6 +22,7 @@ constexpr Color kBlack{0, 0, 0};
 constexpr Color kGridGrey{225, 225, 225};
 constexpr Color kAxisGrey{90, 90, 90};
 constexpr Color kDracoRed{200, 30, 30};
+constexpr double kReferenceDash = 5;  // the references' lines: dashes shorter than Draco's 6
 // One colour per split mode (matplotlib's first "tab10" colours, chosen for contrast).
 constexpr Color kSeriesColors[] = {{31, 119, 180}, {255, 127, 14}, {44, 160, 44}, {148, 103, 189}};
 
@@ -30,6 +31,7 @@ double metric_value(const RdPoint& p, RdMetric m) {
     case RdMetric::kHausdorff: return p.hausdorff;
     case RdMetric::kColorDeltaE: return p.color_dE;
     case RdMetric::kSsim: return p.ssim;
+    case RdMetric::kScalarError: return p.scalar_err;
   }
   return std::numeric_limits<double>::quiet_NaN();
 }
@@ -90,11 +92,20 @@ std::vector<Tick> log_ticks(const Axis& a) {
   return ticks;
 }
 
+Color series_color(size_t split_index) { return kSeriesColors[split_index % std::size(kSeriesColors)]; }
+
+// A split mode's marker; hollow (a white core) for its references.
+void series_marker(Canvas& c, double x, double y, size_t split_index, bool reference) {
+  c.marker(x, y, static_cast<int>(split_index), 5, series_color(split_index));
+  if (reference) c.marker(x, y, static_cast<int>(split_index), 2.5, kWhite);
+}
+
 const char* metric_title(RdMetric m) {
   switch (m) {
     case RdMetric::kHausdorff: return "Hausdorff distance / bounding-box diagonal";
     case RdMetric::kColorDeltaE: return "mean colour error (CIE76 dE)";
     case RdMetric::kSsim: return "SSIM of 10 rendered views";
+    case RdMetric::kScalarError: return "scalar error / range";
   }
   return "";
 }
@@ -110,17 +121,24 @@ RgbImage rd_plot(const RdResult& result, RdMetric metric) {
   const std::string xlabel = "rate (bits per vertex of the full mesh)";
   c.text((left + right - Canvas::text_width(xlabel, 2)) / 2.0, bottom + 40, xlabel, 2, kBlack);
 
-  // Series: one per split mode, points in order of rate.
+  // Series: one per split mode, then one per split mode's references (drawn at the rate of the
+  // level each matches), points in order of rate.
   struct Series {
     std::string name;
+    size_t split_index;  // colour and marker
+    bool reference;      // dashed, hollow markers
     std::vector<std::pair<double, double>> xy;
   };
   std::vector<Series> series;
   double xmax = 0, ymin = std::numeric_limits<double>::infinity(), ymax = -ymin;
   bool all_positive = true;
-  for (SplitMode s : result.splits) {
-    Series se{split_mode_name(s), {}};
-    for (const RdPoint& p : result.points) {
+  for (size_t index = 0; index < 2 * result.splits.size(); ++index) {
+    const size_t split_index = index % result.splits.size();
+    const bool reference = index >= result.splits.size();
+    const SplitMode s = result.splits[split_index];
+    const std::string name = split_mode_name(s);
+    Series se{reference ? "simplified to " + name + "'s count" : name, split_index, reference, {}};
+    for (const RdPoint& p : reference ? result.references : result.points) {
       if (p.split != s) continue;
       const double x = point_bpv(result, p), y = metric_value(p, metric);
       xmax = std::max(xmax, x);
@@ -130,7 +148,7 @@ RgbImage rd_plot(const RdResult& result, RdMetric metric) {
       all_positive = all_positive && y > 0;
     }
     std::sort(se.xy.begin(), se.xy.end());
-    series.push_back(std::move(se));
+    if (!reference || !se.xy.empty()) series.push_back(std::move(se));
   }
   if (result.draco) xmax = std::max(xmax, result.draco->bpv);
 
@@ -149,7 +167,9 @@ RgbImage rd_plot(const RdResult& result, RdMetric metric) {
 
   const bool have_data = std::isfinite(ymin);
   if (!have_data) {
-    const std::string msg = metric == RdMetric::kColorDeltaE ? "no colours: nothing to plot" : "no data to plot";
+    const std::string msg = metric == RdMetric::kColorDeltaE   ? "no colours: nothing to plot"
+                            : metric == RdMetric::kScalarError ? "no scalar: nothing to plot"
+                                                               : "no data to plot";
     c.text((left + right - Canvas::text_width(msg, 2)) / 2.0, (top + bottom) / 2.0, msg, 2, kAxisGrey);
   }
 
@@ -191,12 +211,12 @@ RgbImage rd_plot(const RdResult& result, RdMetric metric) {
     c.line(x, top, x, bottom, 2, kDracoRed, 6);
   }
   if (have_data) {
-    for (size_t s = 0; s < series.size(); ++s) {
-      const Color col = kSeriesColors[s % std::size(kSeriesColors)];
-      const auto& xy = series[s].xy;
+    for (const Series& se : series) {
+      const auto& xy = se.xy;
       for (size_t i = 1; i < xy.size(); ++i)
-        c.line(px(xy[i - 1].first), py(xy[i - 1].second), px(xy[i].first), py(xy[i].second), 2.5, col);
-      for (const auto& [x, y] : xy) c.marker(px(x), py(y), static_cast<int>(s), 5, col);
+        c.line(px(xy[i - 1].first), py(xy[i - 1].second), px(xy[i].first), py(xy[i].second), 2.5,
+               series_color(se.split_index), se.reference ? kReferenceDash : 0);
+      for (const auto& [x, y] : xy) series_marker(c, px(x), py(y), se.split_index, se.reference);
     }
   }
 
@@ -242,9 +262,9 @@ RgbImage rd_plot(const RdResult& result, RdMetric metric) {
   for (size_t i = 0; i < entries.size(); ++i) {
     const double y = ly + 5 + row * (i + 0.5);
     if (i < legend_series) {
-      const Color col = kSeriesColors[i % std::size(kSeriesColors)];
-      c.line(lx + 8, y, lx + 32, y, 2.5, col);
-      c.marker(lx + 20, y, static_cast<int>(i), 5, col);
+      const Series& se = series[i];
+      c.line(lx + 8, y, lx + 32, y, 2.5, series_color(se.split_index), se.reference ? kReferenceDash : 0);
+      series_marker(c, lx + 20, y, se.split_index, se.reference);
     } else {
       c.line(lx + 8, y, lx + 32, y, 2, kDracoRed, 6);
     }
@@ -255,7 +275,9 @@ RgbImage rd_plot(const RdResult& result, RdMetric metric) {
 
 RgbImage rd_side_by_side(const RdResult& result, size_t rate) {
   const int size = result.original_picture.width;
-  const int panels = 1 + static_cast<int>(result.splits.size());
+  // The reference matching the first split mode's level at this rate, when there is one.
+  const RdPoint* reference = rate < result.rates.size() && rate < result.references.size() ? &result.references[rate] : nullptr;
+  const int panels = 1 + static_cast<int>(result.splits.size()) + (reference ? 1 : 0);
   Canvas c(panels * size + (panels - 1) * kRdPictureGap, kRdCaptionHeight + size, {40, 40, 40});
   auto panel = [&](int i, const RgbImage& img, const std::string& line1, const std::string& line2) {
     const int x = i * (size + kRdPictureGap);
@@ -274,6 +296,9 @@ RgbImage rd_side_by_side(const RdResult& result, size_t rate) {
     panel(static_cast<int>(s) + 1, p.picture, fmt::format("{}, {}", split_mode_name(p.split), what),
           fmt::format("{} v, {} f", p.vertices, p.faces));
   }
+  if (reference)
+    panel(panels - 1, reference->picture, "simplified (meshopt)",
+          fmt::format("{} v, {} f", reference->vertices, reference->faces));
   return c.take();
 }
 

@@ -15,7 +15,6 @@
 namespace salient {
 namespace {
 
-
 std::string csv_number(double v) {
   if (std::isnan(v)) return "";
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
@@ -29,12 +28,14 @@ double bpv_of(const RdResult& r, uint64_t bytes) {
 }  // namespace
 
 std::string rd_csv(const RdResult& result) {
-  std::string s = "split,rate_bpv,bytes,vertices,faces,hausdorff,rms,color_dE,psnr,ssim\n";
-  for (const RdPoint& p : result.points) {
-    s += fmt::format("{},{},{},{},{},{},{},{},{},{}\n", split_mode_name(p.split), rd_rate_label(p), p.bytes,
-                     p.vertices, p.faces, csv_number(p.hausdorff), csv_number(p.rms), csv_number(p.color_dE),
-                     csv_number(p.psnr), csv_number(p.ssim));
-  }
+  std::string s = "split,rate_bpv,bytes,vertices,faces,hausdorff,rms,color_dE,psnr,ssim,scalar_err,reference_of\n";
+  for (const std::vector<RdPoint>* rows : {&result.points, &result.references})
+    for (const RdPoint& p : *rows) {
+      s += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}\n", p.reference ? "simplified" : split_mode_name(p.split),
+                       rd_rate_label(p), p.bytes, p.vertices, p.faces, csv_number(p.hausdorff), csv_number(p.rms),
+                       csv_number(p.color_dE), csv_number(p.psnr), csv_number(p.ssim), csv_number(p.scalar_err),
+                       p.reference ? split_mode_name(p.split) : "");
+    }
   return s;
 }
 
@@ -52,10 +53,15 @@ std::string rd_json(const RdResult& result) {
                        {"bpv", bpv_of(result, result.stream_bytes[s])}});
   }
   j["streams"] = streams;
-  nlohmann::ordered_json points = nlohmann::ordered_json::array();
-  for (const RdPoint& p : result.points) {
+  auto point_json = [&](const RdPoint& p) {
     nlohmann::ordered_json o = nlohmann::ordered_json::object();
-    o["split"] = split_mode_name(p.split);
+    if (p.reference) {
+      o["split"] = "simplified";
+      o["reference_of"] = split_mode_name(p.split);
+      o["target_vertices"] = p.target_vertices;
+    } else {
+      o["split"] = split_mode_name(p.split);
+    }
     if (p.full) {
       o["rate_bpv"] = "full";
     } else {
@@ -70,9 +76,16 @@ std::string rd_json(const RdResult& result) {
     o["color_dE"] = number_or_null(p.color_dE);
     o["psnr"] = number_or_null(p.psnr);
     o["ssim"] = number_or_null(p.ssim);
-    points.push_back(std::move(o));
-  }
+    o["scalar_err"] = number_or_null(p.scalar_err);
+    return o;
+  };
+  j["scalar"] = result.scalar.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(result.scalar);
+  nlohmann::ordered_json points = nlohmann::ordered_json::array();
+  for (const RdPoint& p : result.points) points.push_back(point_json(p));
   j["points"] = points;
+  nlohmann::ordered_json references = nlohmann::ordered_json::array();
+  for (const RdPoint& p : result.references) references.push_back(point_json(p));
+  j["references"] = references;
   if (result.draco) {
     j["draco"] = {{"bytes", result.draco->bytes},
                   {"bpv", result.draco->bpv},
@@ -100,6 +113,8 @@ Status write_rd_report(const RdResult& result, const std::string& dir) {
   SALIENT_RETURN_IF_ERROR(add_png("rd_hausdorff.png", rd_plot(result, RdMetric::kHausdorff)));
   SALIENT_RETURN_IF_ERROR(add_png("rd_color_dE.png", rd_plot(result, RdMetric::kColorDeltaE)));
   SALIENT_RETURN_IF_ERROR(add_png("rd_ssim.png", rd_plot(result, RdMetric::kSsim)));
+  if (!result.scalar.empty())
+    SALIENT_RETURN_IF_ERROR(add_png("rd_scalar_err.png", rd_plot(result, RdMetric::kScalarError)));
   for (size_t r = 0; r <= result.rates.size() && r < result.points.size(); ++r) {
     const std::string label = rd_rate_label(result.points[r]);
     SALIENT_RETURN_IF_ERROR(add_png(fmt::format("side_by_side_{}.png", label), rd_side_by_side(result, r)));

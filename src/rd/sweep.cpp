@@ -1,12 +1,14 @@
 // rd_sweep(): one encode per split mode, one decode and one evaluation per rate.
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <set>
 #include <span>
 
 #include <fmt/format.h>
 
 #include "metrics/render.h"
+#include "rd/reference.h"
 #include "salient/decoder.h"
 #include "salient/encoder.h"
 #include "salient/rd.h"
@@ -33,6 +35,29 @@ Status RdOptions::validate() const {
 
 std::string rd_rate_label(const RdPoint& point) { return point.full ? "full" : fmt::format("{}", point.rate_bpv); }
 
+namespace {
+
+// Fills p's counts, metrics and picture: `level` against the input, as evaluate() measures it.
+Status measure(const Mesh& input, const Mesh& level, const EvalOptions& eval, const RdOptions& options, RdPoint& p) {
+  p.vertices = level.vertex_count();
+  p.faces = level.triangles.size();
+  Expected<EvalResult> e = evaluate(input, level, eval);
+  if (!e) return e.status();
+  p.hausdorff = e->hausdorff;
+  p.rms = e->rms;
+  p.color_dE = e->color_dE;
+  p.psnr = e->psnr;
+  p.ssim = e->ssim;
+  p.scalar_err = e->scalar_err;
+  Expected<RgbImage> picture =
+      metrics::render_mesh_view(level, input, options.picture_view, options.picture_size, eval.render_colors);
+  if (!picture) return picture.status();
+  p.picture = std::move(*picture);
+  return Status::ok();
+}
+
+}  // namespace
+
 Expected<RdResult> rd_sweep(const Mesh& mesh, const RdOptions& options) {
   SALIENT_RETURN_IF_ERROR(options.validate());
   RdResult result;
@@ -43,10 +68,13 @@ Expected<RdResult> rd_sweep(const Mesh& mesh, const RdOptions& options) {
   result.triangle_count = mesh.triangles.size();
   result.params = options.params;
   result.params.split = options.splits.front();
+  result.scalar = options.eval.scalar;
+  const bool references = options.reference && !mesh.triangles.empty();
 
   EvalOptions eval = options.eval;
   eval.keep_images = false;
-  const size_t total = options.splits.size() * (result.rates.size() + 2);  // encode, rates, full
+  // Per split: the encode, each rate and the full stream, and each rate's reference.
+  const size_t total = options.splits.size() * (result.rates.size() * (references ? 2 : 1) + 2);
   size_t done = 0;
   auto step = [&](const std::string& what) {
     ++done;
@@ -57,6 +85,8 @@ Expected<RdResult> rd_sweep(const Mesh& mesh, const RdOptions& options) {
       metrics::render_mesh_view(mesh, mesh, options.picture_view, options.picture_size, eval.render_colors);
   if (!original) return original.status();
   result.original_picture = std::move(*original);
+  // Levels of equal vertex count (often middle and data at a low rate) share one reference.
+  std::map<uint64_t, RdPoint> reference_of_count;
 
   for (SplitMode split : options.splits) {
     StreamParams params = options.params;
@@ -90,22 +120,29 @@ Expected<RdResult> rd_sweep(const Mesh& mesh, const RdOptions& options) {
       decode_options.max_bytes = p.bytes;
       Expected<DecodeResult> decoded = decode(stream, decode_options);
       if (!decoded) return decoded.status();
-      p.vertices = decoded->mesh.vertex_count();
-      p.faces = decoded->mesh.triangles.size();
-      Expected<EvalResult> e = evaluate(mesh, decoded->mesh, eval);
-      if (!e) return e.status();
-      p.hausdorff = e->hausdorff;
-      p.rms = e->rms;
-      p.color_dE = e->color_dE;
-      p.psnr = e->psnr;
-      p.ssim = e->ssim;
-      Expected<RgbImage> picture = metrics::render_mesh_view(decoded->mesh, mesh, options.picture_view,
-                                                             options.picture_size, eval.render_colors);
-      if (!picture) return picture.status();
-      p.picture = std::move(*picture);
+      SALIENT_RETURN_IF_ERROR(measure(mesh, decoded->mesh, eval, options, p));
       result.points.push_back(std::move(p));
       const RdPoint& last = result.points.back();
       step(fmt::format("{}: {}", split_mode_name(split), last.full ? "full" : rd_rate_label(last) + " bpv"));
+      if (!references || last.full) continue;
+
+      auto cached = reference_of_count.find(last.vertices);
+      if (cached == reference_of_count.end()) {
+        // A level of fewer than 3 vertices (the header alone) has no triangle to simplify to.
+        Expected<rd::SimplifiedMesh> simplified = rd::simplify_to_vertex_count(mesh, std::max<uint64_t>(last.vertices, 3));
+        if (!simplified) return simplified.status();
+        RdPoint r;
+        SALIENT_RETURN_IF_ERROR(measure(mesh, simplified->mesh, eval, options, r));
+        cached = reference_of_count.emplace(last.vertices, std::move(r)).first;
+      }
+      RdPoint r = cached->second;
+      r.reference = true;
+      r.split = split;
+      r.rate_bpv = last.rate_bpv;
+      r.bytes = last.bytes;
+      r.target_vertices = last.vertices;
+      result.references.push_back(std::move(r));
+      step(fmt::format("{}: {} bpv reference", split_mode_name(split), rd_rate_label(last)));
     }
   }
   return result;

@@ -570,9 +570,13 @@ Status run_rd(const RdArgs& args) {
   Expected<std::vector<DriveTerm>> drive = parse_drive(args.drive);
   if (!drive) return drive.status();
   options.encoder.drive = std::move(*drive);
+  // A scalar that drives the cut is also measured: its error per level (scalar_err).
+  for (const DriveTerm& term : options.encoder.drive)
+    if (term.kind == DriveTerm::Kind::kScalar && options.eval.scalar.empty()) options.eval.scalar = term.name;
   options.encoder.saliency_threshold = args.threshold;
   SALIENT_RETURN_IF_ERROR(options.encoder.validate());
   options.eval.samples = args.samples;
+  options.reference = !args.no_reference;
   SALIENT_RETURN_IF_ERROR(options.validate());
 
   Expected<Mesh> mesh = read_input_mesh(args.input, args.quiet);

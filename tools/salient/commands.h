@@ -94,6 +94,7 @@ struct RdArgs {
   double threshold = 2.0;                            // --threshold
   uint64_t samples = EvalOptions().samples;          // --samples: area samples per surface
   bool no_draco = false;                             // --no-draco: skip draco_encoder
+  bool no_reference = false;                         // --no-reference: no simplifier reference line
   bool quiet = false;                                // no progress bar, no summary
 };
 

@@ -203,6 +203,8 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(uint64_t{1}, uint64_t{1000000000}))
       ->capture_default_str();
   rd->add_flag("--no-draco", rda.no_draco, "Do not run draco_encoder for a reference size");
+  rd->add_flag("--no-reference", rda.no_reference,
+               "Do not simplify the input (meshopt_simplify) to each level's vertex count as a reference");
   rd->add_flag("-q,--quiet", rda.quiet, "Print errors only (no progress bar)");
 
   std::vector<std::string> args = draco_style_to_long(argc, argv);
