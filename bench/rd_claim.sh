@@ -1,11 +1,18 @@
 #!/usr/bin/env bash
-# The paper's claim, measured (issue 4, item 6): middle against data-driven cuts on the shared
-# coloured meshes at 2, 3, 4 and 6 bits per vertex, with `salient rd`.
+# Levels of detail against their targets (issue 10, item 6; issue 4, item 6 before it): middle
+# against data-driven cuts on the shared coloured meshes at 2, 3, 4 and 6 bits per vertex with
+# `salient rd --qp 10` (the setting of the Lee–Lavoué–Dupont comparison), each level beside the
+# simplifier's reference at its vertex count, and a generated scalar field (heat on horse.off,
+# bench/heat_field.cpp) driven by `--drive scalar:temperature` against middle cuts at 1–4 bpv.
 #
 #   bash bench/rd_claim.sh [MESH_DIR]
 #
-# Writes out/bench/rd/<mesh>/ (rd.csv, rd.json, plots, side-by-side pictures) and a summary
-# table; with PUBLISH=1 also copies the table and the plots into docs/results/ for RESULTS.md.
+# Writes out/bench/rd/<mesh>/ (rd.csv, rd.json, plots, side-by-side pictures) and the report
+# out/bench/rd/rd_claim.md; with PUBLISH=1 also copies the report, each mesh's rd.csv, plots and
+# side-by-side pictures at 2 and 4 bpv into docs/results/ for docs/RESULTS.md §4. Not run in CI:
+# about 3 minutes on 2 shared cores (173 s measured; frag_115, 64k vertices, takes a third of it),
+# each level's reference doubling the measuring of the sweep. Environment: RATES,
+# HEAT_RATES, QP, RD_ARGS (more `salient rd` flags), OUT, SALIENT, HEAT_FIELD.
 set -euo pipefail
 # shellcheck source-path=SCRIPTDIR source=common.sh
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
@@ -14,73 +21,58 @@ cd "$ROOT"
 MESH_DIR=${1:-${MESH_DIR:-../shared/data/meshes}}
 OUT=${OUT:-out/bench/rd}
 RATES=${RATES:-2,3,4,6}
-MODELS=(monkey2.obj frag_115.ply color.ply swirl_colorgradient.off colored_airplane.ply)
+HEAT_RATES=${HEAT_RATES:-1,2,3,4}
+QP=${QP:-10}
+HEAT_FIELD=${HEAT_FIELD:-$ROOT/build/bench/heat_field}
+MODELS=(swirl_colorgradient.off monkey2.obj colored_airplane.ply frag_115.ply color.ply)
+HEAT_BASE=horse.off
 [ -d "$MESH_DIR" ] || die "no mesh folder $MESH_DIR"
+need_tools
+[ -x "$HEAT_FIELD" ] || die "no heat_field at $HEAT_FIELD (cmake --build build --target heat_field)"
 mkdir -p "$OUT"
+start=$(date +%s)
 
+meshes=()
 for name in "${MODELS[@]}"; do
   [ -f "$MESH_DIR/$name" ] || { echo "skip $name: not in $MESH_DIR" >&2; continue; }
   echo "rd: $name" >&2
   # shellcheck disable=SC2086  # RD_ARGS is meant to split
-  "$SALIENT" rd "$MESH_DIR/$name" --split middle,data --rates "$RATES" -o "$OUT/${name%.*}" --quiet ${RD_ARGS:-}
+  "$SALIENT" rd "$MESH_DIR/$name" --qp "$QP" --split middle,data --drive color --rates "$RATES" \
+    -o "$OUT/${name%.*}" --quiet ${RD_ARGS:-}
+  meshes+=("${name%.*}")
 done
+heat=
+if [ -f "$MESH_DIR/$HEAT_BASE" ]; then
+  heat=heat_${HEAT_BASE%.*}
+  echo "rd: $heat (temperature from bench/heat_field on $HEAT_BASE)" >&2
+  mkdir -p "$OUT/$heat"
+  "$HEAT_FIELD" "$MESH_DIR/$HEAT_BASE" "$OUT/$heat/input.ply"
+  # shellcheck disable=SC2086
+  "$SALIENT" rd "$OUT/$heat/input.ply" --qp "$QP" --split middle,data --drive scalar:temperature \
+    --rates "$HEAT_RATES" -o "$OUT/$heat" --quiet ${RD_ARGS:-}
+else
+  echo "skip the heat field: no $HEAT_BASE in $MESH_DIR" >&2
+fi
+seconds=$(($(date +%s) - start))
 
+csvs=()
+for m in "${meshes[@]}"; do csvs+=("$OUT/$m/rd.csv"); done
+[ -n "$heat" ] && csvs+=("$OUT/$heat/rd.csv")
+[ "${#csvs[@]}" -gt 0 ] || die "no mesh measured"
 table=$OUT/rd_claim.md
-# One row per (mesh, rate) with both modes side by side, then the claim's three figures.
-awk -F, -v models="${MODELS[*]}" -v out="$OUT" '
-  BEGIN {
-    n = split(models, m, " ")
-    printf "| mesh | bpv | ΔE middle | ΔE data | SSIM middle | SSIM data | Hausdorff middle | Hausdorff data |\n"
-    printf "|---|---:|---:|---:|---:|---:|---:|---:|\n"
-    for (i = 1; i <= n; i++) {
-      base = m[i]; sub(/\.[a-z]+$/, "", base)
-      file = out "/" base "/rd.csv"
-      if ((getline line < file) <= 0) continue
-      while ((getline line < file) > 0) {
-        split(line, f, ",")
-        if (f[2] == "full") continue
-        key = base SUBSEP f[2]
-        if (f[1] == "middle") { dm[key] = f[8]; sm[key] = f[10]; hm[key] = f[6] }
-        else { dd[key] = f[8]; sd[key] = f[10]; hd[key] = f[6]; order[++rows] = key }
-      }
-      close(file)
-    }
-    for (r = 1; r <= rows; r++) {
-      key = order[r]; split(key, k, SUBSEP)
-      printf "| %s | %s | %.2f | %.2f | %.3f | %.3f | %.4f | %.4f |\n", k[1], k[2], dm[key], dd[key], sm[key], sd[key], hm[key], hd[key]
-      if (dd[key] < dm[key]) better++
-      ssim_m += sm[key]; ssim_d += sd[key]
-      if (hm[key] > 0) { ratio += hd[key] / hm[key]; nr++ }
-    }
-    if (rows > 0) {
-      printf "\nColour error lower with data-driven cuts in %d of %d (mesh, rate) cases (%.0f%%; target 70%%).\n", better, rows, 100 * better / rows
-      printf "Mean SSIM: middle %.3f, data %.3f (target: data higher).\n", ssim_m / rows, ssim_d / rows
-      printf "Mean Hausdorff ratio data / middle: %.2f (target: at most 1.5).\n", ratio / nr
-    }
-  }' >"$table"
-
-# Lossless sizes of both modes, from the "full" rows.
-{
-  echo
-  echo "| mesh | lossless bytes middle | lossless bytes data | data / middle |"
-  echo "|---|---:|---:|---:|"
-  for name in "${MODELS[@]}"; do
-    csv=$OUT/${name%.*}/rd.csv
-    [ -f "$csv" ] || continue
-    awk -F, -v mesh="${name%.*}" '$2 == "full" { b[$1] = $3 }
-      END { printf "| %s | %d | %d | %.3f |\n", mesh, b["middle"], b["data"], b["data"] / b["middle"] }' "$csv"
-  done
-} >>"$table"
+awk -F, -v meshes="${meshes[*]}" -v heat="$heat" -v qp="$QP" -v rates="$RATES" -v heat_rates="$HEAT_RATES" \
+  -v seconds="$seconds" -f bench/rd_claim_report.awk "${csvs[@]}" >"$table"
 cat "$table"
 
 if [ "${PUBLISH:-0}" = 1 ]; then
   mkdir -p docs/results
   cp "$table" docs/results/rd_claim.md
-  for name in "${MODELS[@]}"; do
-    base=${name%.*}
-    [ -d "$OUT/$base" ] || continue
+  for base in "${meshes[@]}" $heat; do
     mkdir -p "docs/results/$base"
-    cp "$OUT/$base"/rd.csv "$OUT/$base"/rd_*.png "$OUT/$base"/side_by_side_4.png "docs/results/$base/"
+    cp "$OUT/$base"/rd.csv "$OUT/$base"/rd_*.png "docs/results/$base/"
+    for f in "$OUT/$base"/side_by_side_4.png "$OUT/$base"/side_by_side_2.png; do
+      [ -f "$f" ] && cp "$f" "docs/results/$base/"
+    done
   done
   echo "(published to docs/results/)"
 fi
