@@ -46,7 +46,7 @@ END {
 
   printf "`salient rd MESH --qp %s --split middle,data --drive color --rates %s` on %d coloured meshes", qp, rates, n_mesh
   if (heat != "") printf "; the heat field (`bench/heat_field` on horse.off) with `--drive scalar:temperature --rates %s`", heat_rates
-  printf "; %d s in all (`bash bench/rd_claim.sh`). The reference (\"ref\") is the input simplified by `meshopt_simplify` to the vertex count of each level (a subset of its vertices, at their unquantised positions, with their own colours), measured the same way.\n\n", seconds
+  printf "; %d s in all (`bash bench/rd_claim.sh`). The reference (\"ref\") is the input simplified by `meshopt_simplify` to the vertex count of each level (a subset of its vertices with their own colours, at their cells' centres on the stream's --qp grid as the full decode places them), measured the same way.\n\n", seconds
 
   # --- the targets
   rises_mesh["middle"] = rises_mesh["data"] = 0

@@ -28,8 +28,10 @@ struct RdOptions {
   int picture_size = 256;  // width = height of each panel of the side-by-side pictures
   int picture_view = 6;    // which view of EvalOptions (6: the diagonal (1,1,1))
   /// The reference line (issue 10): each decoded level below the full stream is matched by the
-  /// input simplified to as many vertices by meshoptimizer's meshopt_simplify, measured the same
-  /// way. Needs triangles; a point cloud gets none.
+  /// input simplified to as many vertices by meshoptimizer's meshopt_simplify, its positions
+  /// moved to their cells' centres on the stream's grid (as the full decode places them) and
+  /// its vertices keeping their own attributes, measured the same way. Needs triangles; a point
+  /// cloud gets none.
   bool reference = true;
   /// Called after each step (an encode or a measured level): steps done, steps in all, and
   /// what was just done. May be empty.

@@ -56,6 +56,20 @@ Status measure(const Mesh& input, const Mesh& level, const EvalOptions& eval, co
   return Status::ok();
 }
 
+// Moves each vertex to the centre of its cell of the stream's position grid, as the encoder
+// quantizes and the decoder places the full mesh's vertices (docs/FORMAT.md, header: origin,
+// cube_size, position_bits). The reference then differs from a level only in which vertices
+// it keeps and how it joins them: unquantized, its SSIM gap would include the grid's own
+// error, which no level can close (swirl at --qp 10: the full stream's SSIM is 0.966).
+void snap_to_stream_grid(Mesh& m, const StreamHeader& h) {
+  const double cells = std::ldexp(1.0, h.params.position_bits), step = h.cube_size / cells;
+  for (Position& p : m.positions)
+    for (int a = 0; a < 3; ++a) {
+      const double q = std::clamp(std::floor((p[a] - h.origin[a]) / step), 0.0, cells - 1);
+      p[a] = h.origin[a] + (q + 0.5) * step;
+    }
+}
+
 }  // namespace
 
 Expected<RdResult> rd_sweep(const Mesh& mesh, const RdOptions& options) {
@@ -131,6 +145,7 @@ Expected<RdResult> rd_sweep(const Mesh& mesh, const RdOptions& options) {
         // A level of fewer than 3 vertices (the header alone) has no triangle to simplify to.
         Expected<rd::SimplifiedMesh> simplified = rd::simplify_to_vertex_count(mesh, std::max<uint64_t>(last.vertices, 3));
         if (!simplified) return simplified.status();
+        snap_to_stream_grid(simplified->mesh, *header);
         RdPoint r;
         SALIENT_RETURN_IF_ERROR(measure(mesh, simplified->mesh, eval, options, r));
         cached = reference_of_count.emplace(last.vertices, std::move(r)).first;
