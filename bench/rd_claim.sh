@@ -10,7 +10,7 @@
 # Writes out/bench/rd/<mesh>/ (rd.csv, rd.json, plots, side-by-side pictures) and the report
 # out/bench/rd/rd_claim.md; with PUBLISH=1 also copies the report, each mesh's rd.csv, plots and
 # side-by-side pictures at 2 and 4 bpv into docs/results/ for docs/RESULTS.md §4. Not run in CI:
-# about 3 minutes on 2 shared cores (173 s measured; frag_115, 64k vertices, takes a third of it),
+# 3 to 4 minutes on 2 shared cores (173 and 224 s measured; frag_115, 64k vertices, a third),
 # each level's reference doubling the measuring of the sweep. Environment: RATES,
 # HEAT_RATES, QP, RD_ARGS (more `salient rd` flags), OUT, SALIENT, HEAT_FIELD.
 set -euo pipefail
@@ -70,6 +70,7 @@ if [ "${PUBLISH:-0}" = 1 ]; then
   for base in "${meshes[@]}" $heat; do
     mkdir -p "docs/results/$base"
     cp "$OUT/$base"/rd.csv "$OUT/$base"/rd_*.png "docs/results/$base/"
+    [ "$base" = "$heat" ] && rm -f "docs/results/$base/rd_color_dE.png"  # "no colours: nothing to plot"
     for f in "$OUT/$base"/side_by_side_4.png "$OUT/$base"/side_by_side_2.png; do
       [ -f "$f" ] && cp "$f" "docs/results/$base/"
     done
