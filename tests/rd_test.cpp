@@ -24,6 +24,7 @@
 #include "salient/encoder.h"
 #include "salient/metrics.h"
 #include "salient/rd.h"
+#include "salient/io.h"
 #include "salient/samples.h"
 
 namespace salient {
@@ -319,6 +320,22 @@ TEST(RdReferenceTest, KeepsOriginalVerticesWithTheirProperties) {
       EXPECT_EQ(out.attributes[a].values[k], in.attributes[a].values[it->second]) << in.attributes[a].name;
     }
   }
+}
+
+TEST(RdReferenceTest, WhereEdgeCollapseStallsTheSloppySimplifierComesNearer) {
+  // color.ply (a painted scan, 3,017 vertices): meshopt_simplify stops well above 30 vertices,
+  // as it does at the 33 of color.ply's 2 bpv level in RESULTS §4.
+  const std::string path = std::string(SALIENT_SHARED_MESHES) + "/color.ply";
+  if (!fs::exists(path)) GTEST_SKIP() << path << " absent";
+  Expected<Mesh> scan = read_mesh(path);
+  ASSERT_TRUE(scan) << scan.status().to_string();
+  Expected<rd::SimplifiedMesh> s = rd::simplify_to_vertex_count(*scan, 30);
+  ASSERT_TRUE(s) << s.status().to_string();
+  EXPECT_TRUE(s->sloppy);
+  EXPECT_LE(s->mesh.vertex_count(), 36u) << "within a few vertices of the target";
+  EXPECT_GE(s->mesh.vertex_count(), 24u);
+  for (size_t k = 0; k < s->mesh.vertex_count(); ++k)
+    ASSERT_EQ(s->mesh.positions[k], scan->positions[s->original_vertex[k]]) << "still the scan's own vertices";
 }
 
 TEST(RdReferenceTest, RejectsWhatItCannotSimplify) {
