@@ -186,6 +186,9 @@ for f in rd.json rd_hausdorff.png rd_color_dE.png rd_ssim.png side_by_side_1.png
   side_by_side_full.png; do
   expect "rd wrote $f" test -s "$WORK/rd/$f"
 done
+run rd_no_reference rd "$WORK/painted.ply" -o "$WORK/rd_noref" --rates 2 --samples 2000 --no-draco --no-reference --quiet
+expect "rd --no-reference: no simplified rows" test "$(cut -d, -f1 "$WORK/rd_noref/rd.csv" 2>/dev/null | tr '\n' ' ')" = \
+  "split middle middle "
 
 echo "$((checks - failures)) of $checks checks passed"
 if [ "$failures" -ne 0 ]; then

@@ -276,7 +276,8 @@ RgbImage rd_plot(const RdResult& result, RdMetric metric) {
 RgbImage rd_side_by_side(const RdResult& result, size_t rate) {
   const int size = result.original_picture.width;
   // The reference matching the first split mode's level at this rate, when there is one.
-  const RdPoint* reference = rate < result.rates.size() && rate < result.references.size() ? &result.references[rate] : nullptr;
+  const RdPoint* reference =
+      rate < result.rates.size() && rate < result.references.size() ? &result.references[rate] : nullptr;
   const int panels = 1 + static_cast<int>(result.splits.size()) + (reference ? 1 : 0);
   Canvas c(panels * size + (panels - 1) * kRdPictureGap, kRdCaptionHeight + size, {40, 40, 40});
   auto panel = [&](int i, const RgbImage& img, const std::string& line1, const std::string& line2) {

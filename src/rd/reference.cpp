@@ -25,6 +25,9 @@ struct Attempt {
   size_t vertices = 0;
 };
 
+// Signed distance of a vertex count from the target.
+double miss_of(size_t vertices, size_t target) { return static_cast<double>(vertices) - static_cast<double>(target); }
+
 // How many vertices `indices` use, via meshopt's own remap (first-use order; ~0u for unused).
 size_t used_vertices(const std::vector<uint32_t>& indices, size_t vertex_count, std::vector<uint32_t>& remap) {
   remap.resize(vertex_count);
@@ -52,9 +55,8 @@ Attempt search_vertex_count(const std::vector<uint32_t>& indices, size_t vertex_
     a.vertices = used_vertices(a.indices, vertex_count, remap);
     ++attempts;
     const size_t reached = a.vertices, returned = a.indices.size();
-    const double miss = static_cast<double>(reached) - static_cast<double>(target);
-    if (!best || std::abs(miss) < std::abs(static_cast<double>(best->vertices) - static_cast<double>(target)))
-      best = std::move(a);
+    const double miss = miss_of(reached, target);
+    if (!best || std::abs(miss) < std::abs(miss_of(best->vertices, target))) best = std::move(a);
     if (std::abs(miss) <= tolerance) break;
     if (miss > 0 && static_cast<double>(returned) > 1.05 * static_cast<double>(t) + 3) {
       stalled = true;  // it stopped above the index target: asking for fewer will not help
@@ -62,7 +64,8 @@ Attempt search_vertex_count(const std::vector<uint32_t>& indices, size_t vertex_
     }
     (miss > 0 ? above : below) = static_cast<double>(t);
     if (above - below <= 3) break;
-    index_target = static_cast<double>(t) * static_cast<double>(target) / static_cast<double>(std::max<size_t>(reached, 1));
+    const double scaled = static_cast<double>(t) * static_cast<double>(target);  // vertices ∝ indices
+    index_target = scaled / static_cast<double>(std::max<size_t>(reached, 1));
     if (index_target <= below || index_target >= above) index_target = (below + above) / 2;
   }
   return std::move(*best);
@@ -99,7 +102,8 @@ Expected<SimplifiedMesh> simplify_to_vertex_count(const Mesh& mesh, uint64_t tar
   if (mesh.triangles.empty())
     return Status(StatusCode::kInvalidArgument, "reference: the mesh has no triangles to simplify");
   if (target_vertices < 3)
-    return Status(StatusCode::kInvalidArgument, fmt::format("reference: cannot simplify to {} vertices", target_vertices));
+    return Status(StatusCode::kInvalidArgument,
+                  fmt::format("reference: cannot simplify to {} vertices", target_vertices));
   if (mesh.vertex_count() >= std::numeric_limits<uint32_t>::max())
     return Status(StatusCode::kInvalidArgument, "reference: more than 2^32 - 1 vertices");
 
@@ -113,7 +117,10 @@ Expected<SimplifiedMesh> simplify_to_vertex_count(const Mesh& mesh, uint64_t tar
   // meshoptimizer reads float positions; centred on the bounding box so float keeps precision.
   Position lo = mesh.positions[indices[0]], hi = lo;
   for (uint32_t v : indices)
-    for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], mesh.positions[v][k]), hi[k] = std::max(hi[k], mesh.positions[v][k]);
+    for (int k = 0; k < 3; ++k) {
+      lo[k] = std::min(lo[k], mesh.positions[v][k]);
+      hi[k] = std::max(hi[k], mesh.positions[v][k]);
+    }
   std::vector<float> xyz(mesh.vertex_count() * 3);
   for (size_t v = 0; v < mesh.vertex_count(); ++v)
     for (int k = 0; k < 3; ++k) xyz[v * 3 + k] = static_cast<float>(mesh.positions[v][k] - 0.5 * (lo[k] + hi[k]));
@@ -124,8 +131,8 @@ Expected<SimplifiedMesh> simplify_to_vertex_count(const Mesh& mesh, uint64_t tar
   Attempt a = search_vertex_count(
       indices, n, used, target,
       [&](uint32_t* out, size_t t) {
-        return meshopt_simplify(out, indices.data(), indices.size(), xyz.data(), n, sizeof(float) * 3, t, kNoErrorLimit,
-                                0, nullptr);
+        return meshopt_simplify(out, indices.data(), indices.size(), xyz.data(), n, sizeof(float) * 3, t,
+                                kNoErrorLimit, 0, nullptr);
       },
       attempts, stalled);
   bool sloppy = false;
@@ -141,8 +148,8 @@ Expected<SimplifiedMesh> simplify_to_vertex_count(const Mesh& mesh, uint64_t tar
                                         kNoErrorLimit, nullptr);
         },
         attempts, unused);
-    const auto miss = [&](const Attempt& x) { return std::abs(static_cast<double>(x.vertices) - static_cast<double>(target)); };
-    if (!b.indices.empty() && miss(b) < miss(a)) a = std::move(b), sloppy = true;
+    if (!b.indices.empty() && std::abs(miss_of(b.vertices, target)) < std::abs(miss_of(a.vertices, target)))
+      a = std::move(b), sloppy = true;
   }
   SimplifiedMesh s = compact(mesh, a.indices);
   s.sloppy = sloppy;

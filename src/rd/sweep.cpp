@@ -143,7 +143,8 @@ Expected<RdResult> rd_sweep(const Mesh& mesh, const RdOptions& options) {
       auto cached = reference_of_count.find(last.vertices);
       if (cached == reference_of_count.end()) {
         // A level of fewer than 3 vertices (the header alone) has no triangle to simplify to.
-        Expected<rd::SimplifiedMesh> simplified = rd::simplify_to_vertex_count(mesh, std::max<uint64_t>(last.vertices, 3));
+        Expected<rd::SimplifiedMesh> simplified =
+            rd::simplify_to_vertex_count(mesh, std::max<uint64_t>(last.vertices, 3));
         if (!simplified) return simplified.status();
         snap_to_stream_grid(simplified->mesh, *header);
         RdPoint r;
