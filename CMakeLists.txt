@@ -13,6 +13,7 @@ option(SALIENT_BUILD_TESTS "Build the tests" ON)
 option(SALIENT_BUILD_BENCH "Build the benchmarks" ON)
 option(SALIENT_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(SALIENT_FUZZ "Build the libFuzzer targets in fuzz/ (clang; scripts/fuzz.sh)" OFF)
+option(SALIENT_WASM "Build only salient::decoder and the WebAssembly decoder of web/ (emcmake)" OFF)
 
 if(SALIENT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
@@ -28,6 +29,20 @@ add_compile_options(-Wall -Wextra -Wpedantic)
 # Contexts are derived in IEEE double arithmetic (docs/FORMAT.md §5): encoder and decoder must
 # round identically, so no fused multiply-add contraction and no fast-math, on any compiler.
 add_compile_options(-ffp-contract=off -fno-fast-math)
+
+# The WebAssembly decoder needs none of the packages below: the decoder target depends on none.
+# It builds without exceptions or RTTI (docs/style.md: the decoder path never throws), and
+# SALIENT_WASM_SIMD lets the compiler use WebAssembly's 128-bit SIMD.
+if(SALIENT_WASM)
+  option(SALIENT_WASM_SIMD "WebAssembly decoder with -msimd128" ON)
+  add_compile_options(-fno-exceptions -fno-rtti)
+  if(SALIENT_WASM_SIMD)
+    add_compile_options(-msimd128)
+  endif()
+  add_subdirectory(src)
+  add_subdirectory(web/wasm)
+  return()
+endif()
 
 find_package(fmt REQUIRED)
 find_package(CLI11 REQUIRED)

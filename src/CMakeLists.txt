@@ -30,6 +30,10 @@ if(SALIENT_HAVE_NO_FINITE_LOOPS)
   target_compile_options(salient_decoder PRIVATE -fno-finite-loops)
 endif()
 add_library(salient::decoder ALIAS salient_decoder)
+# The WebAssembly build (web/) needs only the decoder.
+if(SALIENT_WASM)
+  return()
+endif()
 
 # --- salient::encoder: everything the encoder adds.
 add_library(salient_encoder

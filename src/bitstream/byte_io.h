@@ -1,7 +1,7 @@
 // Little-endian byte writer and checked byte reader for the stream header.
 #pragma once
 
-#include <bit>
+#include "core/bit_cast.h"
 #include <cstdint>
 #include <cstring>
 #include <span>
@@ -24,7 +24,7 @@ class ByteWriter {
   void u64(uint64_t v) {
     for (int i = 0; i < 8; ++i) u8(static_cast<uint8_t>(v >> (8 * i)));
   }
-  void f64(double v) { u64(std::bit_cast<uint64_t>(v)); }
+  void f64(double v) { u64(bit_cast<uint64_t>(v)); }
   /// LEB128: 7 bits a byte, low first, high bit set on all but the last.
   void varint(uint64_t v) {
     while (v >= 0x80) {
@@ -65,7 +65,7 @@ class ByteReader {
   bool f64(double& v) {
     uint64_t t;
     if (!fixed(8, t)) return false;
-    v = std::bit_cast<double>(t);
+    v = bit_cast<double>(t);
     return true;
   }
   bool varint(uint64_t& v) {

@@ -21,6 +21,7 @@
 
 #include "codec/complex.h"
 #include "codec/split_models.h"
+#include "core/bit_cast.h"
 #include "kdtree/cell.h"
 #include "kdtree/data_cut.h"
 #include "salient/stream_info.h"
@@ -70,7 +71,7 @@ inline double neighbour_offset(const Complex& cx, NodeId c, const kdtree::Cut& c
   if ((size & (size - 1)) == 0) {
     // A power of two (every cell of middle cuts): dividing by it is multiplying by its exact
     // reciprocal, the same result without two divisions' latency at the end of each event.
-    const double inverse = std::bit_cast<double>(uint64_t{1023u - std::countr_zero(size)} << 52);  // 2^-j
+    const double inverse = bit_cast<double>(uint64_t{1023u - std::countr_zero(size)} << 52);  // 2^-j
     spread2 = variance * (inverse * inverse);
     return offset * inverse;
   }

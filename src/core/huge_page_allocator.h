@@ -38,7 +38,7 @@ struct HugePageAllocator {
 #endif
     return static_cast<T*>(::operator new(bytes));
   }
-  void deallocate(T* p, size_t n) noexcept {
+  void deallocate(T* p, [[maybe_unused]] size_t n) noexcept {
 #if defined(__linux__)
     if (n * sizeof(T) >= kHuge) {
       std::free(p);

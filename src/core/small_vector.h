@@ -51,7 +51,13 @@ class SmallVector {
   void reserve(size_t n) {
     if (n <= capacity_) return;
     T* grown = static_cast<T*>(std::malloc(n * sizeof(T)));
-    if (!grown) throw std::bad_alloc();
+    if (!grown) {
+#if defined(__cpp_exceptions)
+      throw std::bad_alloc();
+#else
+      std::abort();  // the decoder's -fno-exceptions builds (web/): out of memory ends the run
+#endif
+    }
     std::memcpy(grown, data(), size_ * sizeof(T));
     release();
     set_heap(grown);

@@ -3,28 +3,16 @@
 #include <algorithm>
 #include <bit>
 #include <charconv>
-#include <cmath>
 #include <cstring>
-#include <limits>
 #include <string>
 #include <type_traits>
 
 #include "io/atomic_file.h"
+#include "mesh/stored_value.h"
 #include "salient/io.h"
 
 namespace salient {
 namespace {
-
-// Integer attributes hold doubles in memory; on disk they are rounded and clamped to their
-// type's range (NaN becomes 0) so the writer never invokes an undefined conversion.
-template <typename T>
-T to_int(double v) {
-  if (std::isnan(v)) return 0;
-  const double r = std::round(v);
-  if (r <= static_cast<double>(std::numeric_limits<T>::min())) return std::numeric_limits<T>::min();
-  if (r >= static_cast<double>(std::numeric_limits<T>::max())) return std::numeric_limits<T>::max();
-  return static_cast<T>(r);
-}
 
 // The bytes of a PLY file. With a file they go out in blocks of about kBlock bytes; without
 // one they all stay in memory for take().
@@ -62,12 +50,12 @@ class Out {
   // One value; in ASCII followed by a blank, the caller ends the line. Needs room() for it.
   void value(ScalarType t, double v) {
     switch (t) {
-      case ScalarType::kInt8: put(to_int<int8_t>(v)); break;
-      case ScalarType::kUInt8: put(to_int<uint8_t>(v)); break;
-      case ScalarType::kInt16: put(to_int<int16_t>(v)); break;
-      case ScalarType::kUInt16: put(to_int<uint16_t>(v)); break;
-      case ScalarType::kInt32: put(to_int<int32_t>(v)); break;
-      case ScalarType::kUInt32: put(to_int<uint32_t>(v)); break;
+      case ScalarType::kInt8: put(stored_integer<int8_t>(v)); break;
+      case ScalarType::kUInt8: put(stored_integer<uint8_t>(v)); break;
+      case ScalarType::kInt16: put(stored_integer<int16_t>(v)); break;
+      case ScalarType::kUInt16: put(stored_integer<uint16_t>(v)); break;
+      case ScalarType::kInt32: put(stored_integer<int32_t>(v)); break;
+      case ScalarType::kUInt32: put(stored_integer<uint32_t>(v)); break;
       case ScalarType::kFloat32: put(static_cast<float>(v)); break;
       case ScalarType::kFloat64: put(v); break;
     }

@@ -1,0 +1,23 @@
+// npm run build: the WebAssembly decoder through the project's own CMake (SALIENT_WASM=ON builds
+// only salient::decoder and web/wasm), with Debian's emscripten, into dist/salient_wasm.js.
+// Environment: SALIENT_WASM_BUILD (build directory, default ../build-wasm), SALIENT_WASM_SIMD
+// (0 to build without -msimd128).
+import { execFileSync } from 'node:child_process';
+import { copyFileSync, mkdirSync, statSync } from 'node:fs';
+import { dirname, join, resolve } from 'node:path';
+import { fileURLToPath } from 'node:url';
+
+const web = resolve(dirname(fileURLToPath(import.meta.url)), '..');
+const root = resolve(web, '..');
+const build = resolve(process.env.SALIENT_WASM_BUILD ?? join(root, 'build-wasm'));
+// Debian's emscripten runs its JavaScript tools with the system's node modules.
+const env = { ...process.env, NODE_PATH: process.env.NODE_PATH ?? '/usr/share/nodejs' };
+const run = (cmd, args) => execFileSync(cmd, args, { stdio: 'inherit', env });
+
+run('emcmake', ['cmake', '-S', root, '-B', build, '-G', 'Ninja', '-DCMAKE_BUILD_TYPE=Release',
+  '-DSALIENT_WASM=ON', `-DSALIENT_WASM_SIMD=${process.env.SALIENT_WASM_SIMD === '0' ? 'OFF' : 'ON'}`]);
+run('cmake', ['--build', build, '--target', 'salient_wasm']);
+mkdirSync(join(web, 'dist'), { recursive: true });
+const out = join(web, 'dist', 'salient_wasm.js');
+copyFileSync(join(build, 'web', 'wasm', 'salient_wasm.js'), out);
+console.log(`build: ${out} (${statSync(out).size} bytes)`);

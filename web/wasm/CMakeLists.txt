@@ -1,0 +1,29 @@
+# The WebAssembly decoder (issue 11): salient::decoder and its C ABI, linked by emscripten into
+# one JavaScript file with the WASM embedded (-sSINGLE_FILE), which web/scripts/build.mjs wraps
+# into an ES module. Configured by `emcmake cmake -DSALIENT_WASM=ON` (web/scripts/build.mjs).
+add_executable(salient_wasm salient_wasm.cpp)
+target_link_libraries(salient_wasm PRIVATE salient::decoder)
+target_include_directories(salient_wasm PRIVATE ${PROJECT_SOURCE_DIR}/src)
+
+# The exports, listed once here (their JavaScript side is web/src/decoder.js).
+set(SALIENT_WASM_EXPORTS malloc free
+  salient_create salient_destroy salient_staging salient_feed salient_read_header
+  salient_error_message salient_error_offset
+  salient_has_header salient_complete salient_events salient_bytes_consumed
+  salient_vertex_count salient_triangle_count salient_header_bytes salient_split_mode
+  salient_build_level salient_release_level salient_level_vertices salient_level_triangles
+  salient_level_positions salient_level_indices salient_level_attribute_count
+  salient_level_attribute_name salient_level_attribute_type salient_level_attribute_data)
+list(TRANSFORM SALIENT_WASM_EXPORTS PREPEND "_")
+list(JOIN SALIENT_WASM_EXPORTS "," SALIENT_WASM_EXPORT_LIST)
+
+set_target_properties(salient_wasm PROPERTIES OUTPUT_NAME salient_wasm SUFFIX .js)
+target_link_options(salient_wasm PRIVATE
+  -sMODULARIZE=1 -sEXPORT_NAME=createSalientModule
+  -sSINGLE_FILE=1            # the WASM as base64 inside the JS: no path to set up
+  -sENVIRONMENT=web,worker   # plain browser code; Node 20 runs it too (fetch, atob, WebAssembly)
+  -sFILESYSTEM=0 -sALLOW_MEMORY_GROWTH=1 -sMAXIMUM_MEMORY=4GB
+  -sDISABLE_EXCEPTION_CATCHING=1
+  "-sEXPORTED_FUNCTIONS=${SALIENT_WASM_EXPORT_LIST}"
+  "-sEXPORTED_RUNTIME_METHODS=[]"
+  "SHELL:--extern-post-js ${CMAKE_CURRENT_SOURCE_DIR}/export_default.js")
