@@ -3,7 +3,7 @@
 // Environment: SALIENT_WASM_BUILD (build directory, default ../build-wasm), SALIENT_WASM_SIMD
 // (0 to build without -msimd128).
 import { execFileSync } from 'node:child_process';
-import { copyFileSync, mkdirSync, statSync } from 'node:fs';
+import { mkdirSync, readFileSync, statSync, writeFileSync } from 'node:fs';
 import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
 
@@ -19,5 +19,10 @@ run('emcmake', ['cmake', '-S', root, '-B', build, '-G', 'Ninja', '-DCMAKE_BUILD_
 run('cmake', ['--build', build, '--target', 'salient_wasm']);
 mkdirSync(join(web, 'dist'), { recursive: true });
 const out = join(web, 'dist', 'salient_wasm.js');
-copyFileSync(join(build, 'web', 'wasm', 'salient_wasm.js'), out);
+// emscripten 3.1.6 ends a MODULARIZE file with CommonJS and AMD exports; the ES module's own
+// export (web/wasm/export_default.js) replaces them, so bundlers see one module format.
+const umdTail = /if \(typeof exports === 'object' && typeof module === 'object'\)\n[^]*?exports\["createSalientModule"\] = createSalientModule;\n/;
+const code = readFileSync(join(build, 'web', 'wasm', 'salient_wasm.js'), 'utf8');
+if (!umdTail.test(code)) throw new Error('build: the CommonJS export tail of emscripten\'s output was not found');
+writeFileSync(out, code.replace(umdTail, ''));
 console.log(`build: ${out} (${statSync(out).size} bytes)`);

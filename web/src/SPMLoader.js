@@ -10,8 +10,12 @@ import { BufferAttribute, BufferGeometry, Loader } from 'three';
 
 const HEADER_PROBE = 4096;  // bytes asked first when a target bpv needs the header's vertex count
 
-/** How a decoded attribute becomes a geometry attribute: colours and normals by three.js name. */
-function setAttributes(geometry, level) {
+/**
+ * Puts a level (as onUpdate's info.level) into `geometry`: position and index; red green blue
+ * as `color`, nx ny nz as `normal` (else normals computed by the worker); every other
+ * attribute under its own name. The geometry's arrays become the level's (no copy).
+ */
+export function setLevel(geometry, level) {
   const byName = new Map(level.attributes.map((a) => [a.name, a]));
   const used = new Set();
   const take = (names) => {
@@ -158,9 +162,11 @@ export class SPMLoader extends Loader {
       if (Number.isFinite(this.targetBpv) && header) b = Math.min(b, Math.floor((this.targetBpv * header.vertexCount) / 8));
       return b;
     };
+    let firstChunkMs = null;
     const session = {
       budget,
       send: (chunk) => {
+        firstChunkMs ??= performance.now() - started;
         const copy = chunk.slice();
         worker.postMessage({ type: 'chunk', bytes: copy }, [copy.buffer]);
       },
@@ -179,8 +185,9 @@ export class SPMLoader extends Loader {
           headerWaiters.forEach((r) => r());
           headerWaiters = [];
         } else if (data.type === 'level' || data.type === 'done') {
+          const took = performance.now();
           const level = data.level;
-          setAttributes(geometry, level);
+          setLevel(geometry, level);
           const info = {
             bytes: level.bytes,
             bytesConsumed: level.bytesConsumed,
@@ -191,6 +198,9 @@ export class SPMLoader extends Loader {
             complete: level.complete,
             final: data.type === 'done',
             ms: performance.now() - started,
+            firstChunkMs,
+            // The page's thread's share of this update (the worker decoded): swapping arrays.
+            mainMs: performance.now() - took,
             level,
           };
           this.onUpdate?.(geometry, info);

@@ -6,10 +6,12 @@
 // Messages out: {type: 'header', header}, {type: 'level', level}, {type: 'done', level},
 // {type: 'error', code, message}.
 import { Decoder, SalientError } from './decoder.js';
+import { vertexNormals } from './normals.js';
 
 // Chunks are fed in slices this long, so an update can be posted between two slices of a
-// large chunk (a cached file arrives in a few big ones).
-const SLICE = 16 * 1024;
+// large chunk (a cached file arrives in a few big ones), and the first level follows the first
+// few kilobytes.
+const SLICE = 4096;
 
 let decoder = null;
 let ready = null;
@@ -18,30 +20,6 @@ let lastPost = -Infinity;
 let received = 0;
 let headerSent = false;
 let failed = false;
-
-// Per-vertex normals from the triangles (area weighted), for shading levels without normals;
-// computed here rather than by BufferGeometry.computeVertexNormals on the page's thread.
-function vertexNormals(positions, indices) {
-  const n = new Float32Array(positions.length);
-  for (let t = 0; t < indices.length; t += 3) {
-    const a = 3 * indices[t], b = 3 * indices[t + 1], c = 3 * indices[t + 2];
-    const ux = positions[b] - positions[a], uy = positions[b + 1] - positions[a + 1], uz = positions[b + 2] - positions[a + 2];
-    const vx = positions[c] - positions[a], vy = positions[c + 1] - positions[a + 1], vz = positions[c + 2] - positions[a + 2];
-    const x = uy * vz - uz * vy, y = uz * vx - ux * vz, z = ux * vy - uy * vx;
-    for (const i of [a, b, c]) {
-      n[i] += x;
-      n[i + 1] += y;
-      n[i + 2] += z;
-    }
-  }
-  for (let i = 0; i < n.length; i += 3) {
-    const l = Math.hypot(n[i], n[i + 1], n[i + 2]) || 1;
-    n[i] /= l;
-    n[i + 1] /= l;
-    n[i + 2] /= l;
-  }
-  return n;
-}
 
 function post(type) {
   const started = performance.now();
