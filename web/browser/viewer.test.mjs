@@ -4,16 +4,16 @@
 // the worker decodes. Then a byte budget (a Range request) and the split view against Draco.
 import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
-import { copyFileSync, mkdirSync, statSync } from 'node:fs';
+import { mkdirSync, statSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { after, before, describe, test } from 'node:test';
 import { bytesOf, haveSalient, OUT, salient } from '../test/fixtures.mjs';
 import { buildViewer, launch, SAMPLES, serve } from './harness.mjs';
 
 const SHOTS = join(OUT, 'screenshots');
-// Slow enough that the 150k-vertex sample (about 180 KB) takes some 6 s to arrive, for three
-// distinct screenshots on a loaded machine whose software WebGL is slow (bytes per second).
-const THROUGHPUT = Number(process.env.THROUGHPUT ?? (240e3 / 8));
+// Slow enough that the 150k-vertex sample (about 180 KB) takes some 12 s to arrive, for three
+// distinct captures on a loaded machine whose software WebGL is slow (bytes per second).
+const THROUGHPUT = Number(process.env.THROUGHPUT ?? (120e3 / 8));
 const skip = !haveSalient() && 'no native salient CLI';
 
 let server;
@@ -71,20 +71,33 @@ const events = (page) => page.evaluate(() => window.salientEvents.filter((e) => 
 describe('viewer', { skip }, () => {
   test('refines while the bytes arrive, ends with the CLI\'s mesh', async () => {
     const total = statSync(spm).size;
-    const { page, errors } = await openPage('?src=samples/painted.spm', THROUGHPUT);
+    // Once unthrottled, so the page's scripts and the worker's (the WASM inside) are in the
+    // HTTP cache: the throttled run measures the stream, not the page's own download.
+    const warm = await openPage('?src=samples/painted.spm');
+    await warm.page.waitForFunction(() => window.salientDone === true, null, { timeout: 60000 });
+    await warm.page.close();
+    // (A query of its own keeps the stream itself out of that cache.)
+    const { page, errors } = await openPage(`?src=${encodeURIComponent('samples/painted.spm?run=throttled')}`, THROUGHPUT);
+    // Three stages, each captured from the canvas as it is then (salientCapture), then the
+    // page with its numbers once complete.
+    const stages = [];
+    const capture = async (name) => {
+      const { png, levels } = await page.evaluate(() => window.salientCapture());
+      writeFileSync(join(SHOTS, name), Buffer.from(png.split(',')[1], 'base64'));
+      stages.push(levels[0]);
+    };
     await page.waitForFunction(() => window.salientEvents.length >= 1, null, { timeout: 30000 });
-    await page.waitForTimeout(300);  // a frame with the first level
-    await page.screenshot({ path: join(SHOTS, '1-first.png') });
-    await page.waitForFunction((t) => window.salientEvents.at(-1).bytes >= t, total / 3, { timeout: 60000 });
-    await page.waitForTimeout(300);
-    await page.screenshot({ path: join(SHOTS, '2-third.png') });
-    // Frames while it streams: a counter read twice, 1 s apart.
-    const frames = () => page.evaluate(() => new Promise((r) => requestAnimationFrame((t) => r(t))));
-    const t0 = await frames();
+    await capture('1-first.png');
+    // The next level after the first capture (software WebGL under load takes its time).
+    await page.waitForFunction((v) => window.salientEvents.at(-1).vertices > v, stages[0].vertices, { timeout: 60000 });
+    await capture('2-later.png');
+    const frames = await page.evaluate(() => window.salientFrames);
     await page.waitForFunction(() => window.salientDone === true, null, { timeout: 120000 });
-    await page.waitForTimeout(300);
-    await page.screenshot({ path: join(SHOTS, '3-done.png') });
-    assert.ok((await frames()) > t0);
+    await capture('3-done.png');
+    await page.screenshot({ path: join(SHOTS, '3-done-page.png') });
+    assert.ok((await page.evaluate(() => window.salientFrames)) > frames, 'frames while it streams');
+    assert.ok(stages[0].vertices < stages[1].vertices && stages[1].vertices < stages[2].vertices,
+      `three distinct stages: ${JSON.stringify(stages)}`);
 
     const list = await events(page);
     assert.ok(list.length >= 3, `${list.length} updates`);

@@ -178,6 +178,14 @@ function open(sources) {
   panes.length = sources.length;
 }
 
+// The canvas as it shows now, rendered and read in one task (a page screenshot waits for the
+// compositor, by when a stream may have moved on), with the numbers of the levels shown.
+window.salientCapture = () => {
+  draw();
+  return { png: renderer.domElement.toDataURL('image/png'),
+    levels: panes.map((p) => ({ vertices: p.levels[p.shown]?.level.vertices ?? 0, bytes: p.levels[p.shown]?.level.bytes ?? 0 })) };
+};
+
 window.salientPly = (pane = 0) => {
   const p = panes[pane];
   const bytes = toPLY(p.levels[p.shown].level);
@@ -198,7 +206,7 @@ addEventListener('drop', (e) => {
 
 const sources = ['src', 'src2'].filter((k) => params.has(k)).map((k) => {
   const url = params.get(k);
-  return { url, name: url.split('/').pop() };
+  return { url, name: url.split('/').pop().split('?')[0] };
 });
 if (sources.length) open(sources);
 
@@ -214,6 +222,12 @@ function frame() {
   }
   if (!dirty) return;
   dirty = false;
+  draw();
+}
+
+function draw() {
+  const w = view.clientWidth;
+  const h = view.clientHeight;
   renderer.setSize(w, h, false);
   renderer.domElement.style.width = `${w}px`;
   renderer.domElement.style.height = `${h}px`;
