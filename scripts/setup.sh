@@ -4,7 +4,8 @@
 #
 # Environment: BUILD_DIR (default build), BUILD_TYPE (default Release), JOBS (default nproc),
 # BUILD_TARGETS (space-separated; default: everything), EXTRA_PACKAGES (more Debian packages,
-# as scripts/fuzz.sh asks for clang), SETUP_ONLY=1 (install, do not build).
+# as scripts/fuzz.sh asks for clang), WEB=1 (also what web/ needs: emscripten, node, npm and
+# chromium; scripts/web_test.sh asks for it), SETUP_ONLY=1 (install, do not build).
 set -euo pipefail
 
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -19,6 +20,16 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   draco time
 )
+# The browser decoder (web/): the WebAssembly build, Vite and the tests in headless chromium.
+# Installed only on request: the first README command stays quick.
+if [ "${WEB:-0}" = 1 ]; then
+  PACKAGES+=(emscripten chromium)
+  # node and npm: Debian's, unless a node of 20 or later is already there.
+  if ! command -v node >/dev/null 2>&1 || [ "$(node -p 'process.versions.node.split(".")[0]' 2>/dev/null || echo 0)" -lt 20 ]; then
+    PACKAGES+=(nodejs)
+  fi
+  command -v npm >/dev/null 2>&1 || PACKAGES+=(npm)
+fi
 # shellcheck disable=SC2206  # a space-separated list
 PACKAGES+=(${EXTRA_PACKAGES:-})
 
