@@ -79,7 +79,10 @@ function display(pane, i) {
     framed = true;
     const { center, radius } = geometry.boundingSphere;
     controls.target.copy(center);
-    camera.position.copy(center).add(new THREE.Vector3(0.35, 0.45, 1).normalize().multiplyScalar(radius * 3));
+    // Far enough that the sphere fits the pane across its narrower side.
+    const paneAspect = view.clientWidth / panes.length / Math.max(1, view.clientHeight);
+    const distance = radius / Math.sin(THREE.MathUtils.degToRad(camera.fov / 2)) / Math.min(1, paneAspect);
+    camera.position.copy(center).add(new THREE.Vector3(0.35, 0.45, 1).normalize().multiplyScalar(distance * 1.05));
     camera.near = radius / 100;
     camera.far = radius * 100;
     camera.updateProjectionMatrix();
