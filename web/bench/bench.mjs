@@ -15,6 +15,7 @@ import { gzipSync } from 'node:zlib';
 import draco3d from 'draco3d';
 import { decode } from '../src/index.js';
 import { buildViewer, launch, SAMPLES, serve } from '../browser/harness.mjs';
+import { dracoDecode } from '../viewer/draco_decode.js';
 import { SALIENT, WEB } from '../test/fixtures.mjs';
 
 const VERTICES = process.env.VERTICES ?? '1000000';
@@ -55,13 +56,7 @@ const spmBytes = new Uint8Array(readFileSync(spm));
 const drcBytes = new Uint8Array(readFileSync(drc));
 const dracoModule = await draco3d.createDecoderModule({});
 const nodeSalient = await best(() => decode(spmBytes));
-const nodeDraco = await best(() => {
-  const d = new dracoModule.Decoder();
-  const mesh = new dracoModule.Mesh();
-  if (!d.DecodeArrayToMesh(drcBytes, drcBytes.length, mesh).ok()) throw new Error('draco3d failed');
-  dracoModule.destroy(mesh);
-  dracoModule.destroy(d);
-});
+const nodeDraco = await best(() => dracoDecode(dracoModule, drcBytes, { colors: false }));
 
 // Chromium, one page decoding both.
 const server = await serve();

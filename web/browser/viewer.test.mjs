@@ -138,6 +138,21 @@ describe('viewer', { skip }, () => {
     await page.close();
   });
 
+  test('a target bpv: the header first, then the rest of that prefix, by Range requests', async () => {
+    const info = JSON.parse(salient('info', spm, '--json'));
+    const bpv = 3;
+    const budget = Math.floor((bpv * info.vertex_count) / 8);
+    const { page, errors, responses } = await openPage(`?src=samples/painted.spm&bpv=${bpv}`);
+    await page.waitForFunction(() => window.salientDone === true, null, { timeout: 60000 });
+    const got = responses.filter((r) => r.url.endsWith('painted.spm'));
+    assert.deepEqual(got.map((r) => [r.status, r.range]), [[206, 'bytes=0-4095'], [206, `bytes=4096-${budget - 1}`]]);
+    assert.equal((await events(page)).at(-1).bytes, budget);
+    const ply = Buffer.from(await page.evaluate(() => window.salientPly(0)), 'base64');
+    assert.ok(ply.equals(Buffer.from(nativePly(budget))), 'prefix = salient decode --bytes');
+    assert.deepEqual(errors, []);
+    await page.close();
+  });
+
   test('split view: the stream beside the Draco file of the same mesh', async () => {
     const { page, errors } = await openPage('?src=samples/painted.spm&src2=samples/painted.drc');
     await page.waitForFunction(() => window.salientDone === true, null, { timeout: 60000 });

@@ -1,7 +1,7 @@
 // npm run build: the WebAssembly decoder through the project's own CMake (SALIENT_WASM=ON builds
 // only salient::decoder and web/wasm), with Debian's emscripten, into dist/salient_wasm.js.
 // Environment: SALIENT_WASM_BUILD (build directory, default ../build-wasm), SALIENT_WASM_SIMD
-// (0 to build without -msimd128).
+// (1 to build with -msimd128).
 import { execFileSync } from 'node:child_process';
 import { mkdirSync, readFileSync, statSync, writeFileSync } from 'node:fs';
 import { dirname, join, resolve } from 'node:path';
@@ -15,7 +15,7 @@ const env = { ...process.env, NODE_PATH: process.env.NODE_PATH ?? '/usr/share/no
 const run = (cmd, args) => execFileSync(cmd, args, { stdio: 'inherit', env });
 
 run('emcmake', ['cmake', '-S', root, '-B', build, '-G', 'Ninja', '-DCMAKE_BUILD_TYPE=Release',
-  '-DSALIENT_WASM=ON', `-DSALIENT_WASM_SIMD=${process.env.SALIENT_WASM_SIMD === '0' ? 'OFF' : 'ON'}`]);
+  '-DSALIENT_WASM=ON', `-DSALIENT_WASM_SIMD=${process.env.SALIENT_WASM_SIMD === '1' ? 'ON' : 'OFF'}`]);
 run('cmake', ['--build', build, '--target', 'salient_wasm']);
 mkdirSync(join(web, 'dist'), { recursive: true });
 const out = join(web, 'dist', 'salient_wasm.js');

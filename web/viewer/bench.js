@@ -6,31 +6,11 @@
 import draco3d from 'draco3d';
 import wasmUrl from 'draco3d/draco_decoder.wasm?url';
 import { decode } from '../src/index.js';
+import { dracoDecode } from './draco_decode.js';
 
 const params = new URLSearchParams(location.search);
 const runs = Number(params.get('runs') ?? 3);
 const get = async (url) => new Uint8Array(await (await fetch(url)).arrayBuffer());
-
-async function dracoDecode(m, bytes) {
-  const decoder = new m.Decoder();
-  const mesh = new m.Mesh();
-  const status = decoder.DecodeArrayToMesh(bytes, bytes.length, mesh);
-  if (!status.ok()) throw new Error(status.error_msg());
-  const faces = mesh.num_faces();
-  const points = mesh.num_points();
-  const ip = m._malloc(faces * 12);
-  decoder.GetTrianglesUInt32Array(mesh, faces * 12, ip);
-  const indices = new Uint32Array(m.HEAPU32.buffer, ip, 3 * faces).slice();
-  m._free(ip);
-  const pp = m._malloc(points * 12);
-  decoder.GetAttributeDataArrayForAllPoints(mesh, decoder.GetAttribute(mesh, decoder.GetAttributeId(mesh, m.POSITION)),
-    m.DT_FLOAT32, points * 12, pp);
-  const positions = new Float32Array(m.HEAPF32.buffer, pp, 3 * points).slice();
-  m._free(pp);
-  m.destroy(mesh);
-  m.destroy(decoder);
-  return { vertices: positions.length / 3, faces: indices.length / 3 };
-}
 
 try {
   const [spm, drc, wasmBinary] = await Promise.all([get(params.get('spm')), get(params.get('drc')),
@@ -43,9 +23,9 @@ try {
     result.salientMs = Math.min(result.salientMs, performance.now() - t);
     result.salientVertices = s.positions.length / 3;
     t = performance.now();
-    const d = await dracoDecode(draco, drc);
+    const d = dracoDecode(draco, drc, { colors: false });
     result.dracoMs = Math.min(result.dracoMs, performance.now() - t);
-    result.dracoVertices = d.vertices;
+    result.dracoVertices = d.positions.length / 3;
   }
   document.getElementById('out').textContent = JSON.stringify(result, null, 2);
   window.benchResult = result;
