@@ -3,12 +3,12 @@
 //   - the full decode of the generated 1M-vertex sphere in headless chromium, salient-decoder
 //     against draco3d's WebAssembly decoder on the Draco file of the same mesh (same page, same
 //     run, alternating, best of RUNS; viewer/bench.html);
-//   - the same two in Node 20;
+//   - the same two in Node 20 (wall clock and CPU time);
 //   - the native CLIs' whole-process decode (salient decode, draco_decoder: read, decode, write
-//     the PLY), best of RUNS.
+//     the PLY), best of RUNS, wall clock and CPU time.
 // Prints a table and the ratios. `npm run bench` (after npm run build and a native build).
 // Environment: VERTICES (1000000), RUNS (3), QP (14), DRACO_CL (7), SALIENT (the CLI).
-import { execFileSync } from 'node:child_process';
+import { execFileSync, spawnSync } from 'node:child_process';
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { gzipSync } from 'node:zlib';
@@ -23,16 +23,34 @@ const RUNS = Number(process.env.RUNS ?? 3);
 const QP = process.env.QP ?? '14';
 const DRACO_CL = process.env.DRACO_CL ?? '7';
 
+// Best of RUNS, wall clock and CPU time (user + system) in ms: on a shared machine the CPU
+// time is the steadier figure.
 const best = async (f) => {
-  let t = Infinity;
+  const t = { wall: Infinity, cpu: Infinity };
   for (let r = 0; r < RUNS; ++r) {
     const start = performance.now();
+    const cpu = process.cpuUsage();
     await f();
-    t = Math.min(t, performance.now() - start);
+    const used = process.cpuUsage(cpu);
+    t.wall = Math.min(t.wall, performance.now() - start);
+    t.cpu = Math.min(t.cpu, (used.user + used.system) / 1000);
   }
   return t;
 };
 const run = (cmd, ...args) => execFileSync(cmd, args, { stdio: ['ignore', 'pipe', 'pipe'] });
+// A native process, best of RUNS: wall clock, and its CPU time as /usr/bin/time reports it.
+const bestProcess = (cmd, ...args) => {
+  const t = { wall: Infinity, cpu: Infinity };
+  for (let r = 0; r < RUNS; ++r) {
+    const start = performance.now();
+    const p = spawnSync('/usr/bin/time', ['-f', 'cpu %U %S', cmd, ...args], { stdio: ['ignore', 'ignore', 'pipe'] });
+    t.wall = Math.min(t.wall, performance.now() - start);
+    if (p.status !== 0) throw new Error(`${cmd} failed: ${p.stderr}`);
+    const [, user, system] = /cpu ([\d.]+) ([\d.]+)\s*$/.exec(p.stderr.toString()) ?? [];
+    t.cpu = Math.min(t.cpu, 1000 * (Number(user) + Number(system)));
+  }
+  return t;
+};
 
 await buildViewer();
 const ply = join(SAMPLES, 'sphere.ply');
@@ -48,8 +66,8 @@ const packageBytes = ['dist/salient_wasm.js', 'src/decoder.js', 'src/ply.js', 's
 const gzipped = gzipSync(Buffer.concat(packageBytes), { level: 9 }).length;
 
 // Native, whole process.
-const nativeSalient = await best(() => run(SALIENT, 'decode', spm, '-o', join(SAMPLES, 'native.ply'), '--quiet'));
-const nativeDraco = await best(() => run('draco_decoder', '-i', drc, '-o', join(SAMPLES, 'draco.ply')));
+const nativeSalient = bestProcess(SALIENT, 'decode', spm, '-o', join(SAMPLES, 'native.ply'), '--quiet');
+const nativeDraco = bestProcess('draco_decoder', '-i', drc, '-o', join(SAMPLES, 'draco.ply'));
 
 // Node 20.
 const spmBytes = new Uint8Array(readFileSync(spm));
@@ -72,13 +90,17 @@ if (web.error) throw new Error(`bench page: ${web.error}`);
 const f = (ms) => `${(ms / 1000).toFixed(3)} s`;
 const r = (a, b) => (a / b).toFixed(2);
 console.log(`
-| measure                                   | salient   | draco     | ratio |
-|-------------------------------------------|-----------|-----------|-------|
-| chromium, WASM, same page (decode + copy) | ${f(web.salientMs)} | ${f(web.dracoMs)} | ${r(web.salientMs, web.dracoMs)} |
-| node 20, WASM                             | ${f(nodeSalient)} | ${f(nodeDraco)} | ${r(nodeSalient, nodeDraco)} |
-| native CLI, whole process                 | ${f(nativeSalient)} | ${f(nativeDraco)} | ${r(nativeSalient, nativeDraco)} |
+| measure                                        | salient   | draco     | ratio |
+|------------------------------------------------|-----------|-----------|-------|
+| chromium, WASM, same page, wall (decode + copy)| ${f(web.salientMs)} | ${f(web.dracoMs)} | ${r(web.salientMs, web.dracoMs)} |
+| node 20, WASM, wall                            | ${f(nodeSalient.wall)} | ${f(nodeDraco.wall)} | ${r(nodeSalient.wall, nodeDraco.wall)} |
+| node 20, WASM, CPU                             | ${f(nodeSalient.cpu)} | ${f(nodeDraco.cpu)} | ${r(nodeSalient.cpu, nodeDraco.cpu)} |
+| native CLI, whole process, wall                | ${f(nativeSalient.wall)} | ${f(nativeDraco.wall)} | ${r(nativeSalient.wall, nativeDraco.wall)} |
+| native CLI, whole process, CPU                 | ${f(nativeSalient.cpu)} | ${f(nativeDraco.cpu)} | ${r(nativeSalient.cpu, nativeDraco.cpu)} |
 
-chromium WASM salient / native salient: ${r(web.salientMs, nativeSalient)} (target <= 1.5)
-chromium WASM salient / draco3d:        ${r(web.salientMs, web.dracoMs)} (target <= 1.5, floor 3)
+chromium WASM salient / native salient (wall): ${r(web.salientMs, nativeSalient.wall)} (target <= 1.5)
+node WASM salient / native salient (CPU):      ${r(nodeSalient.cpu, nativeSalient.cpu)}
+chromium WASM salient / draco3d (same page):   ${r(web.salientMs, web.dracoMs)} (target <= 1.5, floor 3)
 package: ${gzipped} bytes gzipped, WASM + JS (target <= 81920)
-streams: salient ${web.spmBytes} bytes, draco ${web.drcBytes} bytes; vertices decoded: salient ${web.salientVertices}, draco ${web.dracoVertices}`);
+streams: salient ${web.spmBytes} bytes, draco ${web.drcBytes} bytes; vertices decoded: salient ${web.salientVertices}, draco ${web.dracoVertices}
+load average while measuring: ${(await import('node:os')).loadavg().map((x) => x.toFixed(1)).join(' ')} on ${(await import('node:os')).cpus().length} cores`);
