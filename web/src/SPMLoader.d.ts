@@ -53,6 +53,7 @@ export declare class SPMLoader extends Loader<BufferGeometry> {
   setDecoderLimits(limits: DecoderLimits): this;
   load(url: string, onLoad?: (geometry: BufferGeometry) => void, onProgress?: (event: { loaded: number; total: number }) => void,
     onError?: (error: unknown) => void): Promise<BufferGeometry>;
+  /** The whole buffer, up to the byte budget (a target bpv applies to load() only). */
   parse(buffer: ArrayBuffer | ArrayBufferView, onLoad?: (geometry: BufferGeometry) => void, onError?: (error: unknown) => void): Promise<BufferGeometry>;
   dispose(): void;
 }

@@ -85,7 +85,7 @@ export class SPMLoader extends Loader {
     return job;
   }
 
-  /** Decodes a whole stream held in an ArrayBuffer or typed array (up to the budget). */
+  /** Decodes a whole stream held in an ArrayBuffer or typed array, up to the byte budget. */
   parse(buffer, onLoad, onError) {
     const bytes = buffer instanceof ArrayBuffer ? new Uint8Array(buffer) : new Uint8Array(buffer.buffer, buffer.byteOffset, buffer.byteLength);
     const job = this._decode(async (session) => {

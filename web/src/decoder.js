@@ -75,7 +75,17 @@ export class Decoder {
 
   /** Appends bytes as they arrive and decodes every event they complete; throws SalientError. */
   feed(bytes) {
-    const code = this._stage(bytes)._salient_feed(this._h);
+    const m = this._stage(bytes);
+    let code;
+    try {
+      code = m._salient_feed(this._h);
+    } catch (e) {
+      // The one failure that is not a Status: the WASM memory cannot grow (4 GB at most, or
+      // what the browser grants). The instance is left as it is, and this decoder unusable.
+      if (!(e instanceof WebAssembly.RuntimeError)) throw e;
+      this._error = new SalientError(5, `the decoder ran out of memory (${e.message})`, -1);
+      throw this._error;
+    }
     if (code !== 0) this._fail(code);
   }
 

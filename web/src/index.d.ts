@@ -53,7 +53,10 @@ export interface DecodedMesh {
 export declare class Decoder {
   /** A decoder in its own WebAssembly instance. */
   static create(limits?: DecoderLimits): Promise<Decoder>;
-  /** Appends bytes as they arrive and decodes every event they complete; throws SalientError. */
+  /**
+   * Appends bytes as they arrive and decodes every event they complete; throws SalientError
+   * (also, code 5, when the WASM memory cannot grow). After an error the decoder stays failed.
+   */
   feed(bytes: Uint8Array): void;
   readonly hasHeader: boolean;
   readonly complete: boolean;
