@@ -17,6 +17,7 @@ option(SALIENT_PYTHON "Build the Python module in bindings/python (position-inde
 if(SALIENT_PYTHON)
   set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 endif()
+option(SALIENT_WASM "Build only salient::decoder and the WebAssembly decoder of web/ (emcmake)" OFF)
 
 if(SALIENT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
@@ -32,6 +33,22 @@ add_compile_options(-Wall -Wextra -Wpedantic)
 # Contexts are derived in IEEE double arithmetic (docs/FORMAT.md §5): encoder and decoder must
 # round identically, so no fused multiply-add contraction and no fast-math, on any compiler.
 add_compile_options(-ffp-contract=off -fno-fast-math)
+
+# The WebAssembly decoder needs none of the packages below: the decoder target depends on none.
+# It builds without exceptions or RTTI (docs/style.md: the decoder path never throws).
+# SALIENT_WASM_SIMD lets the compiler use WebAssembly's 128-bit SIMD: off, as measured on a
+# 200k-vertex sphere in Node 20 it decoded in the same CPU time (1.04-1.08 s either way) and
+# added 7 KB to the gzipped package (82 KB against 75 KB; issue 11 asks for at most 80).
+if(SALIENT_WASM)
+  option(SALIENT_WASM_SIMD "WebAssembly decoder with -msimd128" OFF)
+  add_compile_options(-fno-exceptions -fno-rtti)
+  if(SALIENT_WASM_SIMD)
+    add_compile_options(-msimd128)
+  endif()
+  add_subdirectory(src)
+  add_subdirectory(web/wasm)
+  return()
+endif()
 
 find_package(fmt REQUIRED)
 find_package(CLI11 REQUIRED)
