@@ -13,6 +13,7 @@ add_library(salient_decoder
   codec/split_models.cpp
   codec/decoder.cpp
   codec/lod_mesh.cpp
+  codec/placement.cpp
   properties/property_types.cpp
   properties/color.cpp
   properties/normal.cpp

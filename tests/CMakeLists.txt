@@ -37,3 +37,4 @@ salient_test(rd_test rd_test.cpp)
 salient_test(data_split_test data_split_test.cpp)
 salient_test(curvature_test curvature_test.cpp curvature_drive_test.cpp)
 target_link_libraries(curvature_test PRIVATE TBB::tbb)  # the test limits the thread count
+salient_test(lod_test lod_test.cpp)

@@ -19,6 +19,19 @@ enum class SplitMode : uint8_t {
 const char* split_mode_name(SplitMode mode);
 Expected<SplitMode> parse_split_mode(const std::string& name);
 
+/// Which cell the next event splits (docs/FORMAT.md §3).
+enum class RefinementOrder : uint8_t {
+  kLargest = 0,  // largest cell first (breadth-first for middle cuts)
+  kData = 1,     // largest first, cells whose decoded properties contrast with their neighbours' earlier
+};
+
+const char* refinement_order_name(RefinementOrder order);
+/// The order a split mode takes unless told otherwise: data-driven with data-driven cuts.
+inline RefinementOrder default_order(SplitMode split) {
+  return split == SplitMode::kData ? RefinementOrder::kData : RefinementOrder::kLargest;
+}
+Expected<RefinementOrder> parse_refinement_order(const std::string& name);
+
 /// How colours are quantized (docs/FORMAT.md §2.1).
 enum class ColorSpace : uint8_t {
   kRgb8 = 0,  // 8 bits per channel: exact for 8-bit inputs
@@ -50,6 +63,12 @@ struct StreamParams {
   // kData: only cells holding at least 1 / data_share of the vertices take data-driven cuts
   // (1..65536; docs/FORMAT.md §5.1); the default is measured in docs/RESULTS.md §4.
   uint32_t data_share = 8;
+  // kData order: a node moves up to order_gain size buckets ahead (a quarter-octave of the
+  // squared diagonal each), one for every order_step / 256 of a component's range by which its
+  // mean differs from a neighbour's, times the property's order weight (docs/FORMAT.md §3.1).
+  RefinementOrder order = RefinementOrder::kLargest;
+  int order_gain = 8;   // 1..32
+  int order_step = 16;  // 1..255 (measured in docs/RESULTS.md §4)
   PropertyParams properties;
 
   Status validate() const;

@@ -23,6 +23,8 @@ struct RdOptions {
   /// the whole stream is always measured too, as rate "full".
   std::vector<double> rates = {1, 2, 3, 4, 6, 8};
   StreamParams params;  // position bits, properties; `split` is replaced by each of `splits`
+  /// The refinement order of every stream; unset: default_order() of each split mode.
+  std::optional<RefinementOrder> order;
   EncoderOptions encoder;  // what drives the data-driven cut, its threshold (progress ignored)
   EvalOptions eval;     // how each level is measured (keep_images is ignored)
   int picture_size = 256;  // width = height of each panel of the side-by-side pictures

@@ -26,6 +26,7 @@ struct PropertyDescriptor {
   ColorSpace color_space = ColorSpace::kRgb8;  // colour only
   double scalar_min = 0, scalar_step = 1;      // scalar only: value = min + q * step
   std::vector<uint64_t> root_sum;              // per component: sum over all vertices
+  uint8_t order_weight = 0;  // data-driven order only: the property's weight in sixteenths
 
   size_t components() const { return bits.size(); }
   std::string label() const;  // "color(red,green,blue)", "scalar(quality)"

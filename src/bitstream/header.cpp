@@ -15,7 +15,7 @@ Status bad(const ByteReader& r, const std::string& why) {
 }
 
 /// One property descriptor (docs/FORMAT.md §2.1), every field checked.
-Expected<PropertyDescriptor> parse_property(ByteReader& r, uint64_t vertex_count) {
+Expected<PropertyDescriptor> parse_property(ByteReader& r, uint64_t vertex_count, RefinementOrder order) {
   PropertyDescriptor d;
   uint8_t kind = 0, components = 0, sources = 0;
   if (!r.u8(kind) || !r.u8(components)) return r.status();
@@ -71,10 +71,11 @@ Expected<PropertyDescriptor> parse_property(ByteReader& r, uint64_t vertex_count
     if (vertex_count == 0 && sum != 0) return bad(r, "root_sum of an empty mesh");
     d.root_sum.push_back(sum);
   }
+  if (order == RefinementOrder::kData && !r.u8(d.order_weight)) return r.status();
   return d;
 }
 
-void write_property(ByteWriter& w, const PropertyDescriptor& d) {
+void write_property(ByteWriter& w, const PropertyDescriptor& d, RefinementOrder order) {
   w.u8(static_cast<uint8_t>(d.kind));
   w.u8(static_cast<uint8_t>(d.components()));
   for (uint8_t b : d.bits) w.u8(b);
@@ -90,6 +91,7 @@ void write_property(ByteWriter& w, const PropertyDescriptor& d) {
     w.f64(d.scalar_step);
   }
   for (uint64_t s : d.root_sum) w.varint(s);
+  if (order == RefinementOrder::kData) w.u8(d.order_weight);
 }
 
 }  // namespace
@@ -124,6 +126,18 @@ Expected<StreamHeader> parse_header(std::span<const uint8_t> bytes, const Decode
       return Status(StatusCode::kCorruptData, "data_share out of range", static_cast<int64_t>(r.position()));
     h.params.data_share = static_cast<uint32_t>(share);
   }
+  uint8_t order = 0;
+  if (!r.u8(order)) return r.status();
+  if (order > static_cast<uint8_t>(RefinementOrder::kData))
+    return Status(StatusCode::kUnsupportedVersion, "unknown refinement order " + std::to_string(order),
+                  static_cast<int64_t>(r.position()) - 1);
+  h.params.order = static_cast<RefinementOrder>(order);
+  if (h.params.order == RefinementOrder::kData) {
+    uint8_t gain = 0, step = 0;
+    if (!r.u8(gain) || !r.u8(step)) return r.status();
+    h.params.order_gain = gain;
+    h.params.order_step = step;
+  }
   if (Status s = h.params.validate(); !s) return Status(StatusCode::kCorruptData, s.message(), 6);
   if (!r.varint(h.vertex_count) || !r.varint(h.triangle_count)) return r.status();
   if (h.vertex_count > limits.max_vertices)
@@ -140,7 +154,7 @@ Expected<StreamHeader> parse_header(std::span<const uint8_t> bytes, const Decode
     return Status(StatusCode::kCorruptData, "cube_size is not a positive number");
   if (!r.u8(property_count)) return r.status();
   for (int i = 0; i < property_count; ++i) {
-    Expected<PropertyDescriptor> d = parse_property(r, h.vertex_count);
+    Expected<PropertyDescriptor> d = parse_property(r, h.vertex_count, h.params.order);
     if (!d) return d.status();
     h.properties.push_back(std::move(*d));
   }
@@ -160,12 +174,17 @@ std::vector<uint8_t> write_header(const StreamHeader& h) {
     w.u8(static_cast<uint8_t>(h.params.nmax));
     w.varint(h.params.data_share);
   }
+  w.u8(static_cast<uint8_t>(h.params.order));
+  if (h.params.order == RefinementOrder::kData) {
+    w.u8(static_cast<uint8_t>(h.params.order_gain));
+    w.u8(static_cast<uint8_t>(h.params.order_step));
+  }
   w.varint(h.vertex_count);
   w.varint(h.triangle_count);
   for (double o : h.origin) w.f64(o);
   w.f64(h.cube_size);
   w.u8(static_cast<uint8_t>(h.properties.size()));
-  for (const PropertyDescriptor& d : h.properties) write_property(w, d);
+  for (const PropertyDescriptor& d : h.properties) write_property(w, d, h.params.order);
   w.varint(h.payload_bytes);
   return std::move(w.bytes());
 }

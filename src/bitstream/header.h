@@ -12,7 +12,7 @@
 namespace salient::bitstream {
 
 inline constexpr uint8_t kMagic[4] = {'S', 'P', 'M', '1'};
-inline constexpr uint16_t kFormatVersion = 4;
+inline constexpr uint16_t kFormatVersion = 5;
 inline constexpr int kMaxPositionBits = 30;
 inline constexpr int kMaxPropertyBits = 24;
 

@@ -177,13 +177,48 @@ Status KdEncoder::prepare(const Mesh& mesh, const StreamParams& params, const En
   models_ = SplitModels{};
   property_models_.reset(header_.properties);
   if (params.split == SplitMode::kData) SALIENT_RETURN_IF_ERROR(prepare_drive(options));
+  if (params.order == RefinementOrder::kData) SALIENT_RETURN_IF_ERROR(prepare_order(options));
+  priority_.reset(header_);
+  return Status::ok();
+}
+
+std::vector<DriveTerm> KdEncoder::drive_terms(const EncoderOptions& options) {
+  // The options' list, or the colour (paper §4).
+  if (!options.drive.empty()) return options.drive;
+  return {{DriveTerm::Kind::kColor, "", 1.0}};
+}
+
+Expected<size_t> KdEncoder::drive_property(const DriveTerm& t) const {
+  const PropertyKind kind = t.kind == DriveTerm::Kind::kColor    ? PropertyKind::kColor
+                            : t.kind == DriveTerm::Kind::kNormal ? PropertyKind::kNormal
+                                                                 : PropertyKind::kScalar;
+  for (size_t p = 0; p < header_.properties.size(); ++p)
+    if (header_.properties[p].kind == kind &&
+        (kind != PropertyKind::kScalar || header_.properties[p].sources[0].name == t.name))
+      return p;
+  return Status(StatusCode::kInvalidArgument,
+                std::string("--drive: the mesh has no ") +
+                    (kind == PropertyKind::kColor    ? "colour"
+                     : kind == PropertyKind::kNormal ? "unit normals"
+                                                     : "scalar '" + t.name + "'") +
+                    " to drive the cut or the order");
+}
+
+Status KdEncoder::prepare_order(const EncoderOptions& options) {
+  // Each coded property that drives takes its weight, in sixteenths, into its descriptor
+  // (docs/FORMAT.md §2.1); curvature is not in the stream, so it cannot steer the decoder's order.
+  for (const DriveTerm& t : drive_terms(options)) {
+    if (t.kind == DriveTerm::Kind::kCurvature) continue;
+    Expected<size_t> p = drive_property(t);
+    if (!p) return p.status();
+    header_.properties[*p].order_weight = static_cast<uint8_t>(std::clamp(std::lround(16 * t.weight), 0L, 255L));
+  }
   return Status::ok();
 }
 
 Status KdEncoder::prepare_drive(const EncoderOptions& options) {
-  // Which properties drive the cut: the options' list, or the colour (paper §4).
-  std::vector<DriveTerm> terms = options.drive;
-  if (terms.empty()) terms.push_back({DriveTerm::Kind::kColor, "", 1.0});
+  // Which properties drive the cut.
+  const std::vector<DriveTerm> terms = drive_terms(options);
   constexpr size_t kComputed = SIZE_MAX;  // a term computed from the mesh, not a coded property
   std::vector<std::pair<size_t, double>> chosen;  // property index (or kComputed), weight
   for (const DriveTerm& t : terms) {
@@ -191,19 +226,9 @@ Status KdEncoder::prepare_drive(const EncoderOptions& options) {
       chosen.push_back({kComputed, t.weight});
       continue;
     }
-    const PropertyKind kind = t.kind == DriveTerm::Kind::kColor    ? PropertyKind::kColor
-                              : t.kind == DriveTerm::Kind::kNormal ? PropertyKind::kNormal
-                                                                   : PropertyKind::kScalar;
-    size_t found = header_.properties.size();
-    for (size_t p = 0; p < header_.properties.size() && found == header_.properties.size(); ++p)
-      if (header_.properties[p].kind == kind && (kind != PropertyKind::kScalar || header_.properties[p].sources[0].name == t.name))
-        found = p;
-    if (found == header_.properties.size())
-      return {StatusCode::kInvalidArgument,
-              std::string("--split data: the mesh has no ") +
-                  (kind == PropertyKind::kColor ? "colour" : kind == PropertyKind::kNormal ? "unit normals" : "scalar '" + t.name + "'") +
-                  " to drive the cut"};
-    chosen.push_back({found, t.weight});
+    Expected<size_t> found = drive_property(t);
+    if (!found) return found.status();
+    chosen.push_back({*found, t.weight});
   }
   const size_t n = qpos_.size();
   drive_.positions = &qpos_;
@@ -272,7 +297,7 @@ uint64_t KdEncoder::run(entropy::RangeEncoder& enc, uint64_t max_events, bool pr
     if (n1 == 0 || n1 == n) {
       kdtree::keep_child(p.box, cut, n1 == 0);
       p.history = history;
-      order_.done(cx_, c);
+      order_.done(cx_, c, {}, priority_.boost(cx_, c));
       continue;
     }
     split_connectivity(enc, c, cut, n1, history);
@@ -324,7 +349,7 @@ void KdEncoder::split_connectivity(entropy::RangeEncoder& enc, NodeId c, const k
   properties::code_properties(io, property_models_, cx_, c, header_.properties, d_);
   cx_.apply_split(c, d_, history);  // appends the second child as node c2
   begin_.push_back(b + n1);
-  order_.done(cx_, c, c2);
+  order_.done(cx_, c, c2, priority_.boost(cx_, c), priority_.boost(cx_, c2));
 }
 
 void KdEncoder::derive_truth(NodeId c, NodeId c2, uint32_t begin, uint32_t end) {

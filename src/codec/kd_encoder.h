@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "codec/complex.h"
+#include "codec/refinement_order.h"
 #include "codec/split_models.h"
 #include "entropy/range_encoder.h"
 #include "kdtree/saliency.h"
@@ -48,6 +49,9 @@ class KdEncoder {
   Status prepare_drive(const EncoderOptions& options);
   /// The curvature drive's metric per vertex, into curvature_ (encoder only, never stored).
   Status compute_curvature(const Mesh& mesh);
+  static std::vector<DriveTerm> drive_terms(const EncoderOptions& options);
+  Expected<size_t> drive_property(const DriveTerm& t) const;  // the coded property a term names
+  Status prepare_order(const EncoderOptions& options);
   void derive_truth(NodeId c, NodeId c2, uint32_t begin, uint32_t end);
 
   StreamHeader header_;
@@ -70,6 +74,7 @@ class KdEncoder {
   static constexpr double kCentreGain = 1.5;
   properties::PropertyModels property_models_;
   kdtree::Traversal order_;
+  RefinementPriority priority_;
   SplitDecisions d_;
   std::unordered_map<uint64_t, uint32_t> tri_index_;  // (x, y) -> index in the parent's tris
 };

@@ -1,5 +1,6 @@
 #include "codec/lod_mesh.h"
 
+#include "codec/placement.h"
 #include "properties/property.h"
 
 namespace salient::codec {
@@ -10,7 +11,8 @@ namespace {
 size_t images(uint8_t orient) { return (orient & kSame ? 1 : 0) + (orient & kFlipped ? 1 : 0); }
 }  // namespace
 
-LodSource::LodSource(const Complex& cx, const StreamHeader& header) : cx_(cx), header_(header) {
+LodSource::LodSource(const Complex& cx, const StreamHeader& header)
+    : cx_(cx), header_(header), placed_(place_nodes(cx)) {
   for (const Tri& t : cx.tris()) triangles_ += images(t.orient);
   // Each vertex carries its cell's averages: the count-weighted means of the input values.
   size_t k = 0;
@@ -30,8 +32,12 @@ LodSource::LodSource(const Complex& cx, const StreamHeader& header) : cx_(cx), h
 void LodSource::positions(size_t first, std::span<Position> out) const {
   const BigVector<Cell>& cells = cx_.cells();
   for (size_t i = 0; i < out.size(); ++i) {
-    const kdtree::Box& box = cells[first + i].box;
-    for (int a = 0; a < 3; ++a) out[i][a] = world_coordinate(header_, a, static_cast<double>(box.center2(a)));
+    const size_t node = first + i;
+    for (int a = 0; a < 3; ++a) {
+      const double center2 = placed_.empty() ? static_cast<double>(cells[node].box.center2(a))
+                                             : static_cast<double>(placed_[3 * node + a]) / kPlacementScale;
+      out[i][a] = world_coordinate(header_, a, center2);
+    }
   }
 }
 

@@ -8,7 +8,7 @@
 namespace salient::codec {
 
 /// The level of detail of `cx` as a MeshSource, read straight from the complex: one vertex per
-/// node at its cell centre in world coordinates; every triangle record once per orientation it
+/// node, placed inside its cell (placement.h) in world coordinates; every triangle record once per orientation it
 /// carries (kSame as stored, then kFlipped). Valid while `cx` and `header` live unchanged.
 class LodSource final : public MeshSource {
  public:
@@ -30,6 +30,7 @@ class LodSource final : public MeshSource {
   const StreamHeader& header_;
   size_t triangles_ = 0;
   std::vector<VertexAttribute> attributes_;
+  std::vector<int64_t> placed_;  // place_nodes(), empty when every node sits at its centre
 };
 
 /// The level of detail of `cx` as a Mesh, the same as LodSource hands out.

@@ -23,6 +23,20 @@ Expected<SplitMode> parse_split_mode(const std::string& name) {
   return Status(StatusCode::kInvalidArgument, "unknown split mode '" + name + "' (known: middle, data)");
 }
 
+const char* refinement_order_name(RefinementOrder order) {
+  switch (order) {
+    case RefinementOrder::kLargest: return "largest";
+    case RefinementOrder::kData: return "data";
+  }
+  return "unknown";
+}
+
+Expected<RefinementOrder> parse_refinement_order(const std::string& name) {
+  if (name == "largest") return RefinementOrder::kLargest;
+  if (name == "data") return RefinementOrder::kData;
+  return Status(StatusCode::kInvalidArgument, "unknown refinement order '" + name + "' (known: largest, data)");
+}
+
 const char* color_space_name(ColorSpace space) {
   switch (space) {
     case ColorSpace::kRgb8: return "rgb8";
@@ -95,6 +109,10 @@ Status StreamParams::validate() const {
   if (nmax < 2 || nmax > 16) return {StatusCode::kInvalidArgument, "nmax must be in [2, 16], got " + std::to_string(nmax)};
   if (data_share < 1 || data_share > 65536)
     return {StatusCode::kInvalidArgument, "data share must be in [1, 65536], got " + std::to_string(data_share)};
+  if (order_gain < 1 || order_gain > 32)
+    return {StatusCode::kInvalidArgument, "order gain must be in [1, 32], got " + std::to_string(order_gain)};
+  if (order_step < 1 || order_step > 255)
+    return {StatusCode::kInvalidArgument, "order step must be in [1, 255], got " + std::to_string(order_step)};
   if (position_bits < 1 || position_bits > bitstream::kMaxPositionBits)
     return {StatusCode::kInvalidArgument,
             "position bits must be in [1, " + std::to_string(bitstream::kMaxPositionBits) + "], got " +

@@ -31,52 +31,63 @@ class Traversal {
  public:
   void reset(const codec::Complex& cx, bool has_root) {
     buckets_.clear();
-    pos_ = 0;
     top_ = -1;
-    if (has_root) push(cx, codec::NodeId(0));
+    if (has_root) push(cx, codec::NodeId(0), 0);
   }
 
   /// The node of the next event, or an invalid id once every cell is a single grid point
   /// holding a single vertex. Peeking twice is safe.
   codec::NodeId peek(const codec::Complex&) const {
     // Finished cells are never queued (push) and a queued cell changes only by its own event,
-    // so the front is always a cell with an event. Empty buckets are left behind in done().
+    // so the front is always a cell with an event. Used-up buckets are emptied in done().
     if (top_ < 0) return {};
-    return buckets_[top_][pos_];
+    const Bucket& b = buckets_[top_];
+    return b.q[b.head];
   }
 
-  /// Records the event at the front as done and queues the resulting cells.
-  void done(const codec::Complex& cx, codec::NodeId first, codec::NodeId second = {}) {
-    push(cx, first);
-    if (second.valid()) push(cx, second);
-    // Advanced after the pushes: a child may join the front bucket itself (a unit cell's
+  /// Records the event at the front as done and queues the resulting cells, each `boost`
+  /// buckets above its box's own (the data-driven order, docs/FORMAT.md §3.1; 0 otherwise).
+  void done(const codec::Complex& cx, codec::NodeId first, codec::NodeId second = {}, int boost1 = 0,
+            int boost2 = 0) {
+    const int front = top_;
+    ++buckets_[front].head;
+    push(cx, first, boost1);
+    if (second.valid()) push(cx, second, boost2);
+    // Checked after the pushes: a child may join the front bucket itself (a unit cell's
     // virtual split, or a cut that keeps the diagonal's bucket), and must then count in its size.
-    if (++pos_ == buckets_[top_].size()) next_bucket();
+    if (buckets_[front].head == buckets_[front].q.size()) retire(front);
   }
 
   /// The node `k` places after the front in its bucket, or invalid.
   codec::NodeId ahead(size_t k) const {
     if (top_ < 0) return {};
-    const std::vector<codec::NodeId>& q = buckets_[top_];
-    return pos_ + k < q.size() ? q[pos_ + k] : codec::NodeId();
+    const Bucket& b = buckets_[top_];
+    return b.head + k < b.q.size() ? b.q[b.head + k] : codec::NodeId();
   }
 
   /// How far the walk is, for progress reports: the bucket being split (falls towards 0).
   int bucket() const { return top_; }
 
  private:
-  // The rare paths (growing a bucket, the root) are out of line. Not forced inline: forced into
-  // the event loops it pushed the range decoder's bit reads out of line, more instructions in all.
-  void push(const codec::Complex& cx, codec::NodeId id) {
+  struct Bucket {
+    std::vector<codec::NodeId> q;
+    size_t head = 0;  // the first node not split yet
+  };
+
+  // The rare paths (growing a bucket, a new top bucket) are out of line. Not forced inline:
+  // forced into the event loops it pushed the range decoder's bit reads out of line, more
+  // instructions in all.
+  void push(const codec::Complex& cx, codec::NodeId id, int boost) {
     // A finished cell (a single vertex on a single grid point) has no event and never changes
     // again, as events only rewrite the cells they split: leaving it out of the queues keeps
     // the order of the events exactly, and peek() need not look at the front's cell. The cell
     // was just written, so the test costs no memory access.
     const codec::Cell& n = cx.cell(id);
     if (n.count == 1 && n.box.is_unit()) return;
-    const int k = size_bucket(n.box);
-    if (k > top_) [[unlikely]] raise(k);  // only the root: children are never larger than the front
-    std::vector<codec::NodeId>& q = buckets_[k];
+    const int k = size_bucket(n.box) + boost;
+    // Above the front only for the root, or for a boosted node: children are never larger.
+    if (k > top_) [[unlikely]] raise(k);
+    std::vector<codec::NodeId>& q = buckets_[k].q;
     if (q.size() == q.capacity()) [[unlikely]] make_room(q);
     q.push_back(id);
   }
@@ -98,22 +109,19 @@ class Traversal {
     }
   }
 
-  /// Leaves the front bucket, now used up, for the largest non-empty one below it.
-  [[gnu::noinline]] void next_bucket() {
-    pos_ = 0;
-    do {
-      // Children never land in a larger bucket, so a used-up bucket stays empty: keep its
-      // storage for the next bucket to fill rather than freeing and faulting pages again.
-      std::vector<codec::NodeId>& q = buckets_[top_];
-      q.clear();
-      if (spare_.capacity() < q.capacity()) spare_.swap(q);
-      --top_;
-    } while (top_ >= 0 && buckets_[top_].empty());
+  /// Empties bucket `k`, now used up, and if it was the top, moves to the largest non-empty
+  /// bucket below it. A boosted node may refill an emptied bucket later.
+  [[gnu::noinline]] void retire(int k) {
+    // Keep the storage for the next bucket to fill rather than freeing and faulting pages again.
+    Bucket& b = buckets_[k];
+    b.q.clear();
+    b.head = 0;
+    if (spare_.capacity() < b.q.capacity()) spare_.swap(b.q);
+    while (top_ >= 0 && buckets_[top_].q.empty()) --top_;
   }
 
-  std::vector<std::vector<codec::NodeId>> buckets_;
+  std::vector<Bucket> buckets_;
   std::vector<codec::NodeId> spare_;
-  size_t pos_ = 0;  // front of buckets_[top_]
   int top_ = -1;
 };
 

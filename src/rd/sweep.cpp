@@ -61,6 +61,7 @@ Expected<RdResult> rd_sweep(const Mesh& mesh, const RdOptions& options) {
   for (SplitMode split : options.splits) {
     StreamParams params = options.params;
     params.split = split;
+    params.order = options.order.value_or(default_order(split));
     EncoderOptions encoder = options.encoder;
     encoder.progress = false;  // the sweep reports its own progress
     Expected<EncodeResult> encoded = encode(mesh, params, encoder);

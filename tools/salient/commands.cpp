@@ -100,6 +100,14 @@ Status parse_property_params(const EncodeArgs& args, PropertyParams& p) {
   return Status::ok();
 }
 
+/// --order: "auto" is the data-driven order with data-driven cuts, largest first otherwise.
+Expected<std::optional<RefinementOrder>> parse_order(const std::string& name) {
+  if (name == "auto") return std::optional<RefinementOrder>();
+  Expected<RefinementOrder> order = parse_refinement_order(name);
+  if (!order) return order.status();
+  return std::optional<RefinementOrder>(*order);
+}
+
 }  // namespace
 
 Status run_encode(const EncodeArgs& args) {
@@ -108,6 +116,9 @@ Status run_encode(const EncodeArgs& args) {
   Expected<SplitMode> split = parse_split_mode(args.split);
   if (!split) return split.status();
   params.split = *split;
+  Expected<std::optional<RefinementOrder>> order = parse_order(args.order);
+  if (!order) return order.status();
+  params.order = order->value_or(default_order(params.split));
   params.nmax = args.nmax;
   params.data_share = args.data_share;
   SALIENT_RETURN_IF_ERROR(parse_property_params(args, params.properties));
@@ -249,6 +260,11 @@ Status run_info(const InfoArgs& args) {
       fmt::print("{:<16}{}\n", "nmax", h.params.nmax);
       fmt::print("{:<16}{}\n", "data_share", h.params.data_share);
     }
+    fmt::print("{:<16}{}\n", "order", refinement_order_name(h.params.order));
+    if (h.params.order == RefinementOrder::kData) {
+      fmt::print("{:<16}{}\n", "order_gain", h.params.order_gain);
+      fmt::print("{:<16}{}\n", "order_step", h.params.order_step);
+    }
     fmt::print("{:<16}{}\n", "vertex_count", h.vertex_count);
     fmt::print("{:<16}{}\n", "triangle_count", h.triangle_count);
     fmt::print("{:<16}{} {} {}\n", "origin", h.origin[0], h.origin[1], h.origin[2]);
@@ -280,6 +296,11 @@ Status run_info(const InfoArgs& args) {
     if (h.params.split == SplitMode::kData) {
       j.add("nmax", h.params.nmax);
       j.add("data_share", static_cast<uint64_t>(h.params.data_share));
+    }
+    j.add("order", refinement_order_name(h.params.order));
+    if (h.params.order == RefinementOrder::kData) {
+      j.add("order_gain", h.params.order_gain);
+      j.add("order_step", h.params.order_step);
     }
     j.add("vertex_count", h.vertex_count);
     j.add("triangle_count", h.triangle_count);
@@ -560,6 +581,9 @@ Status run_rd(const RdArgs& args) {
     if (!split) return split.status();
     options.splits.push_back(*split);
   }
+  Expected<std::optional<RefinementOrder>> order = parse_order(args.order);
+  if (!order) return order.status();
+  options.order = *order;
   options.rates = args.rates;
   options.params.position_bits = args.position_bits;
   Expected<ColorSpace> space = parse_color_space(args.color);

@@ -20,6 +20,7 @@ struct EncodeArgs {
   std::string output;
   int position_bits = 14;         // --qp (Draco's -qp)
   std::string split = "middle";   // --split
+  std::string order = "auto";     // --order largest|data|auto (auto: data with --split data)
   std::optional<int> draco_level; // --cl: accepted for Draco users, has no effect
   std::string color = "luv";      // --color luv|rgb8
   std::string color_bits = "9,6,6";  // --color-bits L,u,v
@@ -85,6 +86,7 @@ struct RdArgs {
   std::string input;
   std::string output_dir;                            // -o DIR
   std::vector<std::string> splits = {"middle"};      // --split a,b: one stream per split mode
+  std::string order = "auto";                        // --order largest|data|auto
   std::vector<double> rates = {1, 2, 3, 4, 6, 8};    // --rates: bits per vertex of the full mesh
   int position_bits = 14;                            // --qp
   std::string color = "luv";                         // --color luv|rgb8

@@ -73,6 +73,11 @@ int main(int argc, char** argv) {
   encode->add_option("--split", enc.split, "Split policy of the kd-tree")
       ->check(CLI::IsMember({"middle", "data"}))
       ->capture_default_str();
+  encode->add_option("--order", enc.order,
+                     "Refinement order: largest (largest cell first), data (cells whose properties contrast "
+                     "with their neighbours' first, weighted as in --drive), auto (data with --split data)")
+      ->check(CLI::IsMember({"auto", "largest", "data"}))
+      ->capture_default_str();
   encode->add_option("--cl", enc.draco_level, "Draco's compression level; accepted and ignored")
       ->check(CLI::Range(0, 10));
   encode->add_option("--color", enc.color, "Colour quantization: luv (CIE L*u*v*, the paper's) or rgb8 (exact for 8-bit)")
@@ -192,6 +197,9 @@ int main(int argc, char** argv) {
   rd->add_option("--qp", rda.position_bits, "Bits per coordinate over the bounding cube (Draco's -qp)")
       ->capture_default_str();
   rd->add_option("--color", rda.color, "Colour quantization: luv or rgb8")->capture_default_str();
+  rd->add_option("--order", rda.order, "Refinement order of every stream: largest, data, auto (as for encode)")
+      ->check(CLI::IsMember({"auto", "largest", "data"}))
+      ->capture_default_str();
   rd->add_option("--drive", rda.drive, "With --split data: what drives the cut, as for encode (default: color)");
   rd->add_option("--nmax", rda.nmax, "With --split data: the most voxels per axis (N_max, 2..16)")->capture_default_str();
   rd->add_option("--data-share", rda.data_share,

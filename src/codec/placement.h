@@ -1,0 +1,28 @@
+// Where the vertices of a level of detail are drawn (docs/FORMAT.md §6.1), shared by the
+// decoder and the encoder's reconstruction.
+//
+// A node stands for all the input vertices of its cell. Drawn at the cell centre, a smooth
+// surface comes out as a staircase of centres (issue 10: "they look voxelised"). The decoder
+// knows more than the centre: the input vertices lie on a surface that runs through the
+// neighbouring cells too, so each node is moved towards the smooth surface through its
+// neighbours, never out of the grid points its cell holds. A unit cell is a single grid point
+// and never moves, so the full decode stays exact.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "codec/complex.h"
+
+namespace salient::codec {
+
+/// Fixed-point units of a placed coordinate: 2x grid units (kdtree::Box::center2) times
+/// kPlacementScale. Integers, so that every build (native, WASM) draws the same positions.
+inline constexpr int64_t kPlacementScale = 256;
+
+/// Places every node of `cx`: three coordinates per node, in 2x grid units times
+/// kPlacementScale, each within the grid points of the node's box. Empty when every node is a
+/// unit cell (then every node sits at its centre, which is exact).
+std::vector<int64_t> place_nodes(const Complex& cx);
+
+}  // namespace salient::codec

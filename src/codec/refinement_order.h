@@ -1,0 +1,61 @@
+// The data-driven refinement order (docs/FORMAT.md §3.1), shared by encoder and decoder: a cell
+// whose decoded property means differ from a neighbour's is split before cells of its size, so
+// that colour borders and isotherms get their vertices at low rates (issue 10; where the
+// vertices of a prefix go is decided by the order, not by the cut, which only places planes in
+// the few largest cells). Only what the decoder has already decoded enters: the cells' exact
+// count-weighted means.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "codec/complex.h"
+#include "salient/stream_info.h"
+
+namespace salient::codec {
+
+class RefinementPriority {
+ public:
+  void reset(const StreamHeader& h) {
+    enabled_ = false;
+    scale_.clear();
+    gain_ = h.params.order_gain;
+    if (h.params.order != RefinementOrder::kData) return;
+    // A component's difference in 1/256 of its range, times the property's weight in
+    // sixteenths, over the step: the boost. Divisions by powers of two, and one by the step,
+    // are exact or correctly rounded everywhere, so every build agrees.
+    for (const PropertyDescriptor& p : h.properties)
+      for (uint8_t bits : p.bits) {
+        const double range = static_cast<double>(uint64_t{1} << bits);
+        scale_.push_back(p.order_weight * 16.0 / (range * h.params.order_step));
+        enabled_ = enabled_ || p.order_weight > 0;
+      }
+  }
+
+  /// Buckets by which node `c` goes ahead of its size: 0 for a single vertex (its properties
+  /// are exact already), else the largest contrast with a neighbour (summed over the components), in steps, up to the gain.
+  int boost(const Complex& cx, NodeId c) const {
+    if (!enabled_) return 0;
+    const double n = cx.cell(c).count;
+    if (n < 2) return 0;
+    const uint64_t* sc = cx.sums(c);
+    double most = 0;
+    for (NodeId x : cx.node(c).nbrs) {
+      const double m = cx.cell(x).count;
+      const uint64_t* sx = cx.sums(x);
+      double contrast = 0;
+      for (size_t k = 0; k < scale_.size(); ++k)
+        contrast += std::abs(static_cast<double>(sc[k]) / n - static_cast<double>(sx[k]) / m) * scale_[k];
+      most = std::max(most, contrast);
+    }
+    return static_cast<int>(std::min<double>(gain_, most));
+  }
+
+ private:
+  bool enabled_ = false;
+  int gain_ = 0;
+  std::vector<double> scale_;  // per property component
+};
+
+}  // namespace salient::codec

@@ -1,0 +1,170 @@
+// Levels of detail (docs/FORMAT.md §3.1, §6.1): where a level's vertices are drawn, and the
+// data-driven refinement order.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "codec/kd_encoder.h"
+#include "codec/lod_mesh.h"
+#include "codec/placement.h"
+#include "codec_checks.h"
+#include "salient/decoder.h"
+#include "salient/encoder.h"
+#include "salient/samples.h"
+
+namespace salient {
+namespace {
+
+// A smooth, gently curved height field on a regular n × n grid: the surface is known, so a
+// level's vertices can be measured against it.
+double height(double x, double y) { return 0.35 * x + 0.2 * y + 0.15 * std::sin(2.0 * x) * std::cos(1.5 * y); }
+
+Mesh height_field(int n) {
+  Mesh m;
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const double x = 2.0 * i / (n - 1), y = 2.0 * j / (n - 1);
+      m.positions.push_back({x, y, height(x, y)});
+    }
+  for (int j = 0; j + 1 < n; ++j)
+    for (int i = 0; i + 1 < n; ++i) {
+      const auto v = static_cast<uint32_t>(j * n + i), w = static_cast<uint32_t>(n);
+      m.triangles.push_back({v, v + 1, v + w + 1});
+      m.triangles.push_back({v, v + w + 1, v + w});
+    }
+  return m;
+}
+
+// The encoder after a quarter of its events (a coarse level).
+struct Level {
+  codec::KdEncoder kd;
+  explicit Level(const Mesh& mesh, StreamParams params = testing::bits_params(10), uint64_t events = 0) {
+    EXPECT_TRUE(kd.prepare(mesh, params));
+    entropy::RangeEncoder sink;
+    if (events == 0) {
+      const uint64_t all = kd.run(sink, UINT64_MAX, false);
+      EXPECT_TRUE(kd.prepare(mesh, params));
+      events = all / 4;
+    }
+    kd.run(sink, events, false);
+  }
+};
+
+TEST(Placement, KeepsEveryNodeOnTheGridPointsOfItsCell) {
+  Level level(height_field(40));
+  const codec::Complex& cx = level.kd.complex();
+  const std::vector<int64_t> p = codec::place_nodes(cx);
+  ASSERT_EQ(p.size(), 3 * cx.node_count());
+  size_t moved = 0;
+  for (size_t i = 0; i < cx.node_count(); ++i) {
+    const kdtree::Box& box = cx.cells()[i].box;
+    for (int a = 0; a < 3; ++a) {
+      const int64_t v = p[3 * i + a];
+      EXPECT_GE(v, (2 * int64_t{box.lo[a]} + 1) * codec::kPlacementScale) << "node " << i;
+      EXPECT_LE(v, (2 * int64_t{box.hi[a]} - 1) * codec::kPlacementScale) << "node " << i;
+      moved += v != box.center2(a) * codec::kPlacementScale;
+    }
+  }
+  EXPECT_GT(moved, cx.node_count() / 4);  // a coarse level of a sloped surface: most move
+}
+
+TEST(Placement, BringsACoarseLevelCloserToTheSurfaceThanTheCellCentres) {
+  Level level(height_field(48));
+  const codec::Complex& cx = level.kd.complex();
+  const StreamHeader& h = level.kd.header();
+  const Mesh placed = codec::lod_mesh(cx, h);
+  double centres = 0, drawn = 0;
+  for (size_t i = 0; i < cx.node_count(); ++i) {
+    std::array<double, 3> c;
+    for (int a = 0; a < 3; ++a) c[a] = codec::world_coordinate(h, a, static_cast<double>(cx.cells()[i].box.center2(a)));
+    centres += std::fabs(c[2] - height(c[0], c[1]));
+    const Position& q = placed.positions[i];
+    drawn += std::fabs(q[2] - height(q[0], q[1]));
+  }
+  EXPECT_LT(drawn, 0.6 * centres) << "mean vertical distance, placed " << drawn / cx.node_count() << ", centres "
+                                  << centres / cx.node_count();
+}
+
+TEST(Placement, MovesNothingOnceEveryCellIsAGridPoint) {
+  const Mesh mesh = height_field(12);
+  codec::KdEncoder kd;
+  ASSERT_TRUE(kd.prepare(mesh, testing::bits_params(8)));
+  entropy::RangeEncoder sink;
+  kd.run(sink, UINT64_MAX, false);
+  EXPECT_TRUE(codec::place_nodes(kd.complex()).empty());
+}
+
+// Mean, over the input vertices, of the distance between a vertex's colour and its node's
+// (the level's colour error where the input is), in 8-bit units.
+double colour_error(const Mesh& input, const Level& level) {
+  const Mesh lod = level.kd.image_mesh();
+  const VertexAttribute* in_red = nullptr;
+  const VertexAttribute* out_red = nullptr;
+  for (const VertexAttribute& a : input.attributes)
+    if (a.name == "red") in_red = &a;
+  for (const VertexAttribute& a : lod.attributes)
+    if (a.name == "red") out_red = &a;
+  EXPECT_TRUE(in_red && out_red);
+  if (!in_red || !out_red) return 0;
+  const size_t r = in_red - input.attributes.data(), s = out_red - lod.attributes.data();
+  double sum = 0;
+  const std::vector<codec::NodeId>& node = level.kd.vertex_nodes();
+  for (size_t v = 0; v < input.positions.size(); ++v)
+    for (size_t k = 0; k < 3; ++k)
+      sum += std::fabs(input.attributes[r + k].values[v] - lod.attributes[s + k].values[node[v].value]);
+  return sum / static_cast<double>(input.positions.size());
+}
+
+TEST(DataOrder, GivesColourBordersTheirVerticesFirst) {
+  const Mesh painted = make_sample(SampleKind::kPainted, 6000);
+  StreamParams largest = testing::bits_params(12);
+  largest.properties.color = ColorSpace::kRgb8;
+  StreamParams data = largest;
+  data.order = RefinementOrder::kData;
+  // At the same number of vertices in the level, the data-driven order has put them where the
+  // colours change, so the colour error over the input is lower.
+  for (uint64_t events : {1500u, 3000u, 6000u}) {
+    Level a(painted, largest, events), b(painted, data, events);
+    SCOPED_TRACE(events);
+    EXPECT_LT(colour_error(painted, b), 0.9 * colour_error(painted, a));
+  }
+}
+
+TEST(DataOrder, RoundTripsAndEveryPrefixMatchesTheEncoder) {
+  const Mesh painted = make_sample(SampleKind::kPainted, 800);
+  StreamParams params = testing::bits_params(10);
+  params.order = RefinementOrder::kData;
+  testing::expect_lossless(painted, params);
+  testing::expect_prefixes_valid(painted, params, 97);
+  params.split = SplitMode::kData;
+  testing::expect_lossless(painted, params);
+  testing::expect_prefixes_valid(painted, params, 131);
+}
+
+TEST(DataOrder, HeaderCarriesItsFieldsAndRefusesUnknownOrders) {
+  const Mesh painted = make_sample(SampleKind::kPainted, 300);
+  StreamParams params = testing::bits_params(10);
+  params.order = RefinementOrder::kData;
+  params.order_gain = 5;
+  params.order_step = 7;
+  Expected<EncodeResult> enc = encode(painted, params);
+  ASSERT_TRUE(enc);
+  Expected<StreamHeader> h = read_header(enc->bytes);
+  ASSERT_TRUE(h);
+  EXPECT_EQ(h->params.order, RefinementOrder::kData);
+  EXPECT_EQ(h->params.order_gain, 5);
+  EXPECT_EQ(h->params.order_step, 7);
+  ASSERT_FALSE(h->properties.empty());
+  EXPECT_EQ(h->properties[0].order_weight, 16);  // the colour drives with weight 1 by default
+  // `order` follows `split` (one byte, middle cuts: no nmax or data_share) at offset 8.
+  std::vector<uint8_t> bad = enc->bytes;
+  ASSERT_EQ(bad[8], 1);
+  bad[8] = 2;
+  EXPECT_EQ(read_header(bad).status().code(), StatusCode::kUnsupportedVersion);
+  bad[8] = 1;
+  bad[9] = 0;  // order_gain 0
+  EXPECT_EQ(read_header(bad).status().code(), StatusCode::kCorruptData);
+}
+
+}  // namespace
+}  // namespace salient
