@@ -9,7 +9,7 @@
 #include <unordered_map>
 #include <vector>
 
-#include "codec/complex.h"
+#include "complex/complex.h"
 #include "codec/refinement_order.h"
 #include "codec/split_models.h"
 #include "entropy/range_encoder.h"

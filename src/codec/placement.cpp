@@ -10,6 +10,8 @@
 
 namespace salient::codec {
 
+using namespace complex;
+
 namespace {
 
 // λ = 63/100, μ = −67/100 (pass band k_PB = 1/λ + 1/μ ≈ 0.09) and 40 rounds: measured on the

@@ -12,7 +12,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "codec/complex.h"
+#include "complex/complex.h"
 
 namespace salient::codec {
 
@@ -23,6 +23,6 @@ inline constexpr int64_t kPlacementScale = 256;
 /// Places every node of `cx`: three coordinates per node, in 2x grid units times
 /// kPlacementScale, each within the grid points of the node's box. Empty when every node is a
 /// unit cell (then every node sits at its centre, which is exact).
-std::vector<int64_t> place_nodes(const Complex& cx);
+std::vector<int64_t> place_nodes(const complex::Complex& cx);
 
 }  // namespace salient::codec

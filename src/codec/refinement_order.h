@@ -10,7 +10,7 @@
 #include <cmath>
 #include <vector>
 
-#include "codec/complex.h"
+#include "complex/complex.h"
 #include "salient/stream_info.h"
 
 namespace salient::codec {
@@ -35,13 +35,13 @@ class RefinementPriority {
 
   /// Buckets by which node `c` goes ahead of its size: 0 for a single vertex (its properties
   /// are exact already), else the largest contrast with a neighbour (summed over the components), in steps, up to the gain.
-  int boost(const Complex& cx, NodeId c) const {
+  int boost(const complex::Complex& cx, complex::NodeId c) const {
     if (!enabled_) return 0;
     const double n = cx.cell(c).count;
     if (n < 2) return 0;
     const uint64_t* sc = cx.sums(c);
     double most = 0;
-    for (NodeId x : cx.node(c).nbrs) {
+    for (complex::NodeId x : cx.node(c).nbrs) {
       const double m = cx.cell(x).count;
       const uint64_t* sx = cx.sums(x);
       double contrast = 0;

@@ -14,7 +14,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "codec/complex.h"
+#include "complex/complex.h"
 
 namespace salient::kdtree {
 
@@ -29,15 +29,15 @@ inline int size_bucket(const Box& b) {
 
 class Traversal {
  public:
-  void reset(const codec::Complex& cx, bool has_root) {
+  void reset(const complex::Complex& cx, bool has_root) {
     buckets_.clear();
     top_ = -1;
-    if (has_root) push(cx, codec::NodeId(0), 0);
+    if (has_root) push(cx, complex::NodeId(0), 0);
   }
 
   /// The node of the next event, or an invalid id once every cell is a single grid point
   /// holding a single vertex. Peeking twice is safe.
-  codec::NodeId peek(const codec::Complex&) const {
+  complex::NodeId peek() const {
     // Finished cells are never queued (push) and a queued cell changes only by its own event,
     // so the front is always a cell with an event. Used-up buckets are emptied in done().
     if (top_ < 0) return {};
@@ -47,7 +47,7 @@ class Traversal {
 
   /// Records the event at the front as done and queues the resulting cells, each `boost`
   /// buckets above its box's own (the data-driven order, docs/FORMAT.md §3.1; 0 otherwise).
-  void done(const codec::Complex& cx, codec::NodeId first, codec::NodeId second = {}, int boost1 = 0,
+  void done(const complex::Complex& cx, complex::NodeId first, complex::NodeId second = {}, int boost1 = 0,
             int boost2 = 0) {
     const int front = top_;
     ++buckets_[front].head;
@@ -59,10 +59,10 @@ class Traversal {
   }
 
   /// The node `k` places after the front in its bucket, or invalid.
-  codec::NodeId ahead(size_t k) const {
+  complex::NodeId ahead(size_t k) const {
     if (top_ < 0) return {};
     const Bucket& b = buckets_[top_];
-    return b.head + k < b.q.size() ? b.q[b.head + k] : codec::NodeId();
+    return b.head + k < b.q.size() ? b.q[b.head + k] : complex::NodeId();
   }
 
   /// How far the walk is, for progress reports: the bucket being split (falls towards 0).
@@ -70,24 +70,24 @@ class Traversal {
 
  private:
   struct Bucket {
-    std::vector<codec::NodeId> q;
+    std::vector<complex::NodeId> q;
     size_t head = 0;  // the first node not split yet
   };
 
   // The rare paths (growing a bucket, a new top bucket) are out of line. Not forced inline:
   // forced into the event loops it pushed the range decoder's bit reads out of line, more
   // instructions in all.
-  void push(const codec::Complex& cx, codec::NodeId id, int boost) {
+  void push(const complex::Complex& cx, complex::NodeId id, int boost) {
     // A finished cell (a single vertex on a single grid point) has no event and never changes
     // again, as events only rewrite the cells they split: leaving it out of the queues keeps
     // the order of the events exactly, and peek() need not look at the front's cell. The cell
     // was just written, so the test costs no memory access.
-    const codec::Cell& n = cx.cell(id);
+    const complex::Cell& n = cx.cell(id);
     if (n.count == 1 && n.box.is_unit()) return;
     const int k = size_bucket(n.box) + boost;
     // Above the front only for the root, or for a boosted node: children are never larger.
     if (k > top_) [[unlikely]] raise(k);
-    std::vector<codec::NodeId>& q = buckets_[k].q;
+    std::vector<complex::NodeId>& q = buckets_[k].q;
     if (q.size() == q.capacity()) [[unlikely]] make_room(q);
     q.push_back(id);
   }
@@ -99,7 +99,7 @@ class Traversal {
 
   /// Room for one more entry in a full bucket: the spare storage if it is larger, else the
   /// vector's own doubling.
-  [[gnu::noinline]] void make_room(std::vector<codec::NodeId>& q) {
+  [[gnu::noinline]] void make_room(std::vector<complex::NodeId>& q) {
     if (spare_.capacity() > q.capacity()) {
       spare_.assign(q.begin(), q.end());
       q.swap(spare_);
@@ -121,7 +121,7 @@ class Traversal {
   }
 
   std::vector<Bucket> buckets_;
-  std::vector<codec::NodeId> spare_;
+  std::vector<complex::NodeId> spare_;
   int top_ = -1;
 };
 
