@@ -52,12 +52,12 @@ struct Level {
 
 TEST(Placement, KeepsEveryNodeOnTheGridPointsOfItsCell) {
   Level level(height_field(40));
-  const codec::Complex& cx = level.kd.complex();
+  const complex::Complex& cx = level.kd.complex();
   const std::vector<int64_t> p = codec::place_nodes(cx);
   ASSERT_EQ(p.size(), 3 * cx.node_count());
   size_t moved = 0;
   for (size_t i = 0; i < cx.node_count(); ++i) {
-    const kdtree::Box& box = cx.cells()[i].box;
+    const complex::Box& box = cx.cells()[i].box;
     for (int a = 0; a < 3; ++a) {
       const int64_t v = p[3 * i + a];
       EXPECT_GE(v, (2 * int64_t{box.lo[a]} + 1) * codec::kPlacementScale) << "node " << i;
@@ -70,7 +70,7 @@ TEST(Placement, KeepsEveryNodeOnTheGridPointsOfItsCell) {
 
 TEST(Placement, BringsACoarseLevelCloserToTheSurfaceThanTheCellCentres) {
   Level level(height_field(48));
-  const codec::Complex& cx = level.kd.complex();
+  const complex::Complex& cx = level.kd.complex();
   const StreamHeader& h = level.kd.header();
   const Mesh placed = codec::lod_mesh(cx, h);
   double centres = 0, drawn = 0;
@@ -108,7 +108,7 @@ double colour_error(const Mesh& input, const Level& level) {
   if (!in_red || !out_red) return 0;
   const size_t r = in_red - input.attributes.data(), s = out_red - lod.attributes.data();
   double sum = 0;
-  const std::vector<codec::NodeId>& node = level.kd.vertex_nodes();
+  const std::vector<complex::NodeId>& node = level.kd.vertex_nodes();
   for (size_t v = 0; v < input.positions.size(); ++v)
     for (size_t k = 0; k < 3; ++k)
       sum += std::fabs(input.attributes[r + k].values[v] - lod.attributes[s + k].values[node[v].value]);
