@@ -8,7 +8,6 @@
 #include "complex/complex.h"
 #include "codec/event_coder.h"
 #include "codec/lod_mesh.h"
-#include "codec/refinement_order.h"
 #include "codec/split_models.h"
 #include "entropy/range_decoder.h"
 #include "kdtree/cell.h"
@@ -63,7 +62,6 @@ struct ProgressiveDecoder::State {
   properties::PropertyModels property_models;
   codec::Complex cx;
   kdtree::Traversal order;
-  codec::RefinementPriority priority;
   codec::SplitDecisions d;
   CostReport cost;
 
@@ -136,7 +134,7 @@ Status ProgressiveDecoder::feed(std::span<const uint8_t> bytes) {
     s.cx.reserve(static_cast<size_t>(std::min(s.header.vertex_count, plausible)),
                  static_cast<size_t>(std::min(s.header.triangle_count, plausible)));
     s.order.reset(s.cx, s.header.vertex_count > 0);
-    s.priority.reset(s.header);
+    s.order.set_priority(s.header);
     if (s.header.vertex_count > 0 && s.header.payload_bytes < 4) return s.fail_corrupt("payload too short");
   }
   const uint64_t total = uint64_t{s.header.header_bytes} + s.header.payload_bytes;
@@ -217,7 +215,7 @@ bool ProgressiveDecoder::State::decode_event(codec::NodeId c, DecodeIO& io) {
   if (n1 == 0 || n1 == n) {
     if (!unit) kdtree::keep_child(p.box, cut, n1 == 0);  // (a unit cell always splits in two)
     p.history = history;
-    order.done(cx, c, {}, priority.boost(cx, c));
+    order.done(cx, c);
     return true;
   }
   d.box1 = unit ? p.box : kdtree::lower_child(p.box, cut);
@@ -239,7 +237,7 @@ bool ProgressiveDecoder::State::decode_event(codec::NodeId c, DecodeIO& io) {
   if (cx.edge_count() + added_edges > 3 * header.triangle_count)
     return corrupt("more edges than the triangles allow");
   const codec::NodeId c2 = cx.apply_split(c, d, history);
-  order.done(cx, c, c2, priority.boost(cx, c), priority.boost(cx, c2));
+  order.done(cx, c, c2);
   return true;
 }
 

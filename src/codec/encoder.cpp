@@ -178,7 +178,7 @@ Status KdEncoder::prepare(const Mesh& mesh, const StreamParams& params, const En
   property_models_.reset(header_.properties);
   if (params.split == SplitMode::kData) SALIENT_RETURN_IF_ERROR(prepare_drive(options));
   if (params.order == RefinementOrder::kData) SALIENT_RETURN_IF_ERROR(prepare_order(options));
-  priority_.reset(header_);
+  order_.set_priority(header_);
   return Status::ok();
 }
 
@@ -297,7 +297,7 @@ uint64_t KdEncoder::run(entropy::RangeEncoder& enc, uint64_t max_events, bool pr
     if (n1 == 0 || n1 == n) {
       kdtree::keep_child(p.box, cut, n1 == 0);
       p.history = history;
-      order_.done(cx_, c, {}, priority_.boost(cx_, c));
+      order_.done(cx_, c);
       continue;
     }
     split_connectivity(enc, c, cut, n1, history);
@@ -349,7 +349,7 @@ void KdEncoder::split_connectivity(entropy::RangeEncoder& enc, NodeId c, const k
   properties::code_properties(io, property_models_, cx_, c, header_.properties, d_);
   cx_.apply_split(c, d_, history);  // appends the second child as node c2
   begin_.push_back(b + n1);
-  order_.done(cx_, c, c2, priority_.boost(cx_, c), priority_.boost(cx_, c2));
+  order_.done(cx_, c, c2);
 }
 
 void KdEncoder::derive_truth(NodeId c, NodeId c2, uint32_t begin, uint32_t end) {

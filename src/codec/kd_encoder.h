@@ -10,7 +10,6 @@
 #include <vector>
 
 #include "complex/complex.h"
-#include "codec/refinement_order.h"
 #include "codec/split_models.h"
 #include "entropy/range_encoder.h"
 #include "kdtree/saliency.h"
@@ -74,7 +73,6 @@ class KdEncoder {
   static constexpr double kCentreGain = 1.5;
   properties::PropertyModels property_models_;
   kdtree::Traversal order_;
-  RefinementPriority priority_;
   SplitDecisions d_;
   std::unordered_map<uint64_t, uint32_t> tri_index_;  // (x, y) -> index in the parent's tris
 };

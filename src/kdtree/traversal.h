@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "complex/complex.h"
+#include "kdtree/refinement_order.h"
 
 namespace salient::kdtree {
 
@@ -31,70 +32,75 @@ class Traversal {
  public:
   void reset(const complex::Complex& cx, bool has_root) {
     buckets_.clear();
+    heads_.clear();
+    pos_ = 0;
     top_ = -1;
-    if (has_root) push(cx, complex::NodeId(0), 0);
+    if (has_root) push(cx, complex::NodeId(0));
   }
+
+  /// The data-driven order of `h` (docs/FORMAT.md §3.1), or none (largest first).
+  void set_priority(const StreamHeader& h) { priority_.reset(h); }
 
   /// The node of the next event, or an invalid id once every cell is a single grid point
   /// holding a single vertex. Peeking twice is safe.
   complex::NodeId peek() const {
     // Finished cells are never queued (push) and a queued cell changes only by its own event,
-    // so the front is always a cell with an event. Used-up buckets are emptied in done().
+    // so the front is always a cell with an event. Used-up buckets are emptied in next_bucket().
     if (top_ < 0) return {};
-    const Bucket& b = buckets_[top_];
-    return b.q[b.head];
+    return buckets_[top_][pos_];
   }
 
-  /// Records the event at the front as done and queues the resulting cells, each `boost`
-  /// buckets above its box's own (the data-driven order, docs/FORMAT.md §3.1; 0 otherwise).
-  void done(const complex::Complex& cx, complex::NodeId first, complex::NodeId second = {}, int boost1 = 0,
-            int boost2 = 0) {
-    const int front = top_;
-    ++buckets_[front].head;
-    push(cx, first, boost1);
-    if (second.valid()) push(cx, second, boost2);
-    // Checked after the pushes: a child may join the front bucket itself (a unit cell's
-    // virtual split, or a cut that keeps the diagonal's bucket), and must then count in its size.
-    if (buckets_[front].head == buckets_[front].q.size()) retire(front);
+  /// Records the event at the front as done and queues the resulting cells, each its boost
+  /// above its box's own bucket (the data-driven order, docs/FORMAT.md §3.1; else 0).
+  void done(const complex::Complex& cx, complex::NodeId first, complex::NodeId second = {}) {
+    // Advanced before the pushes, which may make a boosted child's bucket the front (raise()
+    // keeps this bucket's place); compared after them, since a child may join the front bucket
+    // itself (a unit cell's virtual split, or a cut that keeps the diagonal's bucket) and must
+    // then count in its size.
+    ++pos_;
+    push(cx, first);
+    if (second.valid()) push(cx, second);
+    if (pos_ == buckets_[top_].size()) next_bucket();
   }
 
   /// The node `k` places after the front in its bucket, or invalid.
   complex::NodeId ahead(size_t k) const {
     if (top_ < 0) return {};
-    const Bucket& b = buckets_[top_];
-    return b.head + k < b.q.size() ? b.q[b.head + k] : complex::NodeId();
+    const std::vector<complex::NodeId>& q = buckets_[top_];
+    return pos_ + k < q.size() ? q[pos_ + k] : complex::NodeId();
   }
 
   /// How far the walk is, for progress reports: the bucket being split (falls towards 0).
   int bucket() const { return top_; }
 
  private:
-  struct Bucket {
-    std::vector<complex::NodeId> q;
-    size_t head = 0;  // the first node not split yet
-  };
-
-  // The rare paths (growing a bucket, a new top bucket) are out of line. Not forced inline:
-  // forced into the event loops it pushed the range decoder's bit reads out of line, more
-  // instructions in all.
-  void push(const complex::Complex& cx, complex::NodeId id, int boost) {
+  // The rare paths (growing a bucket, a new front bucket) are out of line, and the common ones
+  // are as they were before the data-driven order: not forced inline, since forced into the
+  // event loops it pushed the range decoder's bit reads out of line, more instructions in all.
+  void push(const complex::Complex& cx, complex::NodeId id) {
     // A finished cell (a single vertex on a single grid point) has no event and never changes
     // again, as events only rewrite the cells they split: leaving it out of the queues keeps
     // the order of the events exactly, and peek() need not look at the front's cell. The cell
     // was just written, so the test costs no memory access.
     const complex::Cell& n = cx.cell(id);
     if (n.count == 1 && n.box.is_unit()) return;
-    const int k = size_bucket(n.box) + boost;
-    // Above the front only for the root, or for a boosted node: children are never larger.
+    const int k = size_bucket(n.box) + priority_.boost(cx, id);
+    // Above the front only for the root or a boosted node: children are never larger.
     if (k > top_) [[unlikely]] raise(k);
-    std::vector<complex::NodeId>& q = buckets_[k].q;
+    std::vector<complex::NodeId>& q = buckets_[k];
     if (q.size() == q.capacity()) [[unlikely]] make_room(q);
     q.push_back(id);
   }
 
+  /// Makes bucket k the front, keeping the place reached in the bucket it leaves.
   [[gnu::noinline]] void raise(int k) {
-    if (k >= static_cast<int>(buckets_.size())) buckets_.resize(k + 1);
+    if (k >= static_cast<int>(buckets_.size())) {
+      buckets_.resize(k + 1);
+      heads_.resize(k + 1, 0);
+    }
+    if (top_ >= 0) heads_[top_] = pos_;
     top_ = k;
+    pos_ = heads_[k];
   }
 
   /// Room for one more entry in a full bucket: the spare storage if it is larger, else the
@@ -109,19 +115,26 @@ class Traversal {
     }
   }
 
-  /// Empties bucket `k`, now used up, and if it was the top, moves to the largest non-empty
-  /// bucket below it. A boosted node may refill an emptied bucket later.
-  [[gnu::noinline]] void retire(int k) {
-    // Keep the storage for the next bucket to fill rather than freeing and faulting pages again.
-    Bucket& b = buckets_[k];
-    b.q.clear();
-    b.head = 0;
-    if (spare_.capacity() < b.q.capacity()) spare_.swap(b.q);
-    while (top_ >= 0 && buckets_[top_].q.empty()) --top_;
+  /// Leaves the front bucket, now used up, for the largest bucket below it with nodes left
+  /// (a bucket left for a boosted node's may be used up too).
+  [[gnu::noinline]] void next_bucket() {
+    do {
+      // A used-up bucket is emptied, and keeps its storage for the next bucket to fill rather
+      // than freeing and faulting pages again. A boosted node may fill it again later.
+      std::vector<complex::NodeId>& q = buckets_[top_];
+      q.clear();
+      heads_[top_] = 0;
+      if (spare_.capacity() < q.capacity()) spare_.swap(q);
+      --top_;
+    } while (top_ >= 0 && heads_[top_] == buckets_[top_].size());
+    pos_ = top_ >= 0 ? heads_[top_] : 0;
   }
 
-  std::vector<Bucket> buckets_;
+  RefinementPriority priority_;
+  std::vector<std::vector<complex::NodeId>> buckets_;
+  std::vector<size_t> heads_;  // per bucket below the front: the place reached (raise())
   std::vector<complex::NodeId> spare_;
+  size_t pos_ = 0;  // front of buckets_[top_]
   int top_ = -1;
 };
 

@@ -13,7 +13,7 @@
 #include "complex/complex.h"
 #include "salient/stream_info.h"
 
-namespace salient::codec {
+namespace salient::kdtree {
 
 class RefinementPriority {
  public:
@@ -34,9 +34,14 @@ class RefinementPriority {
   }
 
   /// Buckets by which node `c` goes ahead of its size: 0 for a single vertex (its properties
-  /// are exact already), else the largest contrast with a neighbour (summed over the components), in steps, up to the gain.
-  int boost(const complex::Complex& cx, complex::NodeId c) const {
-    if (!enabled_) return 0;
+  /// are exact already), else the largest contrast with a neighbour (summed over the
+  /// components), in steps, up to the gain.
+  int boost(const complex::Complex& cx, complex::NodeId c) const { return enabled_ ? contrast_boost(cx, c) : 0; }
+
+ private:
+  // Out of line: the traversal's push() must stay small enough to be inlined into the event
+  // loops (docs/RESULTS.md §2).
+  [[gnu::noinline]] int contrast_boost(const complex::Complex& cx, complex::NodeId c) const {
     const double n = cx.cell(c).count;
     if (n < 2) return 0;
     const uint64_t* sc = cx.sums(c);
@@ -52,10 +57,9 @@ class RefinementPriority {
     return static_cast<int>(std::min<double>(gain_, most));
   }
 
- private:
   bool enabled_ = false;
   int gain_ = 0;
   std::vector<double> scale_;  // per property component
 };
 
-}  // namespace salient::codec
+}  // namespace salient::kdtree
