@@ -37,6 +37,7 @@ class RefinementPriority {
   /// are exact already), else the largest contrast with a neighbour (summed over the
   /// components), in steps, up to the gain.
   int boost(const complex::Complex& cx, complex::NodeId c) const { return enabled_ ? contrast_boost(cx, c) : 0; }
+  bool enabled() const { return enabled_; }
 
  private:
   // Out of line: the traversal's push() must stay small enough to be inlined into the event

@@ -52,7 +52,7 @@ class Traversal {
 
   /// Records the event at the front as done and queues the resulting cells, each its boost
   /// above its box's own bucket (the data-driven order, docs/FORMAT.md §3.1; else 0).
-  void done(const complex::Complex& cx, complex::NodeId first, complex::NodeId second = {}) {
+  [[gnu::always_inline]] void done(const complex::Complex& cx, complex::NodeId first, complex::NodeId second = {}) {
     // Advanced before the pushes, which may make a boosted child's bucket the front (raise()
     // keeps this bucket's place); compared after them, since a child may join the front bucket
     // itself (a unit cell's virtual split, or a cut that keeps the diagonal's bucket) and must
@@ -77,19 +77,29 @@ class Traversal {
   // The rare paths (growing a bucket, a new front bucket) are out of line, and the common ones
   // are as they were before the data-driven order: not forced inline, since forced into the
   // event loops it pushed the range decoder's bit reads out of line, more instructions in all.
-  void push(const complex::Complex& cx, complex::NodeId id) {
+  [[gnu::always_inline]] void push(const complex::Complex& cx, complex::NodeId id) {
     // A finished cell (a single vertex on a single grid point) has no event and never changes
     // again, as events only rewrite the cells they split: leaving it out of the queues keeps
     // the order of the events exactly, and peek() need not look at the front's cell. The cell
     // was just written, so the test costs no memory access.
     const complex::Cell& n = cx.cell(id);
     if (n.count == 1 && n.box.is_unit()) return;
-    const int k = size_bucket(n.box) + priority_.boost(cx, id);
+    if (priority_.enabled()) [[unlikely]] return push_boosted(cx, id, size_bucket(n.box));
+    queue(id, size_bucket(n.box));
+  }
+
+  void queue(complex::NodeId id, int k) {
     // Above the front only for the root or a boosted node: children are never larger.
     if (k > top_) [[unlikely]] raise(k);
     std::vector<complex::NodeId>& q = buckets_[k];
     if (q.size() == q.capacity()) [[unlikely]] make_room(q);
     q.push_back(id);
+  }
+
+  /// The data-driven order's push. Out of line: with it inside push(), the event loops grew
+  /// past what GCC inlines, and middle-cut decodes ran 4.6% more instructions (callgrind).
+  [[gnu::noinline]] void push_boosted(const complex::Complex& cx, complex::NodeId id, int k) {
+    queue(id, k + priority_.boost(cx, id));
   }
 
   /// Makes bucket k the front, keeping the place reached in the bucket it leaves.
