@@ -166,5 +166,20 @@ TEST(DataOrder, HeaderCarriesItsFieldsAndRefusesUnknownOrders) {
   EXPECT_EQ(read_header(bad).status().code(), StatusCode::kCorruptData);
 }
 
+TEST(DataOrder, CurvatureSteersItByTheBendOfTheDecodedSurface) {
+  const Mesh field = height_field(24);
+  StreamParams params = testing::bits_params(10);
+  params.order = RefinementOrder::kData;
+  EncoderOptions options;
+  options.drive = {{DriveTerm::Kind::kCurvature, "", 2.0}};
+  Expected<EncodeResult> enc = encode(field, params, options);
+  ASSERT_TRUE(enc) << enc.status().to_string();
+  Expected<StreamHeader> h = read_header(enc->bytes);
+  ASSERT_TRUE(h);
+  EXPECT_EQ(h->params.order_bend, 32);  // weight 2 in sixteenths; curvature itself is not stored
+  testing::expect_lossless(field, params, options);
+  testing::expect_prefixes_valid(field, params, 211, options);
+}
+
 }  // namespace
 }  // namespace salient

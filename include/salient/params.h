@@ -73,6 +73,10 @@ struct StreamParams {
   RefinementOrder order = RefinementOrder::kLargest;
   int order_gain = 8;   // 1..32
   int order_step = 16;  // 1..255 (measured in docs/RESULTS.md §4)
+  // kData order: the weight, in sixteenths, of the bend of the coarse surface at a node (how far
+  // its cell centre lies from its neighbours' mean, in cell diagonals): what `--drive
+  // curvature` steers, since curvature itself is not in the stream. 0..255.
+  int order_bend = 0;
   PropertyParams properties;
 
   Status validate() const;

@@ -133,10 +133,11 @@ Expected<StreamHeader> parse_header(std::span<const uint8_t> bytes, const Decode
                   static_cast<int64_t>(r.position()) - 1);
   h.params.order = static_cast<RefinementOrder>(order);
   if (h.params.order == RefinementOrder::kData) {
-    uint8_t gain = 0, step = 0;
-    if (!r.u8(gain) || !r.u8(step)) return r.status();
+    uint8_t gain = 0, step = 0, bend = 0;
+    if (!r.u8(gain) || !r.u8(step) || !r.u8(bend)) return r.status();
     h.params.order_gain = gain;
     h.params.order_step = step;
+    h.params.order_bend = bend;
   }
   if (Status s = h.params.validate(); !s) return Status(StatusCode::kCorruptData, s.message(), 6);
   if (!r.varint(h.vertex_count) || !r.varint(h.triangle_count)) return r.status();
@@ -178,6 +179,7 @@ std::vector<uint8_t> write_header(const StreamHeader& h) {
   if (h.params.order == RefinementOrder::kData) {
     w.u8(static_cast<uint8_t>(h.params.order_gain));
     w.u8(static_cast<uint8_t>(h.params.order_step));
+    w.u8(static_cast<uint8_t>(h.params.order_bend));
   }
   w.varint(h.vertex_count);
   w.varint(h.triangle_count);

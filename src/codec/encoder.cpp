@@ -207,9 +207,13 @@ Expected<size_t> KdEncoder::drive_property(const DriveTerm& t) const {
 
 Status KdEncoder::prepare_order(const EncoderOptions& options) {
   // Each coded property that drives takes its weight, in sixteenths, into its descriptor
-  // (docs/FORMAT.md §2.1); curvature is not in the stream, so it cannot steer the decoder's order.
+  // (docs/FORMAT.md §2.1); curvature is not in the stream, so it steers by the bend of the
+  // decoded surface instead (order_bend, §3.1).
   for (const DriveTerm& t : drive_terms(options)) {
-    if (t.kind == DriveTerm::Kind::kCurvature) continue;
+    if (t.kind == DriveTerm::Kind::kCurvature) {
+      header_.params.order_bend = static_cast<int>(std::clamp(std::lround(16 * t.weight), 0L, 255L));
+      continue;
+    }
     Expected<size_t> p = drive_property(t);
     if (!p) return p.status();
     header_.properties[*p].order_weight = static_cast<uint8_t>(std::clamp(std::lround(16 * t.weight), 0L, 255L));

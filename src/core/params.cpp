@@ -111,6 +111,8 @@ Status StreamParams::validate() const {
     return {StatusCode::kInvalidArgument, "data share must be in [1, 65536], got " + std::to_string(data_share)};
   if (order_gain < 1 || order_gain > 32)
     return {StatusCode::kInvalidArgument, "order gain must be in [1, 32], got " + std::to_string(order_gain)};
+  if (order_bend < 0 || order_bend > 255)
+    return {StatusCode::kInvalidArgument, "order bend weight must be in [0, 255], got " + std::to_string(order_bend)};
   if (order_step < 1 || order_step > 255)
     return {StatusCode::kInvalidArgument, "order step must be in [1, 255], got " + std::to_string(order_step)};
   if (position_bits < 1 || position_bits > kMaxPositionBits)

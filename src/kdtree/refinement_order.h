@@ -7,6 +7,7 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <vector>
 
@@ -31,6 +32,8 @@ class RefinementPriority {
         scale_.push_back(p.order_weight * 16.0 / (range * h.params.order_step));
         enabled_ = enabled_ || p.order_weight > 0;
       }
+    bend_ = h.params.order_bend / (16.0 * h.params.order_step);
+    enabled_ = enabled_ || h.params.order_bend > 0;
   }
 
   /// Buckets by which node `c` goes ahead of its size: 0 for a single vertex (its properties
@@ -47,13 +50,30 @@ class RefinementPriority {
     if (n < 2) return 0;
     const uint64_t* sc = cx.sums(c);
     double most = 0;
-    for (complex::NodeId x : cx.node(c).nbrs) {
+    const auto& nbrs = cx.node(c).nbrs;
+    std::array<double, 3> mean{};
+    for (complex::NodeId x : nbrs) {
       const double m = cx.cell(x).count;
       const uint64_t* sx = cx.sums(x);
       double contrast = 0;
       for (size_t k = 0; k < scale_.size(); ++k)
         contrast += std::abs(static_cast<double>(sc[k]) / n - static_cast<double>(sx[k]) / m) * scale_[k];
       most = std::max(most, contrast);
+      for (int a = 0; a < 3; ++a) mean[a] += static_cast<double>(cx.cell(x).box.center2(a));
+    }
+    if (bend_ > 0 && !nbrs.empty()) {
+      // The bend: the distance from the cell centre to its neighbours' mean centre, over the
+      // cell's diagonal (both in 2x units), times 256: 0 on a flat, evenly split surface. Its
+      // scale, 1/16 of the colours' (a bend of 1/16 diagonal is one bucket at weight 1 and the
+      // default step), measured on fandisk and horse (docs/RESULTS.md §4).
+      const complex::Box& box = cx.cell(c).box;
+      double d2 = 0, diag2 = 0;
+      for (int a = 0; a < 3; ++a) {
+        const double off = static_cast<double>(box.center2(a)) - mean[a] / static_cast<double>(nbrs.size());
+        d2 += off * off;
+        diag2 += 4.0 * static_cast<double>(box.size(a)) * static_cast<double>(box.size(a));
+      }
+      most += std::sqrt(d2 / diag2) * 256.0 * bend_;
     }
     return static_cast<int>(std::min<double>(gain_, most));
   }
@@ -61,6 +81,7 @@ class RefinementPriority {
   bool enabled_ = false;
   int gain_ = 0;
   std::vector<double> scale_;  // per property component
+  double bend_ = 0;            // order_bend / (16 × order_step)
 };
 
 }  // namespace salient::kdtree
