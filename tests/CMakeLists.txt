@@ -37,6 +37,7 @@ salient_test(rd_test rd_test.cpp)
 salient_test(data_split_test data_split_test.cpp)
 salient_test(curvature_test curvature_test.cpp curvature_drive_test.cpp)
 target_link_libraries(curvature_test PRIVATE TBB::tbb)  # the test limits the thread count
+salient_test(lod_test lod_test.cpp)
 # Every output format read back by independent readers (meshio, VTK, the glTF-Validator via npm ci).
 add_test(NAME interop_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/interop/run.sh $<TARGET_FILE:salient>
          ${CMAKE_CURRENT_BINARY_DIR}/interop ${SALIENT_SHARED_MESHES})

@@ -136,6 +136,7 @@ Status ProgressiveDecoder::feed(std::span<const uint8_t> bytes) {
     s.cx.reserve(static_cast<size_t>(std::min(s.header.vertex_count, plausible)),
                  static_cast<size_t>(std::min(s.header.triangle_count, plausible)));
     s.order.reset(s.cx, s.header.vertex_count > 0);
+    s.order.set_priority(s.header);
     if (s.header.vertex_count > 0 && s.header.payload_bytes < 4) return s.fail_corrupt("payload too short");
   }
   const uint64_t total = uint64_t{s.header.header_bytes} + s.header.payload_bytes;

@@ -51,6 +51,9 @@ class KdEncoder {
   Status prepare_drive(const EncoderOptions& options);
   /// The curvature drive's metric per vertex, into curvature_ (encoder only, never stored).
   Status compute_curvature(const Mesh& mesh);
+  static std::vector<DriveTerm> drive_terms(const EncoderOptions& options);
+  Expected<size_t> drive_property(const DriveTerm& t) const;  // the coded property a term names
+  Status prepare_order(const EncoderOptions& options);
   void derive_truth(NodeId c, NodeId c2, uint32_t begin, uint32_t end);
 
   StreamHeader header_;

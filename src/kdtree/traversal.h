@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "complex/complex.h"
+#include "kdtree/refinement_order.h"
 
 namespace salient::kdtree {
 
@@ -31,27 +32,35 @@ class Traversal {
  public:
   void reset(const complex::Complex& cx, bool has_root) {
     buckets_.clear();
+    heads_.clear();
     pos_ = 0;
     top_ = -1;
     if (has_root) push(cx, complex::NodeId(0));
   }
 
+  /// The data-driven order of `h` (docs/FORMAT.md §3.1), or none (largest first).
+  void set_priority(const StreamHeader& h) { priority_.reset(h); }
+
   /// The node of the next event, or an invalid id once every cell is a single grid point
   /// holding a single vertex. Peeking twice is safe.
   complex::NodeId peek() const {
     // Finished cells are never queued (push) and a queued cell changes only by its own event,
-    // so the front is always a cell with an event. Empty buckets are left behind in done().
+    // so the front is always a cell with an event. Used-up buckets are emptied in next_bucket().
     if (top_ < 0) return {};
     return buckets_[top_][pos_];
   }
 
-  /// Records the event at the front as done and queues the resulting cells.
-  void done(const complex::Complex& cx, complex::NodeId first, complex::NodeId second = {}) {
+  /// Records the event at the front as done and queues the resulting cells, each its boost
+  /// above its box's own bucket (the data-driven order, docs/FORMAT.md §3.1; else 0).
+  [[gnu::always_inline]] void done(const complex::Complex& cx, complex::NodeId first, complex::NodeId second = {}) {
+    // Advanced before the pushes, which may make a boosted child's bucket the front (raise()
+    // keeps this bucket's place); compared after them, since a child may join the front bucket
+    // itself (a unit cell's virtual split, or a cut that keeps the diagonal's bucket) and must
+    // then count in its size.
+    ++pos_;
     push(cx, first);
     if (second.valid()) push(cx, second);
-    // Advanced after the pushes: a child may join the front bucket itself (a unit cell's
-    // virtual split, or a cut that keeps the diagonal's bucket), and must then count in its size.
-    if (++pos_ == buckets_[top_].size()) next_bucket();
+    if (pos_ == buckets_[top_].size()) next_bucket();
   }
 
   /// The node `k` places after the front in its bucket, or invalid.
@@ -65,25 +74,43 @@ class Traversal {
   int bucket() const { return top_; }
 
  private:
-  // The rare paths (growing a bucket, the root) are out of line. Not forced inline: forced into
-  // the event loops it pushed the range decoder's bit reads out of line, more instructions in all.
-  void push(const complex::Complex& cx, complex::NodeId id) {
+  // The rare paths (growing a bucket, a new front bucket) are out of line, and the common ones
+  // are as they were before the data-driven order: not forced inline, since forced into the
+  // event loops it pushed the range decoder's bit reads out of line, more instructions in all.
+  [[gnu::always_inline]] void push(const complex::Complex& cx, complex::NodeId id) {
     // A finished cell (a single vertex on a single grid point) has no event and never changes
     // again, as events only rewrite the cells they split: leaving it out of the queues keeps
     // the order of the events exactly, and peek() need not look at the front's cell. The cell
     // was just written, so the test costs no memory access.
     const complex::Cell& n = cx.cell(id);
     if (n.count == 1 && n.box.is_unit()) return;
-    const int k = size_bucket(n.box);
-    if (k > top_) [[unlikely]] raise(k);  // only the root: children are never larger than the front
+    if (priority_.enabled()) [[unlikely]] return push_boosted(cx, id, size_bucket(n.box));
+    queue(id, size_bucket(n.box));
+  }
+
+  void queue(complex::NodeId id, int k) {
+    // Above the front only for the root or a boosted node: children are never larger.
+    if (k > top_) [[unlikely]] raise(k);
     std::vector<complex::NodeId>& q = buckets_[k];
     if (q.size() == q.capacity()) [[unlikely]] make_room(q);
     q.push_back(id);
   }
 
+  /// The data-driven order's push. Out of line: with it inside push(), the event loops grew
+  /// past what GCC inlines, and middle-cut decodes ran 4.6% more instructions (callgrind).
+  [[gnu::noinline]] void push_boosted(const complex::Complex& cx, complex::NodeId id, int k) {
+    queue(id, k + priority_.boost(cx, id));
+  }
+
+  /// Makes bucket k the front, keeping the place reached in the bucket it leaves.
   [[gnu::noinline]] void raise(int k) {
-    if (k >= static_cast<int>(buckets_.size())) buckets_.resize(k + 1);
+    if (k >= static_cast<int>(buckets_.size())) {
+      buckets_.resize(k + 1);
+      heads_.resize(k + 1, 0);
+    }
+    if (top_ >= 0) heads_[top_] = pos_;
     top_ = k;
+    pos_ = heads_[k];
   }
 
   /// Room for one more entry in a full bucket: the spare storage if it is larger, else the
@@ -98,20 +125,24 @@ class Traversal {
     }
   }
 
-  /// Leaves the front bucket, now used up, for the largest non-empty one below it.
+  /// Leaves the front bucket, now used up, for the largest bucket below it with nodes left
+  /// (a bucket left for a boosted node's may be used up too).
   [[gnu::noinline]] void next_bucket() {
-    pos_ = 0;
     do {
-      // Children never land in a larger bucket, so a used-up bucket stays empty: keep its
-      // storage for the next bucket to fill rather than freeing and faulting pages again.
+      // A used-up bucket is emptied, and keeps its storage for the next bucket to fill rather
+      // than freeing and faulting pages again. A boosted node may fill it again later.
       std::vector<complex::NodeId>& q = buckets_[top_];
       q.clear();
+      heads_[top_] = 0;
       if (spare_.capacity() < q.capacity()) spare_.swap(q);
       --top_;
-    } while (top_ >= 0 && buckets_[top_].empty());
+    } while (top_ >= 0 && heads_[top_] == buckets_[top_].size());
+    pos_ = top_ >= 0 ? heads_[top_] : 0;
   }
 
+  RefinementPriority priority_;
   std::vector<std::vector<complex::NodeId>> buckets_;
+  std::vector<size_t> heads_;  // per bucket below the front: the place reached (raise())
   std::vector<complex::NodeId> spare_;
   size_t pos_ = 0;  // front of buckets_[top_]
   int top_ = -1;

@@ -74,6 +74,14 @@ Status parse_property_params(const EncodeArgs& args, PropertyParams& p) {
   return Status::ok();
 }
 
+/// --order: "auto" is the data-driven order with data-driven cuts, largest first otherwise.
+Expected<std::optional<RefinementOrder>> parse_order(const std::string& name) {
+  if (name == "auto") return std::optional<RefinementOrder>();
+  Expected<RefinementOrder> order = parse_refinement_order(name);
+  if (!order) return order.status();
+  return std::optional<RefinementOrder>(*order);
+}
+
 }  // namespace
 
 Status run_encode(const EncodeArgs& args) {
@@ -82,6 +90,9 @@ Status run_encode(const EncodeArgs& args) {
   Expected<SplitMode> split = parse_split_mode(args.split);
   if (!split) return split.status();
   params.split = *split;
+  Expected<std::optional<RefinementOrder>> order = parse_order(args.order);
+  if (!order) return order.status();
+  params.order = order->value_or(default_order(params.split));
   params.nmax = args.nmax;
   params.data_share = args.data_share;
   SALIENT_RETURN_IF_ERROR(parse_property_params(args, params.properties));
@@ -356,6 +367,9 @@ Status run_rd(const RdArgs& args) {
     if (!split) return split.status();
     options.splits.push_back(*split);
   }
+  Expected<std::optional<RefinementOrder>> order = parse_order(args.order);
+  if (!order) return order.status();
+  options.order = *order;
   options.rates = args.rates;
   options.params.position_bits = args.position_bits;
   Expected<ColorSpace> space = parse_color_space(args.color);

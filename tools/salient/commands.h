@@ -37,6 +37,7 @@ struct EncodeArgs {
   std::string output;
   int position_bits = StreamParams{}.position_bits;                  // --qp (Draco's -qp)
   std::string split = split_mode_name(StreamParams{}.split);         // --split
+  std::string order = "auto";  // --order largest|data|auto (auto: data with --split data)
   std::optional<int> draco_level;  // --cl: accepted for Draco users, has no effect
   std::string color = color_space_name(PropertyParams{}.color);      // --color rgb8|luv (rgb8: 8-bit colours come back exactly)
   std::string color_bits = color_bits_text(PropertyParams{}.color_bits);  // --color-bits L,u,v
@@ -108,6 +109,7 @@ struct RdArgs {
   std::string input;
   std::string output_dir;                            // -o DIR
   std::vector<std::string> splits = split_mode_names(RdOptions{}.splits);  // --split a,b: one stream each
+  std::string order = "auto";                        // --order largest|data|auto
   std::vector<double> rates = RdOptions{}.rates;     // --rates: bits per vertex of the full mesh
   int position_bits = StreamParams{}.position_bits;  // --qp
   std::string color = color_space_name(PropertyParams{}.color);  // --color luv|rgb8

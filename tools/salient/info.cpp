@@ -52,6 +52,12 @@ std::vector<Field> header_fields(const StreamHeader& h, size_t file_bytes) {
     f.push_back({"nmax", h.params.nmax});
     f.push_back({"data_share", h.params.data_share});
   }
+  f.push_back({"order", refinement_order_name(h.params.order)});
+  if (h.params.order == RefinementOrder::kData) {
+    f.push_back({"order_gain", h.params.order_gain});
+    f.push_back({"order_step", h.params.order_step});
+    f.push_back({"order_bend", h.params.order_bend});
+  }
   f.push_back({"vertex_count", h.vertex_count});
   f.push_back({"triangle_count", h.triangle_count});
   f.push_back({"origin", Json::array({h.origin[0], h.origin[1], h.origin[2]})});
@@ -62,9 +68,12 @@ std::vector<Field> header_fields(const StreamHeader& h, size_t file_bytes) {
     props.value.push_back(d.label());
     std::vector<std::string> bits;
     for (uint8_t b : d.bits) bits.push_back(std::to_string(b));
-    props.lines.push_back(fmt::format("{} bits {}{}", d.label(), join(bits, ","),
+    props.lines.push_back(fmt::format("{} bits {}{}{}", d.label(), join(bits, ","),
                                       d.kind == PropertyKind::kColor ? std::string(" ") + color_space_name(d.color_space)
-                                                                     : std::string()));
+                                                                     : std::string(),
+                                      h.params.order == RefinementOrder::kData
+                                          ? fmt::format(" order_weight {}", d.order_weight)
+                                          : std::string()));
   }
   f.push_back(std::move(props));
   f.push_back({"payload_bytes", h.payload_bytes});
