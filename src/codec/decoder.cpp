@@ -7,7 +7,7 @@
 #include "bitstream/header.h"
 #include "complex/complex.h"
 #include "codec/connectivity_coder.h"
-#include "codec/geometry_coder.h"
+#include "codec/event.h"
 #include "codec/lod_mesh.h"
 #include "codec/split_models.h"
 #include "entropy/range_decoder.h"
@@ -71,6 +71,10 @@ struct ProgressiveDecoder::State {
   /// False, with `error` set, if the stream is corrupt. (A bool, not a Status: this runs once
   /// per event, and a Status, with its string, is built and tested each time.)
   bool decode_event(codec::NodeId c, DecodeIO& io);
+  /// The decoder's side of the event skeleton (codec/event.h).
+  struct Side;
+  /// The checks before applying a split: bytes, errors, the header's counts.
+  codec::Check check_split(const DecodeIO& io);
   Status fail_corrupt(const std::string& why) {
     error = Status(StatusCode::kCorruptData, why, static_cast<int64_t>(header.header_bytes + dec.position()));
     return error;
@@ -197,49 +201,53 @@ Status ProgressiveDecoder::State::run() {
   return Status::ok();
 }
 
+struct ProgressiveDecoder::State::Side {
+  State& s;
+  const StreamHeader& header() const { return s.header; }
+  codec::SplitModels& models() { return s.models; }
+  properties::PropertyModels& property_models() { return s.property_models; }
+  codec::Complex& cx() { return s.cx; }
+  kdtree::Traversal& order() { return s.order; }
+  codec::SplitDecisions& decisions() { return s.d; }
+  codec::ConnectivityScratch& scratch() { return s.scratch; }
+
+  static std::pair<int, int> plane(codec::NodeId) { return {0, 0}; }
+  static uint32_t first_count(codec::NodeId, const kdtree::Cut&) { return 0; }
+  codec::Check check_geometry(const DecodeIO& io) {
+    if (s.dec.overrun()) return codec::Check::kWait;
+    if (!io.error) return codec::Check::kGo;
+    s.corrupt(io.error);
+    return codec::Check::kCorrupt;
+  }
+  static void derive_split(codec::NodeId, codec::NodeId, uint32_t) {}
+  static bool code_properties_now(const DecodeIO& io) { return !io.error; }
+  codec::Check check_split(const DecodeIO& io) { return s.check_split(io); }
+  static void split_applied(codec::NodeId, uint32_t) {}
+};
+
 bool ProgressiveDecoder::State::decode_event(codec::NodeId c, DecodeIO& io) {
-  // Decisions are collected first and applied only when the event is whole and valid.
-  codec::Cell& p = cx.cell(c);
-  const uint32_t n = p.count;
-  uint32_t n1;
-  kdtree::Cut cut{-1, 0};
-  const bool unit = p.box.is_unit();
-  if (unit) {
-    n1 = 1;  // a virtual split peels one vertex off a shared grid point
-  } else {
-    cut = codec::code_cut(io, models.cut, header, p, 0, 0);
-    n1 = codec::code_count(io, models.geometry, cx, c, cut, n, 0);
+  return codec::code_event(Side{*this}, io, c);
+}
+
+codec::Check ProgressiveDecoder::State::check_split(const DecodeIO& io) {
+  if (dec.overrun()) return codec::Check::kWait;
+  const char* why = io.error;
+  if (!why) {
+    size_t added_tris = 0;
+    for (size_t j = 0; j < d.new_tri.size(); ++j) added_tris += d.new_tri[j] != codec::kNone;
+    for (size_t i = 0; i < d.child1.size(); ++i)
+      added_tris += d.child1[i] != codec::kNone && d.child2[i] != codec::kNone;
+    size_t added_edges = d.e12 ? 1 : 0;
+    for (uint8_t st : d.nbr_state) added_edges += st == 3;
+    if (cx.tri_count() + added_tris > header.triangle_count) {
+      why = "more triangles than the header's triangle_count";
+    } else if (cx.edge_count() + added_edges > 3 * header.triangle_count) {
+      why = "more edges than the triangles allow";
+    }
   }
-  if (dec.overrun()) return true;
-  if (io.error) return corrupt(io.error);
-  const uint8_t history = cut.axis < 0 ? p.history : kdtree::next_axis_history(p.history, cut.axis);
-  if (n1 == 0 || n1 == n) {
-    if (!unit) kdtree::keep_child(p.box, cut, n1 == 0);  // (a unit cell always splits in two)
-    p.history = history;
-    order.done(cx, c);
-    return true;
-  }
-  d.box1 = unit ? p.box : kdtree::lower_child(p.box, cut);
-  d.box2 = unit ? p.box : kdtree::upper_child(p.box, cut);
-  d.n1 = n1;
-  d.n2 = n - n1;
-  d.reset(cx.node(c).nbrs.size(), cx.node(c).tris.size());
-  codec::code_connectivity(io, models, cx, c, cut.axis, d, scratch);
-  if (!io.error) properties::code_properties(io, property_models, cx, c, header.properties, d);
-  if (dec.overrun()) return true;
-  if (io.error) return corrupt(io.error);
-  size_t added_tris = 0;
-  for (size_t j = 0; j < d.new_tri.size(); ++j) added_tris += d.new_tri[j] != codec::kNone;
-  for (size_t i = 0; i < d.child1.size(); ++i) added_tris += d.child1[i] != codec::kNone && d.child2[i] != codec::kNone;
-  if (cx.tri_count() + added_tris > header.triangle_count)
-    return corrupt("more triangles than the header's triangle_count");
-  size_t added_edges = d.e12 ? 1 : 0;
-  for (uint8_t st : d.nbr_state) added_edges += st == 3;
-  if (cx.edge_count() + added_edges > 3 * header.triangle_count)
-    return corrupt("more edges than the triangles allow");
-  const codec::NodeId c2 = cx.apply_split(c, d, history);
-  order.done(cx, c, c2);
-  return true;
+  if (!why) return codec::Check::kGo;
+  corrupt(why);
+  return codec::Check::kCorrupt;
 }
 
 Expected<StreamHeader> read_header(std::span<const uint8_t> bytes, const DecoderLimits& limits) {

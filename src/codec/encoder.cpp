@@ -6,8 +6,7 @@
 #include <cstdio>
 
 #include "bitstream/header.h"
-#include "codec/connectivity_coder.h"
-#include "codec/geometry_coder.h"
+#include "codec/event.h"
 #include "codec/kd_encoder.h"
 #include "codec/lod_mesh.h"
 #include "kdtree/cell.h"
@@ -245,6 +244,25 @@ Status KdEncoder::compute_curvature(const Mesh& mesh) {
   return Status::ok();
 }
 
+struct KdEncoder::Side {
+  KdEncoder& e;
+  const StreamHeader& header() const { return e.header_; }
+  SplitModels& models() { return e.models_; }
+  properties::PropertyModels& property_models() { return e.property_models_; }
+  Complex& cx() { return e.cx_; }
+  kdtree::Traversal& order() { return e.order_; }
+  SplitDecisions& decisions() { return e.d_; }
+  ConnectivityScratch& scratch() { return e.scratch_; }
+
+  std::pair<int, int> plane(NodeId c) { return e.choose_plane(c); }
+  uint32_t first_count(NodeId c, const kdtree::Cut& cut) { return e.partition(c, cut); }
+  static Check check_geometry(const EncodeIO&) { return Check::kGo; }
+  void derive_split(NodeId c, NodeId c2, uint32_t n1) { e.derive_split(c, c2, n1); }
+  static bool code_properties_now(const EncodeIO&) { return true; }
+  static Check check_split(const EncodeIO&) { return Check::kGo; }
+  void split_applied(NodeId c, uint32_t n1) { e.begin_.push_back(e.begin_[c.value] + n1); }
+};
+
 uint64_t KdEncoder::run(entropy::RangeEncoder& enc, uint64_t max_events, bool progress) {
   EncodeIO io{enc};
   uint64_t events = 0;
@@ -257,26 +275,7 @@ uint64_t KdEncoder::run(entropy::RangeEncoder& enc, uint64_t max_events, bool pr
       std::fprintf(stderr, "\rencoding: %zu of %zu cells", cx_.node_count(), qpos_.size());
     }
     ++events;
-    Cell& p = cx_.cell(c);
-    const uint32_t n = p.count, b = begin_[c.value];
-    if (p.box.is_unit()) {
-      split_connectivity(enc, c, {-1, 0}, 1, p.history);  // virtual split: peel one vertex off the grid point
-      continue;
-    }
-    const auto [symbol, index] = choose_plane(c);
-    const kdtree::Cut cut = code_cut(io, models_.cut, header_, p, symbol, index);
-    const uint8_t history = kdtree::next_axis_history(p.history, cut.axis);
-    auto* first = perm_.data() + b;
-    auto* mid = std::partition(first, first + n, [&](uint32_t v) { return qpos_[v][cut.axis] < cut.position; });
-    const auto n1 = static_cast<uint32_t>(mid - first);
-    code_count(io, models_.geometry, cx_, c, cut, n, n1);
-    if (n1 == 0 || n1 == n) {
-      kdtree::keep_child(p.box, cut, n1 == 0);
-      p.history = history;
-      order_.done(cx_, c);
-      continue;
-    }
-    split_connectivity(enc, c, cut, n1, history);
+    code_event(Side{*this}, io, c);
   }
   if (progress) std::fprintf(stderr, "\rencoding: done, %llu events%40s\n", static_cast<unsigned long long>(events), "");
   return events;
@@ -300,32 +299,20 @@ std::pair<int, int> KdEncoder::choose_plane(NodeId c) {
   return {best.axis, best.index};
 }
 
-void KdEncoder::split_connectivity(entropy::RangeEncoder& enc, NodeId c, const kdtree::Cut& cut, uint32_t n1,
-                                   uint8_t history) {
-  const int axis = cut.axis;
-  const Cell& p = cx_.cell(c);
-  const uint32_t b = begin_[c.value], n = p.count;
-  if (axis < 0) {
-    d_.box1 = d_.box2 = p.box;
-  } else {
-    d_.box1 = kdtree::lower_child(p.box, cut);
-    d_.box2 = kdtree::upper_child(p.box, cut);
-  }
-  d_.n1 = n1;
-  d_.n2 = n - n1;
-  d_.reset(cx_.node(c).nbrs.size(), cx_.node(c).tris.size());
-  const NodeId c2(static_cast<uint32_t>(cx_.node_count()));
+uint32_t KdEncoder::partition(NodeId c, const kdtree::Cut& cut) {
+  auto* first = perm_.data() + begin_[c.value];
+  auto* mid = std::partition(first, first + cx_.cell(c).count,
+                             [&](uint32_t v) { return qpos_[v][cut.axis] < cut.position; });
+  return static_cast<uint32_t>(mid - first);
+}
+
+void KdEncoder::derive_split(NodeId c, NodeId c2, uint32_t n1) {
+  const uint32_t b = begin_[c.value], n = cx_.cell(c).count;
   for (uint32_t i = b + n1; i < b + n; ++i) vnode_[perm_[i]] = c2;
   derive_truth(c, c2, b, b + n);
-  EncodeIO io{enc};
-  code_connectivity(io, models_, cx_, c, axis, d_, scratch_);
   d_.sums1.assign(stride_, 0);
   for (uint32_t i = b; i < b + n1; ++i)
     for (size_t k = 0; k < stride_; ++k) d_.sums1[k] += pq_[size_t{perm_[i]} * stride_ + k];
-  properties::code_properties(io, property_models_, cx_, c, header_.properties, d_);
-  cx_.apply_split(c, d_, history);  // appends the second child as node c2
-  begin_.push_back(b + n1);
-  order_.done(cx_, c, c2);
 }
 
 void KdEncoder::derive_truth(NodeId c, NodeId c2, uint32_t begin, uint32_t end) {

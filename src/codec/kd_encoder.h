@@ -42,8 +42,13 @@ class KdEncoder {
   Mesh image_mesh() const;
 
  private:
-  /// Codes the connectivity and properties of a split of `c` by `cut` (axis -1: virtual).
-  void split_connectivity(entropy::RangeEncoder& enc, NodeId c, const kdtree::Cut& cut, uint32_t n1, uint8_t history);
+  /// The encoder's side of the event skeleton (event.h).
+  struct Side;
+  /// Groups the vertices of `c` by `cut`, the first child's first; returns their count.
+  uint32_t partition(NodeId c, const kdtree::Cut& cut);
+  /// The truth of a split of `c` into `c` and `c2`: its connectivity and the first child's
+  /// property sums, into d_; the vertices of the second child move to c2.
+  void derive_split(NodeId c, NodeId c2, uint32_t n1);
   /// The data-driven choice for a cell: axis symbol (3 = middle) and plane index.
   std::pair<int, int> choose_plane(NodeId c);
   Status prepare_drive(const EncoderOptions& options);
