@@ -36,4 +36,6 @@ salient_test(properties_test properties_test.cpp)
 salient_test(rd_test rd_test.cpp)
 salient_test(data_split_test data_split_test.cpp)
 salient_test(curvature_test curvature_test.cpp curvature_drive_test.cpp)
+salient_test(golden_stream_test golden_stream_test.cpp)
+target_compile_definitions(golden_stream_test PRIVATE SALIENT_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 target_link_libraries(curvature_test PRIVATE TBB::tbb)  # the test limits the thread count

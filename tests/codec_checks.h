@@ -33,18 +33,14 @@ inline std::vector<GridPoint> grid_points(const Mesh& m, const Grid& g) {
   return out;
 }
 
-/// The full decode equals the quantized input: same vertex count, every input vertex has a
-/// decoded vertex on its grid point within half a step, identical oriented face set.
-inline void expect_lossless(const Mesh& input, const StreamParams& params, const EncoderOptions& options = {}) {
-  Expected<EncodeResult> enc = encode(input, params, options);
-  ASSERT_TRUE(enc) << enc.status().to_string();
-  Expected<DecodeResult> dec = decode(enc->bytes);
-  ASSERT_TRUE(dec) << dec.status().to_string();
-  ASSERT_TRUE(dec->complete);
-  const Mesh& out = dec->mesh;
+/// `dec`, a full decode, equals the quantized `input`: same vertex count, every input vertex
+/// has a decoded vertex on its grid point within half a step, identical oriented face set.
+inline void expect_decodes_to(const Mesh& input, const DecodeResult& dec) {
+  ASSERT_TRUE(dec.complete);
+  const Mesh& out = dec.mesh;
   ASSERT_EQ(out.positions.size(), input.positions.size());
   ASSERT_TRUE(validate(out));
-  const Grid g = grid_of(dec->header);
+  const Grid g = grid_of(dec.header);
   std::vector<GridPoint> gin = grid_points(input, g), gout = grid_points(out, g);
   // Decoded positions sit at grid-cell centres within half a step of the input.
   std::vector<std::pair<GridPoint, Position>> decoded;
@@ -60,6 +56,15 @@ inline void expect_lossless(const Mesh& input, const StreamParams& params, const
   std::sort(sout.begin(), sout.end());
   EXPECT_EQ(sin, sout);
   EXPECT_EQ(testing::face_keys(testing::without_degenerate_faces(input), gin), testing::face_keys(out, gout));
+}
+
+/// Encoding `input` and decoding the whole stream gives back the quantized input.
+inline void expect_lossless(const Mesh& input, const StreamParams& params, const EncoderOptions& options = {}) {
+  Expected<EncodeResult> enc = encode(input, params, options);
+  ASSERT_TRUE(enc) << enc.status().to_string();
+  Expected<DecodeResult> dec = decode(enc->bytes);
+  ASSERT_TRUE(dec) << dec.status().to_string();
+  expect_decodes_to(input, *dec);
 }
 
 /// The decoder's mesh after `events` events equals the encoder's own image of the input.
