@@ -18,6 +18,7 @@ PACKAGES=(
   libembree-dev libtbb-dev libstb-dev libeigen3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   draco time
+  clang-format clang-tidy
 )
 # shellcheck disable=SC2206  # a space-separated list
 PACKAGES+=(${EXTRA_PACKAGES:-})

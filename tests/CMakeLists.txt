@@ -5,9 +5,9 @@ set(SALIENT_SHARED_MESHES "${PROJECT_SOURCE_DIR}/../shared/data/meshes" CACHE PA
 
 function(salient_test name)
   foreach(src ${ARGN})
+    # A missing source is an error: a warning let a test disappear from the suite unnoticed.
     if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${src})
-      message(WARNING "test source ${src} missing: ${name} not built")
-      return()
+      message(FATAL_ERROR "test source tests/${src} of ${name} is missing")
     endif()
   endforeach()
   add_executable(${name} ${ARGN})

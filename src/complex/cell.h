@@ -21,8 +21,7 @@ struct Box {
 
 /// Twice the centre of a box, as doubles.
 inline std::array<double, 3> center2(const Box& b) {
-  return {static_cast<double>(b.center2(0)), static_cast<double>(b.center2(1)),
-          static_cast<double>(b.center2(2))};
+  return {static_cast<double>(b.center2(0)), static_cast<double>(b.center2(1)), static_cast<double>(b.center2(2))};
 }
 
 /// The axis history of a cell that was never cut (kdtree::next_axis_history).
@@ -33,7 +32,7 @@ inline constexpr uint8_t kNoAxisHistory = 15;
 /// 28-byte records miss the cache far less than whole nodes.
 struct Cell {
   Box box;
-  uint32_t count = 0;    // input vertices in the cell
+  uint32_t count = 0;                // input vertices in the cell
   uint8_t history = kNoAxisHistory;  // axes of the last two cuts (kdtree::next_axis_history)
 };
 

@@ -88,7 +88,8 @@ std::optional<DracoReference> run_draco(const Mesh& mesh, int position_bits, uin
     } else {
       const uintmax_t size = fs::file_size(out, ec);
       if (!ec && size > 0) {
-        reference = DracoReference{size, bpv(8.0 * static_cast<double>(size), vertex_count), position_bits, kDracoLevel};
+        reference =
+            DracoReference{size, bpv(8.0 * static_cast<double>(size), vertex_count), position_bits, kDracoLevel};
       } else if (!quiet) {
         note("no Draco reference: draco_encoder wrote nothing");
       }

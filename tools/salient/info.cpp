@@ -61,9 +61,9 @@ std::vector<Field> header_fields(const StreamHeader& h, size_t file_bytes) {
     props.value.push_back(d.label());
     std::vector<std::string> bits;
     for (uint8_t b : d.bits) bits.push_back(std::to_string(b));
-    props.lines.push_back(fmt::format("{} bits {}{}", d.label(), join(bits, ","),
-                                      d.kind == PropertyKind::kColor ? std::string(" ") + color_space_name(d.color_space)
-                                                                     : std::string()));
+    props.lines.push_back(fmt::format(
+        "{} bits {}{}", d.label(), join(bits, ","),
+        d.kind == PropertyKind::kColor ? std::string(" ") + color_space_name(d.color_space) : std::string()));
   }
   f.push_back(std::move(props));
   f.push_back({"payload_bytes", h.payload_bytes});
