@@ -21,6 +21,7 @@ PACKAGES=(
   libtinygltf-dev
   python3-meshio python3-numpy python3-vtk9 pybind11-dev python3-dev python3-matplotlib
   draco time
+  clang-format clang-tidy
 )
 # Node and npm run the glTF-Validator in tests/interop; a machine with its own Node keeps it.
 command -v npm >/dev/null 2>&1 || PACKAGES+=(nodejs npm)

@@ -5,9 +5,9 @@ set(SALIENT_SHARED_MESHES "${PROJECT_SOURCE_DIR}/../shared/data/meshes" CACHE PA
 
 function(salient_test name)
   foreach(src ${ARGN})
+    # A missing source is an error: a warning let a test disappear from the suite unnoticed.
     if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${src})
-      message(WARNING "test source ${src} missing: ${name} not built")
-      return()
+      message(FATAL_ERROR "test source tests/${src} of ${name} is missing")
     endif()
   endforeach()
   add_executable(${name} ${ARGN})
@@ -36,6 +36,8 @@ salient_test(properties_test properties_test.cpp)
 salient_test(rd_test rd_test.cpp)
 salient_test(data_split_test data_split_test.cpp)
 salient_test(curvature_test curvature_test.cpp curvature_drive_test.cpp)
+salient_test(golden_stream_test golden_stream_test.cpp)
+target_compile_definitions(golden_stream_test PRIVATE SALIENT_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 target_link_libraries(curvature_test PRIVATE TBB::tbb)  # the test limits the thread count
 salient_test(lod_test lod_test.cpp)
 # Every output format read back by independent readers (meshio, VTK, the glTF-Validator via npm ci).
