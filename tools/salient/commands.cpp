@@ -353,12 +353,6 @@ Status run_eval(const EvalArgs& args) {
   return Status::ok();
 }
 
-namespace {
-
-}
-
-}  // namespace
-
 Status run_rd(const RdArgs& args) {
   RdOptions options;
   options.splits.clear();
