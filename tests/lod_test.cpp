@@ -42,11 +42,11 @@ struct Level {
     EXPECT_TRUE(kd.prepare(mesh, params));
     entropy::RangeEncoder sink;
     if (events == 0) {
-      const uint64_t all = kd.run(sink, UINT64_MAX, false);
+      const uint64_t all = kd.run(sink, UINT64_MAX);
       EXPECT_TRUE(kd.prepare(mesh, params));
       events = all / 4;
     }
-    kd.run(sink, events, false);
+    kd.run(sink, events);
   }
 };
 
@@ -90,7 +90,7 @@ TEST(Placement, MovesNothingOnceEveryCellIsAGridPoint) {
   codec::KdEncoder kd;
   ASSERT_TRUE(kd.prepare(mesh, testing::bits_params(8)));
   entropy::RangeEncoder sink;
-  kd.run(sink, UINT64_MAX, false);
+  kd.run(sink, UINT64_MAX);
   EXPECT_TRUE(codec::place_nodes(kd.complex()).empty());
 }
 
