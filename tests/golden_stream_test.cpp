@@ -32,6 +32,8 @@ constexpr Golden kGolden[] = {
     {"painted300_v3_data.spm", 3, SplitMode::kData},
     {"painted300_v4_middle.spm", 4, SplitMode::kMiddle},
     {"painted300_v4_data.spm", 4, SplitMode::kData},
+    {"painted300_v5_middle.spm", 5, SplitMode::kMiddle},
+    {"painted300_v5_data.spm", 5, SplitMode::kData},
 };
 
 void PrintTo(const Golden& g, std::ostream* os) { *os << g.file; }
@@ -89,6 +91,7 @@ TEST_P(GoldenStream, TodaysEncoderReproducesTheCurrentVersion) {
   if (GetParam().version != bitstream::kFormatVersion) GTEST_SKIP() << "an older version";
   StreamParams params;  // the defaults of `salient encode`, as when the stream was made
   params.split = GetParam().split;
+  params.order = default_order(params.split);  // `--order auto`
   Expected<EncodeResult> enc = encode(golden_source(), params);
   ASSERT_TRUE(enc) << enc.status().to_string();
   EXPECT_TRUE(enc->bytes == read_golden(GetParam()))
