@@ -170,9 +170,12 @@ TEST(PlyReader, HeaderSizeIsLimited) {
 TEST(PlyReader, HugeCountsFailFastBeforeAllocating) {
   const std::string body = "0 0 0\n";
   const auto start = std::chrono::steady_clock::now();
-  EXPECT_EQ(ply_error("ply\nformat binary_little_endian 1.0\nelement vertex 4000000000\nproperty float x\n"
+  EXPECT_EQ(ply_error("ply\nformat binary_little_endian 1.0\nelement vertex 200000000\nproperty float x\n"
                       "property float y\nproperty float z\nend_header\n" + body).code(),
             StatusCode::kTruncated);
+  EXPECT_EQ(ply_error("ply\nformat binary_little_endian 1.0\nelement vertex 4000000000\nproperty float x\n"
+                      "property float y\nproperty float z\nend_header\n" + body).code(),
+            StatusCode::kLimitExceeded);
   EXPECT_EQ(ply_error("ply\nformat ascii 1.0\nelement vertex 99999999999\nproperty float x\nproperty float y\n"
                       "property float z\nend_header\n" + body).code(),
             StatusCode::kLimitExceeded);
@@ -273,7 +276,18 @@ TEST(PlyWriter, DoublePositionsAndPointClouds) {
     auto back = read_ply(write_ply(m, enc, /*double_positions=*/true));
     ASSERT_TRUE(back) << back.status().to_string();
     expect_same_mesh(m, *back);
-    auto as_float = read_ply(write_ply(m, enc));
+    // Beyond float's normal range (1e-300 here) the writer takes double by itself.
+    auto automatic = read_ply(write_ply(m, enc));
+    ASSERT_TRUE(automatic);
+    expect_same_mesh(m, *automatic);
+    Mesh huge;
+    huge.positions = {{1e300, 0, -1e300}};
+    auto back_huge = read_ply(write_ply(huge, enc));
+    ASSERT_TRUE(back_huge) << back_huge.status().to_string();
+    expect_same_mesh(huge, *back_huge);
+    Mesh plain;
+    plain.positions = {{1.0 / 3.0, 1e-30, -2.718281828459045}};
+    auto as_float = read_ply(write_ply(plain, enc));
     ASSERT_TRUE(as_float);
     EXPECT_EQ(as_float->positions[0][0], double(float(1.0 / 3.0)));
   }

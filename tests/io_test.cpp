@@ -80,7 +80,8 @@ TEST(OffReader, HostileInputs) {
   EXPECT_EQ(off_error("4OFF\n3 1 0\n").code(), StatusCode::kCorruptData);
   EXPECT_EQ(off_error("OFF\n3 1 0\n0 0 0\n1 0 0\n").code(), StatusCode::kTruncated);
   EXPECT_EQ(off_error("OFF\n3 2 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n").code(), StatusCode::kTruncated);
-  EXPECT_EQ(off_error("OFF\n2000000000 2000000000 0\n0 0 0\n").code(), StatusCode::kTruncated);
+  EXPECT_EQ(off_error("OFF\n200000000 2000000000 0\n0 0 0\n").code(), StatusCode::kTruncated);
+  EXPECT_EQ(off_error("OFF\n2000000000 2000000000 0\n0 0 0\n").code(), StatusCode::kLimitExceeded);
   EXPECT_EQ(off_error("OFF\n99999999999 0 0\n0 0 0\n").code(), StatusCode::kLimitExceeded);
   EXPECT_EQ(off_error("OFF\n3 1 0\n0 0 0\n1 0\n0 1 0\n3 0 1 2\n").code(), StatusCode::kCorruptData);
   EXPECT_EQ(off_error("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n4 0 1 2\n").code(), StatusCode::kCorruptData);

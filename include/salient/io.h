@@ -19,10 +19,13 @@ struct ReadReport {
 
 /// Common to every reader: polygons are fan-triangulated (v0, vi, vi+1) and faces with fewer than
 /// three corners dropped, each noted in `report`; unreferenced vertices and point clouds are kept;
-/// faces keep their orientation and repeated indices as read; coordinates must be finite; values
-/// of kFloat32 attributes are rounded to float. Errors: kTruncated when the input ends early (or
-/// its header's counts need more bytes than follow), kCorruptData for contradictions (an index
-/// out of range names its face), kLimitExceeded for sizes above the limits.
+/// faces keep their orientation and repeated indices as read; values of kFloat32 attributes are
+/// rounded to float. Text lines may end in LF, CRLF or CR. What a reader returns has passed
+/// check_mesh (mesh.h): a defect in a file is kCorruptData (a non-finite value, a value outside
+/// its type, an index out of range naming its face), or kLimitExceeded for sizes above
+/// MeshLimits (a header's vertex count is checked before anything is allocated) and spans no
+/// double holds. kTruncated when the input ends early (or its header's counts need more bytes
+/// than follow).
 ///
 /// Reads PLY, OFF/COFF, OBJ, legacy VTK or VTK XML PolyData (.vtp), chosen by extension
 /// (case-insensitive), then by content: an unknown extension, or a signature contradicting it
@@ -38,8 +41,12 @@ Expected<Mesh> read_ply(const std::vector<uint8_t>& bytes, ReadReport* report = 
 /// after a face's indices are ignored with a note.
 Expected<Mesh> read_off(const std::vector<uint8_t>& bytes, ReadReport* report = nullptr);
 /// Via tinyobjloader. `v x y z r g b` colours (on every vertex) become kFloat32 red, green, blue.
-/// Only v/vt/vn/f statements are read; vertex order is the file's. Coordinates have float
-/// precision while the float build of tinyobjloader is linked (tinyobjloader::tinyobjloader).
+/// Only v/vt/vn/f statements are read; every number in them must be finite. Normals (vn) become
+/// kFloat64 nx, ny, nz and texture coordinates (vt) texture_u, texture_v, each only when every
+/// face corner names one (else dropped with a note); a position whose corners carry different
+/// ones is split into one vertex per distinct pair, the copies after the file's vertices (noted).
+/// Otherwise vertex order is the file's. Coordinates keep double precision (the double build of
+/// tinyobjloader is linked).
 Expected<Mesh> read_obj(const std::string& path, ReadReport* report = nullptr);
 /// OBJ from bytes already in memory (read_obj and read_mesh use it after read_file).
 Expected<Mesh> read_obj_bytes(const std::vector<uint8_t>& bytes, ReadReport* report = nullptr);
@@ -63,7 +70,9 @@ Expected<Mesh> read_vtp(const std::vector<uint8_t>& bytes, ReadReport* report = 
 
 enum class PlyEncoding : uint8_t { kBinaryLittleEndian, kAscii };
 
-/// PLY bytes for a mesh: x y z as float (double if `double_positions`), then every attribute
+/// PLY bytes for a mesh: x y z as float (double if `double_positions`, or if some coordinate is
+/// non-zero and outside float's normal range, where float would turn it into infinity or lose
+/// it towards zero), then every attribute
 /// with its own name and type, then faces as "uchar uint vertex_indices". Integer attribute
 /// values are rounded and clamped to their type (NaN as 0); ASCII numbers are the shortest text
 /// that reads back to the same float or double, so both encodings round-trip exactly.

@@ -56,7 +56,39 @@ class MeshSource {
   virtual size_t triangles(size_t& cursor, std::span<Triangle> out) const = 0;
 };
 
-/// Checks indices are in range, attribute lengths match, coordinates are finite.
-Status validate(const Mesh& mesh);
+/// Sizes a mesh may have; checked by validate() before any encoder work or allocation.
+struct MeshLimits {
+  uint64_t max_vertices = 1ull << 28;   // the encoder's and decoder's vertex limit
+  uint64_t max_triangles = 1ull << 29;  // the decoder's default triangle limit
+};
+
+/// What validate() found wrong, one value per kind of defect, each with its own message (and
+/// the StatusCode in brackets). Every reader and the encoder go through this one check.
+enum class MeshDefect : uint8_t {
+  kNone,
+  kTooManyVertices,       // [limit exceeded] more than MeshLimits::max_vertices
+  kTooManyTriangles,      // [limit exceeded] more than MeshLimits::max_triangles
+  kAttributeLength,       // [invalid argument] an attribute without one value per vertex
+  kNonFinitePosition,     // [invalid argument] NaN or infinity in x, y or z
+  kNonFiniteAttribute,    // [invalid argument] NaN or infinity in an attribute
+  kAttributeOutOfType,    // [invalid argument] a value its type cannot hold (1e39 as float, 2.5 as int)
+  kPositionSpanTooLarge,  // [limit exceeded] max - min of an axis overflows a double: no cube_size
+  kAttributeSpanTooLarge, // [limit exceeded] max - min of an attribute overflows a double
+  kIndexOutOfRange,       // [invalid argument] a triangle naming a vertex that does not exist
+};
+const char* mesh_defect_name(MeshDefect defect);
+
+struct MeshCheck {
+  MeshDefect defect = MeshDefect::kNone;
+  Status status;  // ok exactly when defect == kNone
+};
+
+/// The first defect of `mesh`, checked in the order of MeshDefect. A mesh that passes can be
+/// encoded: every coordinate and value is finite and the stream's bounding cube and scalar
+/// steps are finite positive doubles (docs/FORMAT.md §2). Extremely small spans are not a
+/// defect: the encoder widens the cube to a representable size (FORMAT.md §2, cube_size).
+MeshCheck check_mesh(const Mesh& mesh, const MeshLimits& limits = {});
+/// check_mesh(mesh, limits).status.
+Status validate(const Mesh& mesh, const MeshLimits& limits = {});
 
 }  // namespace salient

@@ -73,6 +73,10 @@ struct EncoderOptions {
   // normal, 1% of a scalar's range, 1% of the curvature's robust range).
   std::vector<DriveTerm> drive;
   double saliency_threshold = 2.0;
+  // Decode the finished stream and compare it with the encoder's own reconstruction (positions,
+  // attributes, triangles) before returning it; a mismatch is kInternal and no stream is
+  // returned. Costs about one decode; the tests and the encoder fuzzer turn it on.
+  bool verify = false;
 
   Status validate() const;
 };

@@ -17,6 +17,7 @@ enum class StatusCode : uint8_t {
   kUnsupportedVersion,  // stream written by a newer, incompatible format version
   kLimitExceeded,       // a count or size above the limits we accept before allocating
   kIo,                  // the file system said no
+  kInternal,            // a bug of ours (an encoder self-check failed); never caused by input
 };
 
 /// Exit code of the CLI for a status code: distinct and non-zero for every failure.

@@ -60,6 +60,9 @@ Expected<PropertyDescriptor> parse_property(ByteReader& r, uint64_t vertex_count
     if (!r.f64(d.scalar_min) || !r.f64(d.scalar_step)) return r.status();
     if (!std::isfinite(d.scalar_min) || !std::isfinite(d.scalar_step) || !(d.scalar_step > 0))
       return bad(r, "scalar range is not finite");
+    // The largest value a component can decode to must be finite too (FORMAT.md §2.1).
+    if (!std::isfinite(d.scalar_min + static_cast<double>((1u << d.bits[0]) - 1) * d.scalar_step))
+      return bad(r, "scalar range ends beyond the largest double");
   }
   for (int k = 0; k < components; ++k) {
     uint64_t sum = 0;
@@ -138,6 +141,9 @@ Expected<StreamHeader> parse_header(std::span<const uint8_t> bytes, const Decode
     if (!std::isfinite(o)) return Status(StatusCode::kCorruptData, "origin is not finite");
   if (!std::isfinite(h.cube_size) || h.cube_size <= 0)
     return Status(StatusCode::kCorruptData, "cube_size is not a positive number");
+  // The far corner of the cube too, so that every decoded coordinate is finite (FORMAT.md §2).
+  for (double o : h.origin)
+    if (!std::isfinite(o + h.cube_size)) return Status(StatusCode::kCorruptData, "origin + cube_size is not finite");
   if (!r.u8(property_count)) return r.status();
   for (int i = 0; i < property_count; ++i) {
     Expected<PropertyDescriptor> d = parse_property(r, h.vertex_count);

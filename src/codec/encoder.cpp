@@ -1,6 +1,8 @@
 // The encoder side: quantization, the kd-tree walk, the truth of each vertex split.
 #include "salient/encoder.h"
 
+#include "salient/decoder.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -66,15 +68,18 @@ uint64_t pair_key(NodeId x, NodeId y) {
 }
 
 constexpr uint64_t kMaxVertices = 1ull << 28;
+// The smallest cube_size written: 2^30 / 2^-990 is still a finite double, and so is each cell.
+constexpr double kMinCubeSize = 0x1p-990;
 
 }  // namespace
 
 Status KdEncoder::prepare(const Mesh& mesh, const StreamParams& params, const EncoderOptions& options) {
   SALIENT_RETURN_IF_ERROR(params.validate());
   SALIENT_RETURN_IF_ERROR(options.validate());
-  SALIENT_RETURN_IF_ERROR(validate(mesh));
+  // The one validation (src/mesh): finite values, indices in range, counts within the decoder's
+  // default limits, spans a double can hold; what passes has a header the decoder accepts.
+  SALIENT_RETURN_IF_ERROR(validate(mesh, MeshLimits{kMaxVertices, DecoderLimits{}.max_triangles}));
   const size_t n = mesh.positions.size();
-  if (n > kMaxVertices) return {StatusCode::kLimitExceeded, "more than 2^28 vertices"};
   header_ = StreamHeader{};
   header_.format_version = bitstream::kFormatVersion;
   header_.params = params;
@@ -91,6 +96,12 @@ Status KdEncoder::prepare(const Mesh& mesh, const StreamParams& params, const En
     }
   double extent = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
   if (!(extent > 0)) extent = 1;
+  // A span too small for 2^B / cube_size to be a finite double is widened (FORMAT.md §2).
+  extent = std::max(extent, kMinCubeSize);
+  // The cube must end at a finite double on every axis: where lo + extent would overflow (an
+  // axis near the largest double, a longer one elsewhere), the cube ends at hi instead.
+  for (int a = 0; a < 3; ++a)
+    if (!std::isfinite(lo[a] + extent)) lo[a] = hi[a] - extent;
   header_.origin = lo;
   header_.cube_size = extent;
   const uint32_t cells = 1u << params.position_bits;
@@ -396,6 +407,41 @@ Mesh KdEncoder::image_mesh() const {
   return m;
 }
 
+namespace {
+
+std::vector<std::array<uint32_t, 3>> face_set(const std::vector<Triangle>& triangles) {
+  std::vector<std::array<uint32_t, 3>> faces;
+  faces.reserve(triangles.size());
+  for (Triangle t : triangles) {
+    std::rotate(t.begin(), std::min_element(t.begin(), t.end()), t.end());
+    faces.push_back(t);
+  }
+  std::sort(faces.begin(), faces.end());
+  return faces;
+}
+
+Status self_check_failed(const std::string& what) {
+  return {StatusCode::kInternal, "encoder self-check: the stream decodes to " + what + " than the encoder's own mesh"};
+}
+
+}  // namespace
+
+Status verify_stream(const std::vector<uint8_t>& bytes, const KdEncoder& kd) {
+  Expected<DecodeResult> decoded = decode(bytes);
+  if (!decoded)
+    return {StatusCode::kInternal, "encoder self-check: the stream does not decode: " + decoded.status().to_string()};
+  if (!decoded->complete) return self_check_failed("fewer events");
+  const Mesh image = kd.image_mesh();
+  const Mesh& out = decoded->mesh;
+  if (out.positions != image.positions) return self_check_failed("other positions");
+  if (out.attributes.size() != image.attributes.size()) return self_check_failed("other attributes");
+  for (size_t a = 0; a < out.attributes.size(); ++a)
+    if (out.attributes[a].name != image.attributes[a].name || out.attributes[a].values != image.attributes[a].values)
+      return self_check_failed("other values of attribute '" + image.attributes[a].name + "'");
+  if (face_set(out.triangles) != face_set(image.triangles)) return self_check_failed("other triangles");
+  return Status::ok();
+}
+
 }  // namespace codec
 
 Expected<EncodeResult> encode(const Mesh& mesh, const StreamParams& params, const EncoderOptions& options) {
@@ -414,6 +460,7 @@ Expected<EncodeResult> encode(const Mesh& mesh, const StreamParams& params, cons
   r.bytes = bitstream::write_header(h);
   r.bytes.insert(r.bytes.end(), payload.begin(), payload.end());
   r.dropped_triangles = kd.dropped_triangles();
+  if (options.verify) SALIENT_RETURN_IF_ERROR(codec::verify_stream(r.bytes, kd));
   return r;
 }
 

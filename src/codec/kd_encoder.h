@@ -74,4 +74,8 @@ class KdEncoder {
   std::unordered_map<uint64_t, uint32_t> tri_index_;  // (x, y) -> index in the parent's tris
 };
 
+/// EncoderOptions::verify: `bytes`, the stream `kd` has just finished, decodes completely to the
+/// encoder's own reconstruction (image_mesh), or kInternal says what differs.
+Status verify_stream(const std::vector<uint8_t>& bytes, const KdEncoder& kd);
+
 }  // namespace salient::codec

@@ -12,6 +12,7 @@ int exit_code_for(StatusCode code) {
     case StatusCode::kUnsupportedVersion: return 5;
     case StatusCode::kLimitExceeded: return 6;
     case StatusCode::kIo: return 7;
+    case StatusCode::kInternal: return 8;
   }
   return 8;
 }
@@ -25,6 +26,7 @@ const char* status_code_name(StatusCode code) {
     case StatusCode::kUnsupportedVersion: return "unsupported version";
     case StatusCode::kLimitExceeded: return "limit exceeded";
     case StatusCode::kIo: return "i/o error";
+    case StatusCode::kInternal: return "internal error";
   }
   return "unknown";
 }

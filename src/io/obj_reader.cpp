@@ -9,11 +9,12 @@
 //    num_face_vertices is an unsigned char that would silently wrap.
 // Faces are fan-triangulated by us (tinyobjloader's own triangulation splits quads along the
 // shorter diagonal, which would make OBJ behave unlike PLY and OFF). Vertices stay in file
-// order: we use attrib.vertices and each corner's vertex_index, never the per-corner arrays.
+// order (but for the splits of CornerVertices): we use attrib.vertices and each corner's indices.
 // Precision: we link tinyobjloader::tinyobjloader_double (real_t = double), so coordinates
 // keep the precision of the file's text.
 #include <tiny_obj_loader.h>
 
+#include <cmath>
 #include <sstream>
 #include <string>
 #include <string_view>
@@ -50,17 +51,35 @@ bool valid_corner(std::string_view c) {
   }
 }
 
+// The numbers of a v, vt or vn statement must be finite numbers: tinyobjloader would read
+// "inf", "nan" or "abc" as 0 without a word.
+Status check_numbers(const std::vector<std::string_view>& tok, size_t line_no) {
+  const std::string_view key = tok[0];
+  const size_t need = key == "vt" ? 1 : 3;
+  if (tok.size() - 1 < need)
+    return Status(StatusCode::kCorruptData, "OBJ line " + std::to_string(line_no) + ": '" + std::string(key) +
+                                                "' needs " + std::to_string(need) + " numbers");
+  for (size_t i = 1; i < tok.size(); ++i) {
+    double x = 0;
+    if (!io_detail::parse_double(tok[i], &x))
+      return Status(StatusCode::kCorruptData, "OBJ line " + std::to_string(line_no) + ": '" + std::string(tok[i]) +
+                                                  "' is not a number");
+    if (!std::isfinite(x))
+      return Status(StatusCode::kCorruptData, "OBJ line " + std::to_string(line_no) + ": non-finite value '" +
+                                                  std::string(tok[i]) + "' in a '" + std::string(key) + "' statement");
+  }
+  return Status::ok();
+}
+
 Expected<Screened> screen(const std::vector<uint8_t>& bytes) {
   const std::string_view all(reinterpret_cast<const char*>(bytes.data()), bytes.size());
   Screened out;
   out.text.reserve(bytes.size());
   std::vector<std::string_view> tok;
-  size_t pos = 0;
-  for (size_t line_no = 1; pos < all.size(); ++line_no) {
-    size_t nl = all.find('\n', pos);
-    if (nl == std::string_view::npos) nl = all.size();
-    std::string_view line = all.substr(pos, nl - pos);
-    pos = nl + 1;
+  io_detail::LineCursor lines(all);
+  std::string_view line;
+  while (lines.next(&line)) {
+    const size_t line_no = lines.line_no();
     const size_t hash = line.find('#');
     if (hash != std::string_view::npos) line = line.substr(0, hash);
     io_detail::split_blanks_into(line, &tok);
@@ -71,6 +90,7 @@ Expected<Screened> screen(const std::vector<uint8_t>& bytes) {
       continue;
     }
     if (key != "v" && key != "vt" && key != "vn" && key != "f") continue;
+    if (key != "f") SALIENT_RETURN_IF_ERROR(check_numbers(tok, line_no));
     if (key == "v") {
       ++out.vertices;
       if (tok.size() >= 7) ++out.coloured;
@@ -98,6 +118,121 @@ Expected<Screened> screen(const std::vector<uint8_t>& bytes) {
   return out;
 }
 
+// Per-corner normals (vn) and texture coordinates (vt) as per-vertex attributes: nx ny nz and
+// texture_u texture_v. Each is kept only when every face corner names one (an attribute needs a
+// value on every vertex); otherwise it is dropped with a note. A position whose corners carry
+// different values is split into one vertex per distinct (normal, texture coordinate), as
+// Draco's and glTF's loaders do, so nothing is lost; the copies follow the file's vertices.
+class CornerVertices {
+ public:
+  CornerVertices(const tinyobj::attrib_t& attrib, const std::vector<tinyobj::shape_t>& shapes, size_t nv,
+                 ReadReport* report)
+      : attrib_(attrib), file_vertices_(nv), source_(nv), normal_(nv, -1), texcoord_(nv, -1), assigned_(nv, 0), next_copy_(nv, kNone) {
+    for (size_t v = 0; v < nv; ++v) source_[v] = static_cast<uint32_t>(v);
+    uint64_t corners = 0, with_normal = 0, with_texcoord = 0;
+    for (const tinyobj::shape_t& shape : shapes)
+      for (const tinyobj::index_t& c : shape.mesh.indices) {
+        ++corners;
+        with_normal += c.normal_index >= 0;
+        with_texcoord += c.texcoord_index >= 0;
+      }
+    normals_ = corners > 0 && with_normal == corners;
+    texcoords_ = corners > 0 && with_texcoord == corners;
+    auto drop_note = [&](uint64_t with, const char* what, size_t statements) {
+      if (!report || statements == 0 || (with == corners && corners > 0)) return;
+      report->notes.push_back("dropped OBJ " + std::string(what) + ": " + std::to_string(with) + " of " +
+                              std::to_string(corners) + " face corners name one (" + std::to_string(statements) +
+                              " statements)");
+    };
+    drop_note(with_normal, "normals (vn)", attrib.normals.size() / 3);
+    drop_note(with_texcoord, "texture coordinates (vt)", attrib.texcoords.size() / 2);
+  }
+
+  /// The vertex of one corner (its position checked already), or an error for a vn or vt index
+  /// outside the file's statements.
+  Expected<uint32_t> vertex(const tinyobj::index_t& c, uint64_t face_no) {
+    const auto v = static_cast<uint32_t>(c.vertex_index);
+    if (!normals_ && !texcoords_) return v;
+    const int n = normals_ ? c.normal_index : -1, t = texcoords_ ? c.texcoord_index : -1;
+    if (n >= 0 && static_cast<size_t>(n) >= attrib_.normals.size() / 3)
+      return Status(StatusCode::kCorruptData, "OBJ face " + std::to_string(face_no) + " references a normal outside 1.." +
+                                                  std::to_string(attrib_.normals.size() / 3));
+    if (t >= 0 && static_cast<size_t>(t) >= attrib_.texcoords.size() / 2)
+      return Status(StatusCode::kCorruptData, "OBJ face " + std::to_string(face_no) +
+                                                  " references a texture coordinate outside 1.." +
+                                                  std::to_string(attrib_.texcoords.size() / 2));
+    for (uint32_t u = v;; u = next_copy_[u]) {
+      if (!assigned_[u]) {
+        assigned_[u] = 1;
+        normal_[u] = n;
+        texcoord_[u] = t;
+        return u;
+      }
+      if (same(attrib_.normals, 3, normal_[u], n) && same(attrib_.texcoords, 2, texcoord_[u], t)) return u;
+      if (next_copy_[u] == kNone) {
+        const auto copy = static_cast<uint32_t>(source_.size());
+        if (next_copy_[v] == kNone && u == v) ++split_positions_;
+        next_copy_[u] = copy;
+        source_.push_back(v);
+        normal_.push_back(n);
+        texcoord_.push_back(t);
+        assigned_.push_back(1);
+        next_copy_.push_back(kNone);
+        return copy;
+      }
+    }
+  }
+
+  /// File vertex of each vertex: itself, then the copies in order of their first corner.
+  const std::vector<uint32_t>& sources() const { return source_; }
+
+  /// Appends the kept attributes; vertices no face uses get zeros, with a note.
+  void add_attributes(Mesh& mesh, ReadReport* report) const {
+    const size_t n = source_.size();
+    size_t unused = 0;
+    for (uint8_t a : assigned_) unused += a == 0;
+    auto add = [&](const std::vector<double>& from, int dims, const std::vector<int>& index, const char* const* names) {
+      for (int k = 0; k < dims; ++k) {
+        VertexAttribute a{names[k], ScalarType::kFloat64, std::vector<double>(n, 0.0)};
+        for (size_t v = 0; v < n; ++v)
+          if (index[v] >= 0) a.values[v] = from[static_cast<size_t>(index[v]) * dims + k];
+        mesh.attributes.push_back(std::move(a));
+      }
+    };
+    static const char* const kNormal[] = {"nx", "ny", "nz"};
+    static const char* const kTexcoord[] = {"texture_u", "texture_v"};
+    if (normals_) add(attrib_.normals, 3, normal_, kNormal);
+    if (texcoords_) add(attrib_.texcoords, 2, texcoord_, kTexcoord);
+    if (!report) return;
+    if (split_positions_ > 0)
+      report->notes.push_back("split " + std::to_string(split_positions_) +
+                              " OBJ positions whose corners carry different normals or texture coordinates into " +
+                              std::to_string(n - file_vertices_) + " more vertices");
+    if ((normals_ || texcoords_) && unused > 0)
+      report->notes.push_back(std::to_string(unused) + " OBJ vertices no face uses get zero normals and texture coordinates");
+  }
+
+ private:
+  static constexpr uint32_t kNone = UINT32_MAX;
+  // Whether statements a and b (indices into `values`, dims numbers each; -1 for none) agree.
+  static bool same(const std::vector<double>& values, int dims, int a, int b) {
+    if (a == b) return true;
+    if (a < 0 || b < 0) return false;
+    for (int k = 0; k < dims; ++k)
+      if (values[static_cast<size_t>(a) * dims + k] != values[static_cast<size_t>(b) * dims + k]) return false;
+    return true;
+  }
+
+  const tinyobj::attrib_t& attrib_;
+  size_t file_vertices_;
+  bool normals_ = false, texcoords_ = false;
+  std::vector<uint32_t> source_;
+  std::vector<int> normal_, texcoord_;
+  std::vector<uint8_t> assigned_;
+  std::vector<uint32_t> next_copy_;
+  uint64_t split_positions_ = 0;
+};
+
 }  // namespace
 
 Expected<Mesh> read_obj_bytes(const std::vector<uint8_t>& bytes, ReadReport* report) {
@@ -124,22 +259,7 @@ Expected<Mesh> read_obj_bytes(const std::vector<uint8_t>& bytes, ReadReport* rep
     return Status(StatusCode::kCorruptData, "OBJ: read " + std::to_string(nv) + " of " +
                                                 std::to_string(s.vertices) + " vertices");
   Mesh mesh;
-  mesh.positions.resize(nv);
-  for (size_t i = 0; i < nv; ++i)
-    for (size_t a = 0; a < 3; ++a) mesh.positions[i][a] = attrib.vertices[3 * i + a];
-  // Colours only when the text really has them on every vertex (double check of the library).
-  if (s.coloured == s.vertices && attrib.colors.size() == 3 * nv) {
-    const char* names[] = {"red", "green", "blue"};
-    for (size_t c = 0; c < 3; ++c) {
-      VertexAttribute a{names[c], ScalarType::kFloat32, std::vector<double>(nv)};
-      for (size_t i = 0; i < nv; ++i) a.values[i] = attrib.colors[3 * i + c];
-      mesh.attributes.push_back(std::move(a));
-    }
-  } else if (s.coloured > 0 && report) {
-    report->notes.push_back("ignored OBJ vertex colours: only " + std::to_string(s.coloured) + " of " +
-                            std::to_string(s.vertices) + " vertices have them");
-  }
-
+  CornerVertices corners(attrib, shapes, nv, report);
   io_detail::FaceBuilder faces(&mesh.triangles);
   uint64_t face_no = 0;
   for (const tinyobj::shape_t& shape : shapes) {
@@ -153,17 +273,36 @@ Expected<Mesh> read_obj_bytes(const std::vector<uint8_t>& bytes, ReadReport* rep
         if (v < 0 || static_cast<size_t>(v) >= nv)
           return Status(StatusCode::kCorruptData, "OBJ face " + std::to_string(face_no) +
                                                       " references a vertex outside 1.." + std::to_string(nv));
-        faces.corner(static_cast<uint32_t>(v));
+        Expected<uint32_t> vertex = corners.vertex(idx[at + c], face_no);
+        if (!vertex) return vertex.status();
+        faces.corner(*vertex);
       }
       at += n;
       ++face_no;
     }
   }
+  const std::vector<uint32_t>& source = corners.sources();
+  mesh.positions.resize(source.size());
+  for (size_t i = 0; i < source.size(); ++i)
+    for (size_t a = 0; a < 3; ++a) mesh.positions[i][a] = attrib.vertices[3 * size_t{source[i]} + a];
+  // Colours only when the text really has them on every vertex (double check of the library).
+  if (s.coloured == s.vertices && attrib.colors.size() == 3 * nv) {
+    const char* names[] = {"red", "green", "blue"};
+    for (size_t c = 0; c < 3; ++c) {
+      VertexAttribute a{names[c], ScalarType::kFloat32, std::vector<double>(source.size())};
+      for (size_t i = 0; i < source.size(); ++i) a.values[i] = attrib.colors[3 * size_t{source[i]} + c];
+      mesh.attributes.push_back(std::move(a));
+    }
+  } else if (s.coloured > 0 && report) {
+    report->notes.push_back("ignored OBJ vertex colours: only " + std::to_string(s.coloured) + " of " +
+                            std::to_string(s.vertices) + " vertices have them");
+  }
+  corners.add_attributes(mesh, report);
   faces.skipped_small += s.small_faces;
   faces.add_notes(report);
   if (s.skipped_prims > 0 && report)
     report->notes.push_back("skipped " + std::to_string(s.skipped_prims) + " OBJ line and point statements");
-  SALIENT_RETURN_IF_ERROR(io_detail::check_finite_positions(mesh, "OBJ"));
+  SALIENT_RETURN_IF_ERROR(io_detail::check_read_mesh(mesh, "OBJ"));
   return mesh;
 }
 

@@ -16,19 +16,16 @@ namespace {
 using io_detail::parse_double;
 using io_detail::parse_int64;
 
+// Non-empty lines (after their comment is stripped) as tokens; any of LF, CRLF or CR ends a line.
 class Lines {
  public:
   explicit Lines(const std::vector<uint8_t>& bytes)
-      : all_(reinterpret_cast<const char*>(bytes.data()), bytes.size()) {}
+      : all_(reinterpret_cast<const char*>(bytes.data()), bytes.size()), cursor_(all_) {}
 
   // Next line with something left after its comment is stripped; false at the end.
   bool next(std::vector<std::string_view>* tokens) {
-    while (pos_ < all_.size()) {
-      size_t nl = all_.find('\n', pos_);
-      if (nl == std::string_view::npos) nl = all_.size();
-      std::string_view line = all_.substr(pos_, nl - pos_);
-      pos_ = nl + 1;
-      ++line_no_;
+    std::string_view line;
+    while (cursor_.next(&line)) {
       const size_t hash = line.find('#');
       if (hash != std::string_view::npos) line = line.substr(0, hash);
       io_detail::split_blanks_into(line, tokens);
@@ -36,13 +33,12 @@ class Lines {
     }
     return false;
   }
-  size_t line_no() const { return line_no_; }
-  size_t remaining() const { return pos_ >= all_.size() ? 0 : all_.size() - pos_; }
+  size_t line_no() const { return cursor_.line_no(); }
+  size_t remaining() const { return all_.size() - cursor_.position(); }
 
  private:
   std::string_view all_;
-  size_t pos_ = 0;
-  size_t line_no_ = 0;
+  io_detail::LineCursor cursor_;
 };
 
 Status off_error(StatusCode code, size_t line, const std::string& what) {
@@ -84,9 +80,7 @@ Expected<Mesh> read_off(const std::vector<uint8_t>& bytes, ReadReport* report) {
   int64_t nv = 0, nf = 0;
   if (tok.size() < first + 2 || !parse_int64(tok[first], &nv) || !parse_int64(tok[first + 1], &nf) || nv < 0 || nf < 0)
     return off_error(StatusCode::kCorruptData, lines.line_no(), "expected vertex, face and edge counts");
-  if (nv > int64_t{0xffffffff})
-    return Status(StatusCode::kLimitExceeded,
-                  "OFF declares " + std::to_string(nv) + " vertices; at most 4294967295 are supported");
+  SALIENT_RETURN_IF_ERROR(io_detail::check_claimed_vertices(static_cast<uint64_t>(nv), "OFF"));
   // Each vertex line takes at least "0 0 0\n", each face line "0\n": refuse counts the bytes
   // cannot hold before allocating anything for them.
   const uint64_t need = io_detail::add_sat(io_detail::mul_sat(static_cast<uint64_t>(nv), 6),
@@ -199,7 +193,7 @@ Expected<Mesh> read_off(const std::vector<uint8_t>& bytes, ReadReport* report) {
   faces.add_notes(report);
   if (face_extras > 0 && report)
     report->notes.push_back("ignored per-face values (colours) on " + std::to_string(face_extras) + " OFF faces");
-  SALIENT_RETURN_IF_ERROR(io_detail::check_finite_positions(mesh, "OFF"));
+  SALIENT_RETURN_IF_ERROR(io_detail::check_read_mesh(mesh, "OFF"));
   return mesh;
 }
 

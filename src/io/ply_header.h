@@ -93,7 +93,11 @@ inline Expected<PlyHeader> parse_ply_header(const std::vector<uint8_t>& bytes) {
   const std::string_view all(reinterpret_cast<const char*>(bytes.data()), bytes.size());
   if (all.size() < 4 && std::string_view("ply\n").substr(0, all.size()) == all)
     return Status(StatusCode::kTruncated, "PLY input ends inside its 'ply' first line");
-  if (all.substr(0, 4) != "ply\n" && all.substr(0, 5) != "ply\r\n")
+  // The first line's end is the header's: LF (a CR before it is stripped as a blank), or a lone
+  // CR as some CAD exporters write. One terminator throughout, so that the binary body starts
+  // right after end_header's own: its first byte may well be 0x0A.
+  const char eol = all.substr(0, 4) == "ply\r" && all.substr(0, 5) != "ply\r\n" ? '\r' : '\n';
+  if (all.substr(0, 4) != "ply\n" && all.substr(0, 4) != "ply\r")
     return Status(StatusCode::kCorruptData, "not a PLY file: it does not start with a 'ply' line");
 
   PlyHeader h;
@@ -101,7 +105,7 @@ inline Expected<PlyHeader> parse_ply_header(const std::vector<uint8_t>& bytes) {
   size_t pos = 0;
   for (size_t line_no = 1;; ++line_no) {
     const size_t limit = std::min(all.size(), kPlyMaxHeaderBytes);
-    const size_t nl = all.find('\n', pos);
+    const size_t nl = all.find(eol, pos);
     if (nl == std::string_view::npos || nl >= limit) {
       if (all.size() > kPlyMaxHeaderBytes)
         return Status(StatusCode::kLimitExceeded,

@@ -154,9 +154,7 @@ class BodyReader {
     for (const PlyElement& e : h_.elements)
       if (e.name == "vertex") vertex = &e;
     if (!vertex) return Status(StatusCode::kCorruptData, "PLY has no vertex element");
-    if (vertex->count > std::numeric_limits<uint32_t>::max())
-      return Status(StatusCode::kLimitExceeded, "PLY declares " + std::to_string(vertex->count) +
-                                                    " vertices; at most 4294967295 are supported");
+    SALIENT_RETURN_IF_ERROR(io_detail::check_claimed_vertices(vertex->count, "PLY"));
     SALIENT_RETURN_IF_ERROR(plan_vertex(*vertex));
     for (const PlyElement& e : h_.elements)
       if (e.name == "face") SALIENT_RETURN_IF_ERROR(plan_faces(e));
@@ -187,7 +185,7 @@ class BodyReader {
     } else {
       if (src_.remaining() > 0) note("ignored " + std::to_string(src_.remaining()) + " bytes after the PLY body");
     }
-    SALIENT_RETURN_IF_ERROR(io_detail::check_finite_positions(mesh_, "PLY"));
+    SALIENT_RETURN_IF_ERROR(io_detail::check_read_mesh(mesh_, "PLY"));
     return std::move(mesh_);
   }
 

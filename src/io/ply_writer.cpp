@@ -1,5 +1,6 @@
 // PLY writer: binary little-endian or ASCII, every attribute under its own name and type, so
-// read_ply(write_ply(m)) gives m back (positions up to the chosen float precision).
+// read_ply(write_ply(m)) gives m back (positions up to the chosen float precision; double
+// whenever a coordinate is outside float's normal range).
 #include <algorithm>
 #include <bit>
 #include <charconv>
@@ -161,8 +162,26 @@ std::string ply_name(const std::string& name) {
 
 namespace {
 
+// Whether every coordinate is zero or within float's normal range. One beyond it would be
+// written as infinity or flushed towards zero (a mesh spanning 1e-320 or reaching 1e300 is a
+// valid mesh and a valid stream), so such a mesh gets double positions.
+bool float_holds_positions(const MeshSource& mesh) {
+  constexpr size_t kRecords = 4096;
+  std::vector<Position> block(std::min<size_t>(mesh.vertex_count(), kRecords));
+  for (size_t first = 0; first < mesh.vertex_count(); first += block.size()) {
+    const std::span<Position> part = std::span(block).first(std::min(block.size(), mesh.vertex_count() - first));
+    mesh.positions(first, part);
+    for (const Position& p : part)
+      for (double c : p)
+        if (c != 0 && !(std::fabs(c) >= std::numeric_limits<float>::min() && std::fabs(c) <= std::numeric_limits<float>::max()))
+          return false;
+  }
+  return true;
+}
+
 void write_body(Out& out, const MeshSource& mesh, bool ascii, bool double_positions) {
   const size_t n = mesh.vertex_count();
+  double_positions = double_positions || !float_holds_positions(mesh);
   const ScalarType pos_type = double_positions ? ScalarType::kFloat64 : ScalarType::kFloat32;
   const std::vector<VertexAttribute>& attributes = mesh.attributes();
 

@@ -42,18 +42,15 @@ Format from_extension(const std::string& path) {
 // Looks at the first non-comment lines only (at most 64 KiB), so sniffing stays cheap.
 Format from_content(const std::vector<uint8_t>& bytes) {
   const std::string_view all(reinterpret_cast<const char*>(bytes.data()), std::min<size_t>(bytes.size(), 1 << 16));
-  if (all.substr(0, 4) == "ply\n" || all.substr(0, 5) == "ply\r\n") return Format::kPly;
+  if (all.substr(0, 4) == "ply\n" || all.substr(0, 4) == "ply\r") return Format::kPly;
   // Legacy VTK's first line is fixed; XML VTK's root element comes after at most a declaration
   // and comments, so its tag near the start is evidence enough.
   if (all.substr(0, 15) == "# vtk DataFile ") return Format::kVtk;
   if (all.substr(0, 1) == "<" && all.substr(0, 4096).find("<VTKFile") != std::string_view::npos) return Format::kVtp;
-  size_t pos = 0;
+  io_detail::LineCursor lines(all);
+  std::string_view line;
   bool first = true;
-  while (pos < all.size()) {
-    size_t nl = all.find('\n', pos);
-    if (nl == std::string_view::npos) nl = all.size();
-    std::string_view line = all.substr(pos, nl - pos);
-    pos = nl + 1;
+  while (lines.next(&line)) {
     line = line.substr(0, line.find('#'));
     const auto tok = io_detail::split_blanks(line);
     if (tok.empty()) continue;

@@ -108,14 +108,46 @@ struct FaceBuilder {
   uint32_t first_ = 0, prev_ = 0;
 };
 
-/// Positions must be finite: the codec quantises them on a grid, and NaN has no cell.
-inline Status check_finite_positions(const Mesh& mesh, const char* format) {
-  for (size_t i = 0; i < mesh.positions.size(); ++i)
-    for (double c : mesh.positions[i])
-      if (!std::isfinite(c))
-        return {StatusCode::kCorruptData,
-                std::string(format) + " vertex " + std::to_string(i) + " has a non-finite coordinate"};
-  return Status::ok();
+/// The one validation (check_mesh in src/mesh) on what a reader built: a defect found in a
+/// file is corrupt data (limits stay kLimitExceeded), and the message names the format.
+inline Status check_read_mesh(const Mesh& mesh, const char* format) {
+  const MeshCheck c = check_mesh(mesh);
+  if (c.status) return Status::ok();
+  const StatusCode code =
+      c.status.code() == StatusCode::kInvalidArgument ? StatusCode::kCorruptData : c.status.code();
+  return {code, std::string(format) + " " + c.status.message()};
 }
+
+/// A header's vertex count against the limit every mesh is held to (MeshLimits), before the
+/// reader allocates or reads anything for it.
+inline Status check_claimed_vertices(uint64_t count, const char* format) {
+  const uint64_t limit = MeshLimits{}.max_vertices;
+  if (count <= limit) return Status::ok();
+  return {StatusCode::kLimitExceeded, std::string(format) + " declares " + std::to_string(count) +
+                                          " vertices, above the limit of " + std::to_string(limit)};
+}
+
+/// Text lines ended by LF, CRLF or a lone CR (old Mac and some CAD exporters): next() gives each
+/// line without its end, and counts them for messages.
+class LineCursor {
+ public:
+  explicit LineCursor(std::string_view all) : all_(all) {}
+  bool next(std::string_view* line) {
+    if (pos_ >= all_.size()) return false;
+    const size_t end = all_.find_first_of("\r\n", pos_);
+    const size_t stop = end == std::string_view::npos ? all_.size() : end;
+    *line = all_.substr(pos_, stop - pos_);
+    pos_ = stop == all_.size() ? stop : stop + (all_.substr(stop, 2) == "\r\n" ? 2 : 1);
+    ++line_no_;
+    return true;
+  }
+  size_t line_no() const { return line_no_; }
+  size_t position() const { return pos_; }
+
+ private:
+  std::string_view all_;
+  size_t pos_ = 0;
+  size_t line_no_ = 0;
+};
 
 }  // namespace salient::io_detail

@@ -448,9 +448,7 @@ class LegacyReader {
     LegacyType t;
     SALIENT_RETURN_IF_ERROR(need_count("POINTS", &n));
     SALIENT_RETURN_IF_ERROR(need_type("POINTS", &t));
-    if (n > std::numeric_limits<uint32_t>::max())
-      return error(StatusCode::kLimitExceeded,
-                   "POINTS declares " + std::to_string(n) + " points; at most 4294967295 are supported");
+    SALIENT_RETURN_IF_ERROR(io_detail::check_claimed_vertices(n, "VTK POINTS"));
     if (t.is_string) return corrupt("POINTS has a string type");
     std::vector<double> v;
     SALIENT_RETURN_IF_ERROR(read_values(t, 3 * n, "POINTS", &v));
@@ -679,7 +677,7 @@ class LegacyReader {
     surface.add_notes(report_);
     if (!cell_arrays_.empty()) note("ignored cell data: " + io_detail::join_names(cell_arrays_));
     if (!field_arrays_.empty()) note("ignored dataset field data: " + io_detail::join_names(field_arrays_));
-    SALIENT_RETURN_IF_ERROR(io_detail::check_finite_positions(mesh_, kFormat));
+    SALIENT_RETURN_IF_ERROR(io_detail::check_read_mesh(mesh_, kFormat));
     return std::move(mesh_);
   }
 

@@ -122,9 +122,7 @@ class VtpReader {
     SALIENT_RETURN_IF_ERROR(count_attribute(piece, "NumberOfLines", false, &lines));
     SALIENT_RETURN_IF_ERROR(count_attribute(piece, "NumberOfStrips", false, &strips));
     SALIENT_RETURN_IF_ERROR(count_attribute(piece, "NumberOfPolys", false, &polys));
-    if (points > std::numeric_limits<uint32_t>::max())
-      return Status(StatusCode::kLimitExceeded, std::string(kFormat) + " Piece declares " + std::to_string(points) +
-                                                    " points; at most 4294967295 are supported");
+    SALIENT_RETURN_IF_ERROR(io_detail::check_claimed_vertices(points, "VTP Piece"));
     SALIENT_RETURN_IF_ERROR(read_points(piece, points));
 
     VtkCells poly_cells, strip_cells;
@@ -143,7 +141,7 @@ class VtpReader {
     SALIENT_RETURN_IF_ERROR(read_point_data(piece->FirstChildElement("PointData")));
     surface.add_notes(report_);
     note_names(piece->FirstChildElement("CellData"), "ignored cell data: ");
-    SALIENT_RETURN_IF_ERROR(io_detail::check_finite_positions(mesh_, kFormat));
+    SALIENT_RETURN_IF_ERROR(io_detail::check_read_mesh(mesh_, kFormat));
     return std::move(mesh_);
   }
 

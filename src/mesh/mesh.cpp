@@ -1,6 +1,10 @@
 #include "salient/mesh.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <limits>
+#include <string>
 
 namespace salient {
 
@@ -24,22 +28,114 @@ const VertexAttribute* Mesh::find_attribute(const std::string& name) const {
   return nullptr;
 }
 
-Status validate(const Mesh& mesh) {
+const char* mesh_defect_name(MeshDefect defect) {
+  switch (defect) {
+    case MeshDefect::kNone: return "none";
+    case MeshDefect::kTooManyVertices: return "too many vertices";
+    case MeshDefect::kTooManyTriangles: return "too many triangles";
+    case MeshDefect::kAttributeLength: return "attribute length";
+    case MeshDefect::kNonFinitePosition: return "non-finite coordinate";
+    case MeshDefect::kNonFiniteAttribute: return "non-finite attribute value";
+    case MeshDefect::kAttributeOutOfType: return "attribute value outside its type";
+    case MeshDefect::kPositionSpanTooLarge: return "coordinate span too large";
+    case MeshDefect::kAttributeSpanTooLarge: return "attribute span too large";
+    case MeshDefect::kIndexOutOfRange: return "vertex index out of range";
+  }
+  return "unknown";
+}
+
+namespace {
+
+MeshCheck defect(MeshDefect d, StatusCode code, const std::string& message) { return {d, Status(code, message)}; }
+
+// Whether type `t` holds `v` as the PLY writer would store it: integers of the type's range,
+// floats no larger than the largest float (a larger one would be written as infinity).
+bool type_holds(ScalarType t, double v) {
+  auto integer_in = [v](double lo, double hi) { return v >= lo && v <= hi && std::floor(v) == v; };
+  switch (t) {
+    case ScalarType::kInt8: return integer_in(-128, 127);
+    case ScalarType::kUInt8: return integer_in(0, 255);
+    case ScalarType::kInt16: return integer_in(-32768, 32767);
+    case ScalarType::kUInt16: return integer_in(0, 65535);
+    case ScalarType::kInt32: return integer_in(-2147483648.0, 2147483647.0);
+    case ScalarType::kUInt32: return integer_in(0, 4294967295.0);
+    case ScalarType::kFloat32: return std::fabs(v) <= std::numeric_limits<float>::max();
+    case ScalarType::kFloat64: return true;
+  }
+  return false;
+}
+
+std::string vertex_name(size_t i) { return "vertex " + std::to_string(i); }
+
+std::string number(double v) {  // short, unlike std::to_string's fixed notation
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.9g", v);
+  return buf;
+}
+
+}  // namespace
+
+MeshCheck check_mesh(const Mesh& mesh, const MeshLimits& limits) {
   const size_t n = mesh.positions.size();
+  if (n > limits.max_vertices)
+    return defect(MeshDefect::kTooManyVertices, StatusCode::kLimitExceeded,
+                  std::to_string(n) + " vertices, above the limit of " + std::to_string(limits.max_vertices));
+  if (mesh.triangles.size() > limits.max_triangles)
+    return defect(MeshDefect::kTooManyTriangles, StatusCode::kLimitExceeded,
+                  std::to_string(mesh.triangles.size()) + " triangles, above the limit of " +
+                      std::to_string(limits.max_triangles));
+  for (const VertexAttribute& a : mesh.attributes)
+    if (a.values.size() != n)
+      return defect(MeshDefect::kAttributeLength, StatusCode::kInvalidArgument,
+                    "attribute '" + a.name + "' has " + std::to_string(a.values.size()) + " values for " +
+                        std::to_string(n) + " vertices");
   for (size_t i = 0; i < n; ++i)
-    for (double c : mesh.positions[i])
-      if (!std::isfinite(c))
-        return {StatusCode::kInvalidArgument, "vertex " + std::to_string(i) + " has a non-finite coordinate"};
+    for (int axis = 0; axis < 3; ++axis)
+      if (!std::isfinite(mesh.positions[i][axis]))
+        return defect(MeshDefect::kNonFinitePosition, StatusCode::kInvalidArgument,
+                      vertex_name(i) + " has a non-finite coordinate " + "xyz"[axis]);
+  for (const VertexAttribute& a : mesh.attributes)
+    for (size_t i = 0; i < n; ++i) {
+      const double v = a.values[i];
+      if (!std::isfinite(v))
+        return defect(MeshDefect::kNonFiniteAttribute, StatusCode::kInvalidArgument,
+                      vertex_name(i) + " has a non-finite value of attribute '" + a.name + "'");
+      if (!type_holds(a.type, v))
+        return defect(MeshDefect::kAttributeOutOfType, StatusCode::kInvalidArgument,
+                      vertex_name(i) + ": attribute '" + a.name + "' value " + number(v) +
+                          " does not fit its type " + ply_type_name(a.type));
+    }
+  // The stream stores the bounding cube as an origin and a side (docs/FORMAT.md §2); both must
+  // be finite doubles, so no axis may span more than the largest double (-1e308 to 1e308 does).
+  if (n > 0) {
+    for (int axis = 0; axis < 3; ++axis) {
+      const auto [lo, hi] = std::minmax_element(mesh.positions.begin(), mesh.positions.end(),
+                                                [axis](const Position& p, const Position& q) { return p[axis] < q[axis]; });
+      if (!std::isfinite((*hi)[axis] - (*lo)[axis]))
+        return defect(MeshDefect::kPositionSpanTooLarge, StatusCode::kLimitExceeded,
+                      std::string("coordinates span more than the largest double along ") + "xyz"[axis] + " (" +
+                          number((*lo)[axis]) + " to " + number((*hi)[axis]) +
+                          "): the stream cannot represent them; scale the mesh down");
+    }
+  }
+  // A scalar property's step is its span over the grid (FORMAT.md §2.1): it must be finite too.
+  for (const VertexAttribute& a : mesh.attributes) {
+    if (a.values.empty()) continue;
+    const auto [lo, hi] = std::minmax_element(a.values.begin(), a.values.end());
+    if (!std::isfinite(*hi - *lo))
+      return defect(MeshDefect::kAttributeSpanTooLarge, StatusCode::kLimitExceeded,
+                    "attribute '" + a.name + "' spans more than the largest double (" + number(*lo) + " to " +
+                        number(*hi) + ")");
+  }
   for (size_t f = 0; f < mesh.triangles.size(); ++f)
     for (uint32_t v : mesh.triangles[f])
       if (v >= n)
-        return {StatusCode::kInvalidArgument,
-                "face " + std::to_string(f) + " references vertex " + std::to_string(v) + " of " + std::to_string(n)};
-  for (const auto& a : mesh.attributes)
-    if (a.values.size() != n)
-      return {StatusCode::kInvalidArgument, "attribute '" + a.name + "' has " + std::to_string(a.values.size()) +
-                                                " values for " + std::to_string(n) + " vertices"};
-  return Status::ok();
+        return defect(MeshDefect::kIndexOutOfRange, StatusCode::kInvalidArgument,
+                      "face " + std::to_string(f) + " references vertex " + std::to_string(v) + " of " +
+                          std::to_string(n));
+  return {};
 }
+
+Status validate(const Mesh& mesh, const MeshLimits& limits) { return check_mesh(mesh, limits).status; }
 
 }  // namespace salient

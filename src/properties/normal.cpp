@@ -102,7 +102,7 @@ void NormalType::dequantize(const PropertyDescriptor& d, const std::vector<doubl
   }
   for (size_t v = 0; v < n; ++v) {
     const V3 nv = decode(d, &means[v * 2]);
-    for (size_t k = 0; k < 3; ++k) attrs[k].values[v] = nv[k];
+    for (size_t k = 0; k < 3; ++k) attrs[k].values[v] = to_type(attrs[k].type, nv[k]);
   }
   for (auto& a : attrs) out.push_back(std::move(a));
 }

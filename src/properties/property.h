@@ -59,5 +59,8 @@ Expected<std::vector<PropertyDescriptor>> describe_properties(const Mesh& mesh, 
 /// Value of an integer-typed source, read as a double in [0, type max] and its maximum.
 double type_max(ScalarType t);
 bool is_integer(ScalarType t);
+/// Decoder: a dequantized value as its type holds it (integers rounded, every value clamped to
+/// the type's range), so a decoded mesh always passes validate() even from a hostile header.
+double to_type(ScalarType t, double v);
 
 }  // namespace salient::properties

@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "properties/color.h"
 #include "properties/normal.h"
@@ -74,6 +75,21 @@ double type_max(ScalarType t) {
     case ScalarType::kFloat64: return 1.0;
   }
   return 1.0;
+}
+
+double to_type(ScalarType t, double v) {
+  double lo = 0, hi = 0;
+  switch (t) {
+    case ScalarType::kInt8: lo = -128, hi = 127; break;
+    case ScalarType::kUInt8: hi = 255; break;
+    case ScalarType::kInt16: lo = -32768, hi = 32767; break;
+    case ScalarType::kUInt16: hi = 65535; break;
+    case ScalarType::kInt32: lo = -2147483648.0, hi = 2147483647.0; break;
+    case ScalarType::kUInt32: hi = 4294967295.0; break;
+    case ScalarType::kFloat32: hi = std::numeric_limits<float>::max(), lo = -hi; break;
+    case ScalarType::kFloat64: return v;
+  }
+  return std::clamp(is_integer(t) ? std::round(v) : v, lo, hi);
 }
 
 }  // namespace salient::properties

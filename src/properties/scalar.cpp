@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace salient::properties {
 
@@ -32,7 +33,11 @@ Status ScalarPropertyType::claim(const Mesh& mesh, const PropertyParams& params,
       d.scalar_step = 1;
       bits = std::max(1, static_cast<int>(std::ceil(std::log2(hi - lo + 1))));
     } else {
-      d.scalar_step = (hi - lo) / cells;
+      // The header requires step > 0 and scalar_min + (2^bits - 1) step finite (FORMAT.md
+      // §2.1): a range too small for `cells` steps of a double takes the smallest step, one
+      // ending at the largest double is brought down by the ulp its rounding may have added.
+      d.scalar_step = std::max((hi - lo) / cells, std::numeric_limits<double>::denorm_min());
+      while (!std::isfinite(lo + cells * d.scalar_step)) d.scalar_step = std::nextafter(d.scalar_step, 0.0);
     }
     d.bits = {static_cast<uint8_t>(bits)};
     claimed[i] = true;
@@ -57,7 +62,7 @@ void ScalarPropertyType::dequantize(const PropertyDescriptor& d, const std::vect
   a.values.resize(means.size());
   for (size_t v = 0; v < means.size(); ++v) {
     const double x = d.scalar_min + means[v] * d.scalar_step;
-    a.values[v] = is_integer(a.type) ? std::round(x) : x;
+    a.values[v] = to_type(a.type, x);
   }
   out.push_back(std::move(a));
 }

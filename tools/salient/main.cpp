@@ -2,7 +2,8 @@
 // (docs/style.md, "A declarative CLI"); the work is in commands.cpp.
 //
 // Exit codes: 0 success; 1 a command-line usage error (CLI11); otherwise
-// salient::exit_code_for(status.code()), distinct for every error code. Every error is one line
+// salient::exit_code_for(status.code()), distinct for every error code (8, internal error, is a
+// bug: tests/cli_test.sh and the odd-file corpus check no input reaches it). Every error is one line
 // on stderr: "salient: error: <status>" or "salient: usage error: <what>".
 
 #include <cmath>
@@ -229,8 +230,7 @@ int main(int argc, char** argv) {
     return report(salient::Status(salient::StatusCode::kLimitExceeded, "out of memory"));
   } catch (const std::exception& e) {
     // Not expected: the library reports failures as Status. Still one line and non-zero.
-    fmt::print(stderr, "salient: error: internal error: {}\n", e.what());
-    return salient::exit_code_for(static_cast<salient::StatusCode>(255));
+    return report(salient::Status(salient::StatusCode::kInternal, e.what()));
   }
   return kUsageExitCode;
 }
