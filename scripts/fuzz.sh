@@ -3,8 +3,9 @@
 # corpora with generated meshes and streams, and runs each for FUZZ_SECONDS (default 120).
 # Not part of the tests: a fuzzing run is open-ended. Crashes land in out/fuzz/<target>/.
 #
-#   bash scripts/fuzz.sh                 # both targets
+#   bash scripts/fuzz.sh                 # every target
 #   FUZZ_SECONDS=600 bash scripts/fuzz.sh decode_fuzzer
+#   SALIENT=build/tools/salient/salient bash scripts/fuzz.sh   # seeds from a CLI already built
 set -euo pipefail
 
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -14,9 +15,16 @@ EXTRA_PACKAGES="clang libclang-rt-14-dev" SETUP_ONLY=1 bash scripts/setup.sh
 BUILD=build-fuzz
 cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
   -DSALIENT_FUZZ=ON -DSALIENT_BUILD_TESTS=OFF -DSALIENT_BUILD_BENCH=OFF >/dev/null
-cmake --build "$BUILD" -j "${JOBS:-$(nproc)}" --target decode_fuzzer read_fuzzer salient
-
-SALIENT=$BUILD/tools/salient/salient
+FUZZERS=(decode_fuzzer read_fuzzer encode_fuzzer)
+# The seeds need a CLI; one built without sanitizers (the tests' build) does as well and saves
+# building it again here.
+build_targets=()
+for t in "${FUZZERS[@]}"; do build_targets+=(--target "$t"); done
+if [ -z "${SALIENT:-}" ]; then
+  build_targets+=(--target salient)
+  SALIENT=$BUILD/tools/salient/salient
+fi
+cmake --build "$BUILD" -j "${JOBS:-$(nproc)}" "${build_targets[@]}"
 OUT=out/fuzz
 SEEDS=$OUT/seeds
 mkdir -p "$SEEDS/decode" "$SEEDS/read"
@@ -34,14 +42,23 @@ for kind in painted scalar sphere; do
     { printf '\000'; cat "$f"; } >"$SEEDS/read/$(basename "$f")"
   done
 done
+# Small text files of the other readers (first byte: 1 OFF, 2 OBJ, 3 VTK), with the quirks the
+# readers must take: CR line ends, polygons, OBJ normals and texture coordinates per corner.
+printf '\001COFF\r4 2 0\r0 0 0 255 0 0\r1 0 0 0 255 0\r1 1 0 0 0 255\r0 1 0 9 9 9\r4 0 1 2 3\r3 0 2 1\r' \
+  >"$SEEDS/read/quad.off"
+printf '\002v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 1\nvn 0 0 1\nvn 1 0 0\nvt 0 0\nvt 1 1\nf 1/1/1 2/2/1 3/1/1\nf 1/1/2 3/2/2 -1/1/2\nl 1 2\n' \
+  >"$SEEDS/read/corners.obj"
+printf '\003# vtk DataFile Version 3.0\nt\nASCII\nDATASET POLYDATA\nPOINTS 4 float\n0 0 0 1 0 0 0 1 0 1 1 1\nPOLYGONS 2 8\n3 0 1 2\n3 1 3 2\nPOINT_DATA 4\nSCALARS t float 1\nLOOKUP_TABLE default\n1 2 3 4\n' \
+  >"$SEEDS/read/tri.vtk"
 
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(decode_fuzzer read_fuzzer)
+[ ${#targets[@]} -gt 0 ] || targets=("${FUZZERS[@]}")
 for t in "${targets[@]}"; do
   corpus=$OUT/$t/corpus
   mkdir -p "$corpus"
   seeds=$SEEDS/decode
-  [ "$t" = read_fuzzer ] && seeds=$SEEDS/read
+  # The encoder fuzzer reads its input as the read fuzzer does (first byte: reader and parameters).
+  [ "$t" = read_fuzzer ] || [ "$t" = encode_fuzzer ] && seeds=$SEEDS/read
   echo "fuzz: $t for ${FUZZ_SECONDS:-120} s" >&2
   "$BUILD/fuzz/$t" "$corpus" "$seeds" -max_total_time="${FUZZ_SECONDS:-120}" -max_len=65536 -rss_limit_mb=2048 \
     -timeout=10 -artifact_prefix="$OUT/$t/" -print_final_stats=1 2>"$OUT/$t.log" ||

@@ -88,6 +88,46 @@ run bad_qp encode "$WORK/corrupt.ply" -o "$WORK/out/bad_qp.spm" --qp 99
 expect "--qp 99 exits non-zero, not 1 (got $rc)" test "$rc" -ne 0 -a "$rc" -ne 1
 expect "--qp 99: no output file" out_is_empty
 
+# ---- odd files (issue 15): each encodes to a stream that decodes, or is refused with a code
+# from README's table and one specific line; none reaches exit 8 (internal error).
+mkdir -p "$WORK/odd"
+printf 'v inf nan +inf\nv 0 0 0\nv 1 0 0\nf 1 2 3\n' >"$WORK/odd/nonfinite.obj"
+printf 'v -1e308 0 0\nv 1e308 0 0\nv 0 1 0\nf 1 2 3\n' >"$WORK/odd/span.obj"
+printf 'v 0 0 0\nv 1e39 0 0\nv 0 1e300 0\nf 1 2 3\n' >"$WORK/odd/beyond_float.obj"
+printf 'v 0 0 0\nv 1e-320 0 0\nv 0 1e-320 0\nf 1 2 3\n' >"$WORK/odd/subnormal.obj"
+printf 'ply\rformat ascii 1.0\relement vertex 3\rproperty float x\rproperty float y\rproperty float z\relement face 1\rproperty list uchar int vertex_indices\rend_header\r0 0 0\r1 0 0\r0 1 0\r3 0 1 2\r' \
+  >"$WORK/odd/cr.ply"
+printf 'v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvn 0 0 1\nvn 0 0 -1\nvt 0 0\nvt 1 1\nf 1/1/1 2/2/1 3/1/1 4/2/1\nf 1/1/2 3/2/2 2/1/2\n' \
+  >"$WORK/odd/corners.obj"
+printf 'OFF\n1 0 0\n5 5 5\n' >"$WORK/odd/one_point.off"
+: >"$WORK/odd/empty.ply"
+printf 'ply\nformat ascii 1.0\nelement vertex 2147483648\nproperty float x\nend_header\n' >"$WORK/odd/claims_2e31.ply"
+for f in "$WORK"/odd/*; do
+  name=$(basename "$f")
+  run "odd_$name" encode "$f" -o "$WORK/out/odd.spm"
+  if [ "$rc" -eq 0 ]; then
+    run "odd_dec_$name" decode "$WORK/out/odd.spm" -o "$WORK/odd_decoded.ply" --ascii
+    expect "$name: the stream decodes (got $rc)" test "$rc" -eq 0
+    expect "$name: no infinite or NaN coordinate decoded" test -z "$(grep -Eai '(^| )-?(inf|nan)( |$)' "$WORK/odd_decoded.ply")"
+    rm -f "$WORK/out/odd.spm"
+  else
+    expect "$name: refused with a code of README's table, not 1 or 8 (got $rc)" test "$rc" -ge 2 -a "$rc" -le 7
+    expect "$name: one line, naming the file" grep -q "^salient: error: .*$name" "$WORK/odd_$name.err"
+    expect "$name: no output file" out_is_empty
+  fi
+  expect "$name: no internal error" test -z "$(grep -i 'internal error' "$WORK/odd_$name.err")"
+done
+run odd_nonfinite encode "$WORK/odd/nonfinite.obj" -o "$WORK/out/x.spm"
+expect "v inf nan +inf is corrupt data (got $rc)" test "$rc" -eq 3
+run odd_span encode "$WORK/odd/span.obj" -o "$WORK/out/x.spm"
+expect "a span beyond the largest double is limit exceeded (got $rc)" test "$rc" -eq 6
+run odd_cr encode "$WORK/odd/cr.ply" -o "$WORK/out/x.spm"
+expect "a PLY header with CR line ends is read (got $rc)" test "$rc" -eq 0
+run odd_corners encode "$WORK/odd/corners.obj" -o "$WORK/out/x.spm"
+expect "OBJ normals and texture coordinates are kept" grep -q 'normal(nx,ny,nz)' "$WORK/odd_corners.out"
+expect "OBJ positions split where corners disagree are noted" grep -q 'split .* OBJ positions' "$WORK/odd_corners.err"
+rm -f "$WORK/out/x.spm"
+
 # ---- round trip: sample -> encode -> decode (full and prefix)
 run sample sample --kind painted --vertices 5000 -o "$WORK/painted.ply"
 expect "sample exits 0 (got $rc)" test "$rc" -eq 0
