@@ -45,6 +45,11 @@ TEST(CheckMesh, EachDefectHasItsOwnValueCodeAndMessage) {
   few.max_triangles = 0;
   EXPECT_EQ(check_mesh(m, few).defect, MeshDefect::kTooManyTriangles);
 
+  Mesh long_name = m;
+  long_name.attributes.push_back({std::string(256, 'a'), ScalarType::kFloat32, {1, 2, 3}});
+  EXPECT_EQ(defect_of(long_name), MeshDefect::kAttributeName);
+  long_name.attributes.back().name.resize(255);
+  EXPECT_EQ(defect_of(long_name), MeshDefect::kNone);
   Mesh short_attr = m;
   short_attr.attributes.push_back({"q", ScalarType::kFloat32, {1, 2}});
   EXPECT_EQ(defect_of(short_attr), MeshDefect::kAttributeLength);

@@ -68,6 +68,7 @@ enum class MeshDefect : uint8_t {
   kNone,
   kTooManyVertices,       // [limit exceeded] more than MeshLimits::max_vertices
   kTooManyTriangles,      // [limit exceeded] more than MeshLimits::max_triangles
+  kAttributeName,         // [limit exceeded] a name of 0 or more than 255 bytes (FORMAT.md §2.1)
   kAttributeLength,       // [invalid argument] an attribute without one value per vertex
   kNonFinitePosition,     // [invalid argument] NaN or infinity in x, y or z
   kNonFiniteAttribute,    // [invalid argument] NaN or infinity in an attribute

@@ -33,6 +33,7 @@ const char* mesh_defect_name(MeshDefect defect) {
     case MeshDefect::kNone: return "none";
     case MeshDefect::kTooManyVertices: return "too many vertices";
     case MeshDefect::kTooManyTriangles: return "too many triangles";
+    case MeshDefect::kAttributeName: return "attribute name length";
     case MeshDefect::kAttributeLength: return "attribute length";
     case MeshDefect::kNonFinitePosition: return "non-finite coordinate";
     case MeshDefect::kNonFiniteAttribute: return "non-finite attribute value";
@@ -84,6 +85,12 @@ MeshCheck check_mesh(const Mesh& mesh, const MeshLimits& limits) {
     return defect(MeshDefect::kTooManyTriangles, StatusCode::kLimitExceeded,
                   std::to_string(mesh.triangles.size()) + " triangles, above the limit of " +
                       std::to_string(limits.max_triangles));
+  // The stream names each attribute with 1 to 255 bytes (FORMAT.md §2.1, sources).
+  for (const VertexAttribute& a : mesh.attributes)
+    if (a.name.empty() || a.name.size() > 255)
+      return defect(MeshDefect::kAttributeName, StatusCode::kLimitExceeded,
+                    "attribute name '" + a.name.substr(0, 40) + (a.name.size() > 40 ? "...'" : "'") + " has " +
+                        std::to_string(a.name.size()) + " bytes; 1 to 255 are supported");
   for (const VertexAttribute& a : mesh.attributes)
     if (a.values.size() != n)
       return defect(MeshDefect::kAttributeLength, StatusCode::kInvalidArgument,
