@@ -163,7 +163,7 @@ void ColorType::dequantize(const PropertyDescriptor& d, const std::vector<double
     if (c == 4) unit_value[3] = m[3] / 255.0;
     for (size_t k = 0; k < attrs.size(); ++k) {
       const ScalarType t = attrs[k].type;
-      attrs[k].values[v] = is_integer(t) ? std::round(unit_value[k] * type_max(t)) : unit_value[k];
+      attrs[k].values[v] = to_type(t, is_integer(t) ? unit_value[k] * type_max(t) : unit_value[k]);
     }
   }
   for (auto& a : attrs) out.push_back(std::move(a));
