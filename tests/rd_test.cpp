@@ -313,7 +313,9 @@ TEST(RdReferenceTest, KeepsOriginalVerticesWithTheirProperties) {
     auto it = where.find(out.positions[k]);
     ASSERT_NE(it, where.end()) << "vertex " << k << " is not an input vertex";
     EXPECT_EQ(it->second, s->original_vertex[k]);
-    if (k > 0) EXPECT_LT(s->original_vertex[k - 1], s->original_vertex[k]) << "in the input's order, once each";
+    if (k > 0) {
+      EXPECT_LT(s->original_vertex[k - 1], s->original_vertex[k]) << "in the input's order, once each";
+    }
     for (size_t a = 0; a < in.attributes.size(); ++a) {
       EXPECT_EQ(out.attributes[a].name, in.attributes[a].name);
       EXPECT_EQ(out.attributes[a].type, in.attributes[a].type);

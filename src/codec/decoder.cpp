@@ -24,7 +24,10 @@ struct DecodeIO {
   entropy::RangeDecoder& dec;
   const char* error = nullptr;
 
-  int bit(entropy::BitModel& m, int /*truth*/) { return dec.decode(m); }
+  // Forced inline: the data-driven order's few more instructions in the traversal tipped GCC
+  // into calling this out of line from the event skeleton, +5.4% instructions on a middle-cut
+  // decode (callgrind, 100k painted sample); inline, the decode is back at version 4's count.
+  [[gnu::always_inline]] int bit(entropy::BitModel& m, int /*truth*/) { return dec.decode(m); }
   int bit_p(uint32_t p0, int /*truth*/) { return dec.decode_p(p0); }
   void adapt(entropy::BitModel& m, const entropy::BitModel& start, int bit) { dec.update(m, start, bit); }
   template <int K>
