@@ -315,6 +315,9 @@ std::vector<OddFile> odd_files() {
       {"subnormal_span.obj", "v 0 0 0\nv 1e-320 0 0\nv 0 1e-320 0\nf 1 2 3\n", ""},
       {"huge_index.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 99999999999\n", "bad face corner"},
       {"index_past_end.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n", "references vertex 3"},
+      // An integer colour beyond any integer type (read_fuzzer's find: its message cast it to int64).
+      {"huge_colour.off", "COFF\n3 1 0\n0 0 0 255 0 0" + std::string(90, '7') + "\n1 0 0 0 255 0\n0 1 0 0 0 255\n3 0 1 2\n",
+       "is above 255"},
       {"claims_2e31.ply", "ply\nformat ascii 1.0\nelement vertex 2147483648\nproperty float x\nend_header\n",
        "above the limit"},
       // Degenerate and duplicate faces, negative OBJ indices, lines and points among faces.

@@ -3,6 +3,7 @@
 // anywhere, the counts either on the keyword line or on the next non-empty line.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -148,9 +149,12 @@ Expected<Mesh> read_off(const std::vector<uint8_t>& bytes, ReadReport* report) {
     // Integers above 1 are 0..255 colours, kept as uchar; anything else is float in [0,1],
     // kept as float with the values as written (lossless either way).
     const bool as_float = fractional || max_colour <= 1;
-    if (!as_float && max_colour > 255)
-      return Status(StatusCode::kCorruptData,
-                    "OFF integer colour value " + std::to_string(static_cast<int64_t>(max_colour)) + " is above 255");
+    if (!as_float && max_colour > 255) {
+      // Printed as a double: the value may be far beyond any integer type (found by read_fuzzer).
+      char text[32];
+      std::snprintf(text, sizeof text, "%.17g", max_colour);
+      return Status(StatusCode::kCorruptData, std::string("OFF integer colour value ") + text + " is above 255");
+    }
     const char* names[] = {"red", "green", "blue", "alpha"};
     for (size_t c = 0; c < colour.size(); ++c)
       mesh.attributes.push_back({names[c], as_float ? ScalarType::kFloat32 : ScalarType::kUInt8, std::move(colour[c])});

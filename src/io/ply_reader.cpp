@@ -3,6 +3,7 @@
 // allocated, and every read is bounds-checked, so a hostile file fails with a Status.
 #include <bit>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <limits>
 #include <type_traits>
@@ -294,11 +295,16 @@ class BodyReader {
           double v = 0;
           const Got gv = src_.read(p.type, &v);
           if (gv != Got::kOk) return fail(gv, e, i, p);
-          if (v < 0 || v >= static_cast<double>(vertex_count))
+          // Negated, so that a NaN from a float-typed list is refused too; printed as a double,
+          // since a float-typed index may be beyond any integer type.
+          if (!(v >= 0 && v < static_cast<double>(vertex_count))) {
+            char text[32];
+            std::snprintf(text, sizeof text, "%.17g", v);
             return {StatusCode::kCorruptData,
-                    "PLY face " + std::to_string(i) + " references vertex " + std::to_string(static_cast<int64_t>(v)) +
-                        " but there are " + std::to_string(vertex_count) + " vertices",
+                    "PLY face " + std::to_string(i) + " references vertex " + text + " but there are " +
+                        std::to_string(vertex_count) + " vertices",
                     static_cast<int64_t>(h_.body_offset + src_.offset())};
+          }
           faces->corner(static_cast<uint32_t>(v));
         }
       }
