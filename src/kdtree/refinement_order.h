@@ -44,7 +44,7 @@ class RefinementPriority {
 
  private:
   // Out of line: the traversal's push() must stay small enough to be inlined into the event
-  // loops (docs/RESULTS.md §2).
+  // loops (docs/RESULTS.md §4, lossless size and speed).
   [[gnu::noinline]] int contrast_boost(const complex::Complex& cx, complex::NodeId c) const {
     const double n = cx.cell(c).count;
     if (n < 2) return 0;
