@@ -79,6 +79,11 @@ struct StreamParams {
   // its cell centre lies from its neighbours' mean, in cell diagonals): what `--drive
   // curvature` steers, since curvature itself is not in the stream. 0..255.
   int order_bend = 0;
+  // Coded centroids (docs/FORMAT.md §5.7): a child of a split holding at least
+  // centroid_threshold vertices gets the centroid of its vertices coded to 2^centroid_bits
+  // slots per axis of its box, which the level of detail draws it at (§6.1). 0 = off.
+  uint32_t centroid_threshold = 0;  // 0 or 2..2^28
+  int centroid_bits = 3;            // 1..8
   PropertyParams properties;
 
   Status validate() const;

@@ -142,6 +142,17 @@ Expected<StreamHeader> parse_header(std::span<const uint8_t> bytes, const Decode
     h.params.order_step = step;
     h.params.order_bend = bend;
   }
+  uint64_t threshold = 0;
+  if (!r.varint(threshold)) return r.status();
+  // Checked here, before the narrowing; validate() below checks the range again (§2).
+  if (threshold == 1 || threshold > (uint64_t{1} << 28))
+    return Status(StatusCode::kCorruptData, "centroid_threshold out of range", static_cast<int64_t>(r.position()));
+  h.params.centroid_threshold = static_cast<uint32_t>(threshold);
+  if (threshold > 0) {
+    uint8_t bits = 0;
+    if (!r.u8(bits)) return r.status();
+    h.params.centroid_bits = bits;
+  }
   if (Status s = h.params.validate(); !s) return Status(StatusCode::kCorruptData, s.message(), 6);
   if (!r.varint(h.vertex_count) || !r.varint(h.triangle_count)) return r.status();
   if (h.vertex_count > limits.max_vertices)
@@ -187,6 +198,8 @@ std::vector<uint8_t> write_header(const StreamHeader& h) {
     w.u8(static_cast<uint8_t>(h.params.order_step));
     w.u8(static_cast<uint8_t>(h.params.order_bend));
   }
+  w.varint(h.params.centroid_threshold);
+  if (h.params.centroid_threshold > 0) w.u8(static_cast<uint8_t>(h.params.centroid_bits));
   w.varint(h.vertex_count);
   w.varint(h.triangle_count);
   for (double o : h.origin) w.f64(o);

@@ -12,7 +12,7 @@
 namespace salient::bitstream {
 
 inline constexpr uint8_t kMagic[4] = {'S', 'P', 'M', '1'};
-inline constexpr uint16_t kFormatVersion = 5;
+inline constexpr uint16_t kFormatVersion = 6;
 
 /// Parses and checks a header; on success header_bytes is set.
 Expected<StreamHeader> parse_header(std::span<const uint8_t> bytes, const DecoderLimits& limits);

@@ -136,6 +136,7 @@ Status ProgressiveDecoder::feed(std::span<const uint8_t> bytes) {
     for (const PropertyDescriptor& p : s.header.properties)
       root_sums.insert(root_sums.end(), p.root_sum.begin(), p.root_sum.end());
     s.cx.reset(root, static_cast<uint32_t>(s.header.vertex_count), root_sums);
+    if (s.header.params.centroid_threshold > 0) s.cx.enable_centroids(codec::box_range(root));
     s.property_models.reset(s.header.properties);
     // Room for the whole mesh, but never more than the payload could plausibly describe
     // (a hostile header must not make us reserve gigabytes): 64 per payload byte.

@@ -182,6 +182,7 @@ Status KdEncoder::prepare(const Mesh& mesh, const StreamParams& params, const En
     offset += c;
   }
   cx_.reset(root, static_cast<uint32_t>(n), root_sums);
+  if (params.centroid_threshold > 0) cx_.enable_centroids(box_range(root));
   cx_.reserve(n, header_.triangle_count);  // the final sizes: no regrowth, no copies
   order_.reset(cx_, n > 0);
   models_ = SplitModels{};
@@ -346,6 +347,11 @@ void KdEncoder::derive_split(NodeId c, NodeId c2, uint32_t n1) {
   const uint32_t b = begin_[c.value], n = cx_.cell(c).count;
   for (uint32_t i = b + n1; i < b + n; ++i) vnode_[perm_[i]] = c2;
   derive_truth(c, c2, b, b + n);
+  if (cx_.has_centroids()) {  // the truth of §5.7: coordinates in 2x units, 2q + 1
+    d_.position_sum1 = d_.position_sum2 = {};
+    for (uint32_t i = b; i < b + n; ++i)
+      for (int a = 0; a < 3; ++a) (i < b + n1 ? d_.position_sum1 : d_.position_sum2)[a] += 2 * uint64_t{qpos_[perm_[i]][a]} + 1;
+  }
   d_.sums1.assign(stride_, 0);
   for (uint32_t i = b; i < b + n1; ++i)
     for (size_t k = 0; k < stride_; ++k) d_.sums1[k] += pq_[size_t{perm_[i]} * stride_ + k];

@@ -1,6 +1,6 @@
 // One split event (docs/FORMAT.md §5), the skeleton both sides run: the unit-cell test, the cut
 // and the count, the empty child kept, the axis history, the child boxes, the connectivity and
-// the properties, the split applied, the event done. Written once, as the coders are, so that
+// the properties, the centroids, the split applied, the event done. Written once, as the coders are, so that
 // encoder and decoder cannot drift apart.
 //
 // `Side` is a handle on the state both sides keep, and supplies its own steps:
@@ -22,6 +22,7 @@
 #include <cstdint>
 #include <utility>
 
+#include "codec/centroid.h"
 #include "codec/connectivity_coder.h"
 #include "codec/geometry_coder.h"
 #include "codec/split_models.h"
@@ -60,6 +61,7 @@ bool code_event(Side side, IO& io, NodeId c) {
   const uint8_t history = unit ? p.history : kdtree::next_axis_history(p.history, cut.axis);
   if (n1 == 0 || n1 == n) {
     if (!unit) kdtree::keep_child(p.box, cut, n1 == 0);  // (a unit cell always splits in two)
+    if (cx.has_centroids()) narrow_centroid(cx.centroid(c), p.box);  // §5.7
     p.history = history;
     side.order().done(cx, c);
     return true;
@@ -75,6 +77,7 @@ bool code_event(Side side, IO& io, NodeId c) {
   code_connectivity(io, side.models(), cx, c, cut.axis, d, side.scratch());
   if (side.code_properties_now(io))
     properties::code_properties(io, side.property_models(), cx, c, side.header().properties, d);
+  code_centroids(io, side.models().centroid, side.header(), cx, c, cut.axis, d);
   if (const Check s = side.check_split(io); s != Check::kGo) return s == Check::kWait;
   cx.apply_split(c, d, history);
   side.split_applied(c, n1);

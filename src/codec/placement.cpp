@@ -52,22 +52,40 @@ std::vector<int64_t> place_nodes(const Complex& cx) {
   const size_t n = cx.node_count();
   // The movable nodes and, for each, its smoothing neighbours from first[k] to first[k + 1].
   std::vector<uint32_t> movable, first{0}, pull, counts;
+  bool coarse = false;  // a node that is not a single grid point
   for (size_t i = 0; i < n; ++i) {
     const auto id = NodeId(static_cast<uint32_t>(i));
     const Node& node = cx.node(id);
-    if (cx.cells()[i].box.is_unit() || node.nbrs.empty() || node.nbrs.size() > kMaxDegree) continue;
+    if (cx.cells()[i].box.is_unit()) continue;
+    coarse = true;
+    if (node.nbrs.empty() || node.nbrs.size() > kMaxDegree) continue;
     movable.push_back(id.value);
     smoothing_neighbours(cx, id, counts, pull);
     first.push_back(static_cast<uint32_t>(pull.size()));
   }
-  if (movable.empty()) return {};
+  // With coded centroids (§5.7) a node starts at the middle of its centroid's interval and stays
+  // in it, even without neighbours to pull it.
+  const bool centroids = cx.has_centroids();
+  if (movable.empty() && !(centroids && coarse)) return {};
   std::vector<int64_t> p(3 * n);
   for (size_t i = 0; i < n; ++i)
-    for (int a = 0; a < 3; ++a) p[3 * i + a] = cx.cells()[i].box.center2(a) * kPlacementScale;
+    for (int a = 0; a < 3; ++a) {
+      if (!centroids) {
+        p[3 * i + a] = cx.cells()[i].box.center2(a) * kPlacementScale;
+        continue;
+      }
+      const CentroidBox& b = cx.centroid(NodeId(static_cast<uint32_t>(i)));
+      p[3 * i + a] = b.lo[a] + (b.hi[a] - b.lo[a]) / 2;
+    }
 
-  // Grid point g is at 2g + 1 in 2x units: a cell [lo, hi) holds 2 lo + 1 .. 2 hi − 1.
-  auto lowest = [&](uint32_t i, int a) { return (2 * int64_t{cx.cells()[i].box.lo[a]} + 1) * kPlacementScale; };
-  auto highest = [&](uint32_t i, int a) { return (2 * int64_t{cx.cells()[i].box.hi[a]} - 1) * kPlacementScale; };
+  // Grid point g is at 2g + 1 in 2x units: a cell [lo, hi) holds 2 lo + 1 .. 2 hi − 1; the
+  // centroid's interval lies within.
+  auto lowest = [&](uint32_t i, int a) {
+    return centroids ? cx.centroid(NodeId(i)).lo[a] : (2 * int64_t{cx.cells()[i].box.lo[a]} + 1) * kPlacementScale;
+  };
+  auto highest = [&](uint32_t i, int a) {
+    return centroids ? cx.centroid(NodeId(i)).hi[a] : (2 * int64_t{cx.cells()[i].box.hi[a]} - 1) * kPlacementScale;
+  };
 
   std::vector<int64_t> next(3 * movable.size());
   for (int round = 0; round < kRounds; ++round) {

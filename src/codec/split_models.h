@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "codec/centroid.h"
 #include "complex/complex.h"
 #include "entropy/binarization.h"
 #include "entropy/bit_model.h"
@@ -219,6 +220,7 @@ struct SplitModels {
   GeometryModels geometry;
   ConnectivityModels connectivity;
   OrientationModels orientation;
+  CentroidModels centroid;
 };
 
 /// Predicted orientation of the triangle (a, b, c) (positions in 2x grid units) from the

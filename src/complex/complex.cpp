@@ -12,6 +12,8 @@ void Complex::reset(const Box& root, uint32_t count, const std::vector<uint64_t>
   cells_.clear();
   tris_.clear();
   sums_.clear();
+  centroids_.clear();
+  has_centroids_ = false;
   stride_ = root_sums.size();
   edges_ = 0;
   // A centre coordinate in 2x units is lo + hi <= 2 * the root's extent (at most 2^31).
@@ -25,7 +27,14 @@ void Complex::reset(const Box& root, uint32_t count, const std::vector<uint64_t>
   sums_.assign(root_sums.begin(), root_sums.end());
 }
 
+void Complex::enable_centroids(const CentroidBox& root) {
+  has_centroids_ = true;
+  centroids_.clear();
+  if (!cells_.empty()) centroids_.push_back(root);
+}
+
 void Complex::reserve(size_t nodes, size_t tris) {
+  if (has_centroids_) centroids_.reserve(nodes);
   nodes_.reserve(nodes);
   marks_.reserve(nodes);
   cells_.reserve(nodes);
@@ -54,6 +63,10 @@ NodeId Complex::apply_split(NodeId c, const SplitDecisions& d, uint8_t history) 
   marks_.push_back(0);
   cells_[c.value] = {d.box1, d.n1, history};
   cells_.push_back({d.box2, d.n2, history});
+  if (has_centroids_) {
+    centroids_[c.value] = d.centroid1;
+    centroids_.push_back(d.centroid2);
+  }
   // The second child's sums follow from the parent's (docs/FORMAT.md §5.5).
   for (size_t k = 0; k < stride_; ++k) {
     const uint64_t parent = sums_[c.value * stride_ + k];

@@ -34,6 +34,13 @@ struct Node {
   SmallVector<TriId, kInlineEntries> tris;   // incident triangles
 };
 
+/// Where the centroid of a node's vertices surely lies (docs/FORMAT.md §5.7): [lo, hi] per axis,
+/// in 2x grid units times 256 (the units of placement, §6.1).
+struct CentroidBox {
+  std::array<int64_t, 3> lo{};
+  std::array<int64_t, 3> hi{};
+};
+
 struct Tri {
   std::array<NodeId, 3> v;
   uint8_t orient = kSame;
@@ -50,6 +57,9 @@ struct SplitDecisions {
   std::vector<uint8_t> child1;       // per triangle: Orientation of its child-1 image, kNone if absent
   std::vector<uint8_t> child2;       // per triangle: Orientation of its child-2 image, kNone if absent
   std::vector<uint64_t> sums1;  // per property component: the sum over the first child
+  CentroidBox centroid1, centroid2;  // the children's centroid intervals (streams with centroids)
+  // The encoder's truth for the centroids: per axis, the sum of 2q + 1 over each child's vertices.
+  std::array<uint64_t, 3> position_sum1{}, position_sum2{};
 
   void reset(size_t nbr_count, size_t tri_count) {
     // resize() then a fill: assign() was an out-of-line call each, on every split.
@@ -71,6 +81,13 @@ class Complex {
   /// Starts from the root cell holding all `count` vertices (no node if count == 0), whose
   /// property component sums are `root_sums`.
   void reset(const Box& root, uint32_t count, const std::vector<uint64_t>& root_sums = {});
+  /// Keeps a centroid interval per node from now on, the root's `root` (docs/FORMAT.md §5.7);
+  /// after reset(), before any split.
+  void enable_centroids(const CentroidBox& root);
+  bool has_centroids() const { return has_centroids_; }
+  CentroidBox& centroid(NodeId id) { return centroids_[id.value]; }
+  const CentroidBox& centroid(NodeId id) const { return centroids_[id.value]; }
+
   /// Reserves room for this many nodes and triangles: growing the big arrays by doubling
   /// touched every page again and again (page faults were 15% of a 1M-vertex decode).
   void reserve(size_t nodes, size_t tris);
@@ -148,6 +165,8 @@ class Complex {
   uint64_t edges_ = 0;
   size_t exact_sum_count_ = 0;
   BigVector<uint64_t> sums_;
+  BigVector<CentroidBox> centroids_;  // one per node when has_centroids_
+  bool has_centroids_ = false;
   size_t stride_ = 0;
   std::vector<NodeId> fans_;  // scratch of apply_split
 };

@@ -75,6 +75,11 @@ Status StreamParams::validate() const {
     return {StatusCode::kInvalidArgument, "order bend weight must be in [0, 255], got " + std::to_string(order_bend)};
   if (order_step < 1 || order_step > 255)
     return {StatusCode::kInvalidArgument, "order step must be in [1, 255], got " + std::to_string(order_step)};
+  if (centroid_threshold == 1 || centroid_threshold > (uint32_t{1} << 28))
+    return {StatusCode::kInvalidArgument,
+            "centroid threshold must be 0 (off) or in [2, 2^28], got " + std::to_string(centroid_threshold)};
+  if (centroid_bits < 1 || centroid_bits > 8)
+    return {StatusCode::kInvalidArgument, "centroid bits must be in [1, 8], got " + std::to_string(centroid_bits)};
   if (position_bits < 1 || position_bits > kMaxPositionBits)
     return {StatusCode::kInvalidArgument,
             "position bits must be in [1, " + std::to_string(kMaxPositionBits) + "], got " +

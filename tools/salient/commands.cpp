@@ -95,6 +95,8 @@ Status run_encode(const EncodeArgs& args) {
   params.order = order->value_or(default_order(params.split));
   params.nmax = args.nmax;
   params.data_share = args.data_share;
+  params.centroid_threshold = args.centroid_threshold;
+  params.centroid_bits = args.centroid_bits;
   SALIENT_RETURN_IF_ERROR(parse_property_params(args, params.properties));
   SALIENT_RETURN_IF_ERROR(params.validate());
 
@@ -371,6 +373,8 @@ Status run_rd(const RdArgs& args) {
   options.params.properties.color = *space;
   options.params.nmax = args.nmax;
   options.params.data_share = args.data_share;
+  options.params.centroid_threshold = args.centroid_threshold;
+  options.params.centroid_bits = args.centroid_bits;
   Expected<std::vector<DriveTerm>> drive = parse_drive(args.drive);
   if (!drive) return drive.status();
   options.encoder.drive = std::move(*drive);

@@ -49,6 +49,8 @@ struct EncodeArgs {
   std::string drive;  // --drive color[=W],normal[=W],scalar:NAME[=W]
   int nmax = StreamParams{}.nmax;                                    // --nmax
   uint32_t data_share = StreamParams{}.data_share;                   // --data-share
+  uint32_t centroid_threshold = StreamParams{}.centroid_threshold;   // --centroid-threshold
+  int centroid_bits = StreamParams{}.centroid_bits;                  // --centroid-bits
   double threshold = EncoderOptions{}.saliency_threshold;            // --threshold
   bool quiet = false;             // only errors on stderr, nothing on stdout
   bool json = false;              // summary as one JSON object
@@ -116,6 +118,8 @@ struct RdArgs {
   std::string drive;                                 // --drive, as for encode
   int nmax = StreamParams{}.nmax;                    // --nmax
   uint32_t data_share = StreamParams{}.data_share;   // --data-share
+  uint32_t centroid_threshold = StreamParams{}.centroid_threshold;  // --centroid-threshold
+  int centroid_bits = StreamParams{}.centroid_bits;  // --centroid-bits
   double threshold = EncoderOptions{}.saliency_threshold;  // --threshold
   uint64_t samples = EvalOptions().samples;          // --samples: area samples per surface
   bool no_draco = false;                             // --no-draco: skip draco_encoder

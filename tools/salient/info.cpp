@@ -58,6 +58,8 @@ std::vector<Field> header_fields(const StreamHeader& h, size_t file_bytes) {
     f.push_back({"order_step", h.params.order_step});
     f.push_back({"order_bend", h.params.order_bend});
   }
+  f.push_back({"centroid_threshold", h.params.centroid_threshold});
+  if (h.params.centroid_threshold > 0) f.push_back({"centroid_bits", h.params.centroid_bits});
   f.push_back({"vertex_count", h.vertex_count});
   f.push_back({"triangle_count", h.triangle_count});
   f.push_back({"origin", Json::array({h.origin[0], h.origin[1], h.origin[2]})});
@@ -84,9 +86,9 @@ std::vector<Field> header_fields(const StreamHeader& h, size_t file_bytes) {
 void print_text(const std::vector<Field>& fields) {
   for (const Field& f : fields) {
     if (f.line_name.empty()) {
-      fmt::print("{:<16}{}\n", f.name, text_of(f.value));
+      fmt::print("{:<15} {}\n", f.name, text_of(f.value));
     } else {
-      for (const std::string& line : f.lines) fmt::print("{:<16}{}\n", f.line_name, line);
+      for (const std::string& line : f.lines) fmt::print("{:<15} {}\n", f.line_name, line);
     }
   }
 }
@@ -145,7 +147,7 @@ Status run_info(const InfoArgs& args) {
     return Status::ok();
   }
 
-  fmt::print("{:<16}{}{}\n", "events", result->events, result->complete ? " (complete)" : " (incomplete)");
+  fmt::print("{:<15} {}{}\n", "events", result->events, result->complete ? " (complete)" : " (incomplete)");
   fmt::print("cost (information content of the decoded events, bpv over vertex_count):\n");
   for (const CostRow& c : costs) fmt::print("  {:<14}{:>14.1f} bits {:>9.3f} bpv\n", c.name, c.bits, bpv(c.bits, v));
   return Status::ok();

@@ -101,6 +101,11 @@ int main(int argc, char** argv) {
   encode->add_option("--data-share", enc.data_share,
                      "With --split data: data-driven cuts only in cells holding at least 1/K of the vertices")
       ->capture_default_str();
+  encode->add_option("--centroid-threshold", enc.centroid_threshold,
+                     "Code the centroid of every cell holding at least this many vertices (0 = off; FORMAT §5.7)")
+      ->capture_default_str();
+  encode->add_option("--centroid-bits", enc.centroid_bits, "Bits per axis of a coded centroid, relative to its cell (1..8)")
+      ->capture_default_str();
   encode->add_option("--threshold", enc.threshold,
                      "With --split data: saliency below which the middle cut is kept (1 = ΔE 1, 1 degree, 1% of a range)")
       ->capture_default_str();
@@ -226,6 +231,11 @@ int main(int argc, char** argv) {
   rd->add_option("--nmax", rda.nmax, "With --split data: the most voxels per axis (N_max, 2..16)")->capture_default_str();
   rd->add_option("--data-share", rda.data_share,
                  "With --split data: data-driven cuts only in cells holding at least 1/K of the vertices")
+      ->capture_default_str();
+  rd->add_option("--centroid-threshold", rda.centroid_threshold,
+                 "Code the centroid of every cell holding at least this many vertices (0 = off), as for encode")
+      ->capture_default_str();
+  rd->add_option("--centroid-bits", rda.centroid_bits, "Bits per axis of a coded centroid (1..8), as for encode")
       ->capture_default_str();
   rd->add_option("--threshold", rda.threshold, "With --split data: saliency below which the middle cut is kept")
       ->capture_default_str();

@@ -1,0 +1,112 @@
+// Coded centroids (docs/FORMAT.md §5.7): the interval of every node holds the true centroid of
+// its input vertices, a freshly coded one is one slot wide, and streams with centroids stay
+// lossless and prefix-consistent.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "codec/centroid.h"
+#include "codec_checks.h"
+#include "salient/samples.h"
+
+namespace salient {
+namespace {
+
+StreamParams centroid_params(uint32_t threshold, int bits, SplitMode split = SplitMode::kMiddle) {
+  StreamParams p;
+  p.position_bits = 12;
+  p.split = split;
+  p.centroid_threshold = threshold;
+  p.centroid_bits = bits;
+  return p;
+}
+
+/// The input's grid points, quantized here from the header's grid (FORMAT §2), not by the codec.
+std::vector<std::array<int64_t, 3>> input_grid(const Mesh& m, const StreamHeader& h) {
+  const double cells = std::ldexp(1.0, h.params.position_bits);
+  std::vector<std::array<int64_t, 3>> q(m.positions.size());
+  for (size_t v = 0; v < q.size(); ++v)
+    for (int a = 0; a < 3; ++a) {
+      const double g = std::floor((m.positions[v][a] - h.origin[a]) * cells / h.cube_size);
+      q[v][a] = static_cast<int64_t>(std::clamp(g, 0.0, cells - 1));
+    }
+  return q;
+}
+
+/// After every event: each node's interval holds the mean of its input vertices' 2q + 1 (times
+/// 256, §6.1), and a child just coded (count >= T, not a unit box) is within one slot.
+void expect_centroids_hold(const Mesh& mesh, const StreamParams& params) {
+  codec::KdEncoder kd;
+  ASSERT_TRUE(kd.prepare(mesh, params));
+  const auto q = input_grid(mesh, kd.header());
+  entropy::RangeEncoder sink;
+  std::vector<uint32_t> counts;
+  size_t coded = 0;
+  while (kd.run(sink, 1) == 1) {
+    const complex::Complex& cx = kd.complex();
+    ASSERT_TRUE(cx.has_centroids());
+    std::vector<std::array<double, 3>> sum(cx.node_count(), {0, 0, 0});
+    for (size_t v = 0; v < q.size(); ++v) {
+      const complex::NodeId node = kd.vertex_nodes()[v];
+      const complex::Box& box = cx.cell(node).box;
+      for (int a = 0; a < 3; ++a) {
+        ASSERT_GE(q[v][a], box.lo[a]);  // the vertex is in its node's cell
+        ASSERT_LT(q[v][a], box.hi[a]);
+        sum[node.value][a] += static_cast<double>(2 * q[v][a] + 1);
+      }
+    }
+    const bool split = cx.node_count() > counts.size();
+    for (size_t i = 0; i < cx.node_count(); ++i) {
+      const auto id = complex::NodeId(static_cast<uint32_t>(i));
+      const complex::Cell& cell = cx.cell(id);
+      const complex::CentroidBox& b = cx.centroid(id);
+      // Fresh children of this event: the new node, and the one whose count changed.
+      const bool fresh = split && (i + 1 == cx.node_count() || (i < counts.size() && counts[i] != cell.count));
+      for (int a = 0; a < 3; ++a) {
+        const double centroid = sum[i][a] * codec::kPlacementScale / cell.count;
+        EXPECT_LE(static_cast<double>(b.lo[a]), centroid) << "node " << i << " axis " << a;
+        EXPECT_GE(static_cast<double>(b.hi[a]), centroid) << "node " << i << " axis " << a;
+        if (fresh && cell.count >= params.centroid_threshold && !cell.box.is_unit()) {
+          const int64_t slot = (2 * int64_t{cell.box.size(a)} * codec::kPlacementScale) >> params.centroid_bits;
+          EXPECT_LE(b.hi[a] - b.lo[a], slot) << "node " << i << " axis " << a;
+          ++coded;
+        }
+      }
+    }
+    if (::testing::Test::HasFailure()) return;
+    counts.resize(cx.node_count());
+    for (size_t i = 0; i < cx.node_count(); ++i) counts[i] = cx.cell(complex::NodeId(static_cast<uint32_t>(i))).count;
+  }
+  EXPECT_GT(coded, 0u) << "no centroid was coded";
+}
+
+TEST(Centroid, IntervalsHoldTheInputCentroidsMiddleCuts) {
+  expect_centroids_hold(make_sample(SampleKind::kPainted, 400), centroid_params(4, 3));
+}
+
+TEST(Centroid, IntervalsHoldTheInputCentroidsDataCutsOneBit) {
+  expect_centroids_hold(make_sample(SampleKind::kPainted, 400), centroid_params(2, 1, SplitMode::kData));
+}
+
+TEST(Centroid, LosslessAndPrefixesMatchTheEncoder) {
+  const Mesh mesh = make_sample(SampleKind::kPainted, 300);
+  for (const StreamParams& p : {centroid_params(2, 3), centroid_params(16, 5, SplitMode::kData)}) {
+    testing::expect_lossless(mesh, p);
+    testing::expect_prefixes_valid(mesh, p, 37);
+  }
+}
+
+TEST(Centroid, FieldsRoundTripThroughTheHeader) {
+  Expected<EncodeResult> enc = encode(make_sample(SampleKind::kPainted, 100), centroid_params(7, 2));
+  ASSERT_TRUE(enc) << enc.status().to_string();
+  Expected<StreamHeader> h = read_header(enc->bytes);
+  ASSERT_TRUE(h) << h.status().to_string();
+  EXPECT_EQ(h->params.centroid_threshold, 7u);
+  EXPECT_EQ(h->params.centroid_bits, 2);
+  EXPECT_FALSE(centroid_params(1, 3).validate());
+  EXPECT_FALSE(centroid_params(4, 9).validate());
+}
+
+}  // namespace
+}  // namespace salient
