@@ -57,6 +57,34 @@ struct CentroidModels {
   std::array<entropy::BoundedSignedBins, kCentroidKinds * kCentroidWidths> bins{};
 };
 
+/// What a node's centroid interval (§5.7) says about a cut of its cell on `axis` at `position`
+/// (docs/FORMAT.md §5.2), for the count coder: `below` / `above` when the whole interval lies
+/// on one side of the cut (for a single vertex, its side; for more, that child is not empty);
+/// `narrow` when the interval spans at most a quarter of the cell, with `offset`, its middle
+/// from the cut in cell sizes, and `share`, the first child's expected share of the vertices:
+/// with each child's vertices spread evenly over its slab, a cut at fraction t puts the
+/// centroid at f = (1 + t) / 2 − s / 2, so s = 1 + t − 2f.
+struct CentroidHint {
+  bool below = false, above = false, narrow = false;
+  double offset = 0, share = 0.5;
+};
+inline CentroidHint centroid_hint(const CentroidBox& b, const Box& box, int axis, uint32_t position) {
+  CentroidHint h;
+  const int64_t cut = 2 * int64_t{position} * kPlacementScale;
+  h.below = b.hi[axis] < cut;
+  h.above = b.lo[axis] > cut;
+  const int64_t size = 2 * int64_t{box.size(axis)} * kPlacementScale;
+  const int64_t width = b.hi[axis] - b.lo[axis];
+  h.narrow = 4 * width <= size;
+  if (!h.narrow) return h;
+  const int64_t mid = b.lo[axis] + width / 2;
+  const double f = static_cast<double>(mid - 2 * int64_t{box.lo[axis]} * kPlacementScale) / static_cast<double>(size);
+  const double t = static_cast<double>(position - box.lo[axis]) / static_cast<double>(box.size(axis));
+  h.offset = f - t;
+  h.share = std::clamp(1.0 + t - 2.0 * f, 0.0, 1.0);
+  return h;
+}
+
 namespace centroid_detail {
 __extension__ using Wide = __int128;  // n × a coordinate passes 2^64 (GCC's and clang's type)
 inline Wide floor_div(Wide a, Wide b) { return a / b - ((a % b != 0) && ((a < 0) != (b < 0))); }

@@ -124,6 +124,11 @@ uint32_t code_count(IO& io, GeometryModels& m, const Complex& cx, NodeId c, cons
   bool has = false;
   double spread = 0;
   const double d = neighbour_offset(cx, c, cut, has, spread);
+  // Where the centroid interval (§5.7) lies: a single vertex on one side of the cut is known;
+  // a narrow interval predicts the counts better than the neighbours do.
+  CentroidHint hint;
+  if (cx.has_centroids()) hint = centroid_hint(cx.centroid(c), cx.cell(c).box, cut.axis, cut.position);
+  if (n == 1 && (hint.below || hint.above)) return hint.below ? 1 : 0;
   if (n == 1) {
     const int k = static_cast<int>(std::min<size_t>(p.nbrs.size(), 3));
     const int ctx = has ? 1 + ((k - 1) * kSpreadBuckets + spread_bucket(spread)) * kSignedBuckets + signed_bucket(d) : 0;
@@ -141,8 +146,17 @@ uint32_t code_count(IO& io, GeometryModels& m, const Complex& cx, NodeId c, cons
   // has them all follows the neighbours' offset, bucketed finely: with three sides, those
   // across the cut cost 0.93 bit per such event on the 1M-vertex sphere.
   const int empty_ctx = has ? distance_bucket(d) * kSpreadBuckets + spread_bucket(spread) : kEmptyNoNeighbours;
-  if (io.bit(m.some_empty[(fb * 4 + nb) * kEmptyContexts + empty_ctx], n1 == 0 || n1 == n))
-    return io.bit(m.which_empty[fb * (kSignedBuckets + 1) + (has ? signed_bucket(d) : kSignedBuckets)], n1 == 0) ? 0 : n;
+  const double near = std::fabs(hint.offset);
+  const int hint_ctx = (near >= 0.05) + (near >= 0.1) + (near >= 0.2) + (near >= 0.3);
+  BitModel& some = hint.narrow ? m.hint_some_empty[(fb * 4 + nb) * kHintDistances + hint_ctx]
+                               : m.some_empty[(fb * 4 + nb) * kEmptyContexts + empty_ctx];
+  if (io.bit(some, n1 == 0 || n1 == n)) {
+    // A centroid on one side of the cut has vertices on that side: that child is the full one.
+    if (hint.below || hint.above) return hint.below ? n : 0;
+    BitModel& which = hint.narrow ? m.hint_which_empty[signed_bucket(4 * hint.offset)]
+                                  : m.which_empty[fb * (kSignedBuckets + 1) + (has ? signed_bucket(d) : kSignedBuckets)];
+    return io.bit(which, n1 == 0) ? 0 : n;
+  }
   if (n == 2) return 1;
   const uint32_t span = n - 2;  // n1 - 1 lies in [0, span]
   // Where the neighbours lie says where the surface goes on: more of the cell's vertices are
@@ -154,14 +168,21 @@ uint32_t code_count(IO& io, GeometryModels& m, const Complex& cx, NodeId c, cons
   const uint32_t n_near = mirror ? n - n1 : n1;  // the count of the child on the neighbours' side
   // The share of the cell on the near side, and its bucket.
   const int fm = mirror ? kFractionBuckets - 1 - fb : fb;
+  // With a narrow centroid interval, its expected share of the near side instead of the cut's.
+  const double share_near = mirror ? 1.0 - hint.share : hint.share;
+  const int sb = share_near < 0.3 ? 0 : (share_near < 0.45 ? 1 : (share_near <= 0.55 ? 2 : (share_near <= 0.7 ? 3 : 4)));
   uint32_t v;
   if (n <= kSmallCountMax) {
-    v = io.tree(m.small[(fm * (kSmallCountMax - 2) + (n - 3)) * kCountSides + cs], n_near - 1);
+    const int ctx = ((hint.narrow ? sb : fm) * (kSmallCountMax - 2) + (n - 3)) * kCountSides + cs;
+    v = io.tree(hint.narrow ? m.hint_small[ctx] : m.small[ctx], n_near - 1);
   } else {
     const double frac_near = mirror ? 1.0 - frac : frac;
-    const uint32_t mid = fm == 2 ? span / 2 : static_cast<uint32_t>(std::floor(frac_near * span + 0.5));
+    const uint32_t mid = hint.narrow ? static_cast<uint32_t>(std::floor(share_near * span + 0.5))
+                         : fm == 2   ? span / 2
+                                     : static_cast<uint32_t>(std::floor(frac_near * span + 0.5));
     const int log = std::bit_width(n);
-    const int64_t delta = io.sgolomb(m.large[log * kCountSides + cs], int64_t{n_near - 1} - mid);
+    const int64_t delta =
+        io.sgolomb((hint.narrow ? m.hint_large : m.large)[log * kCountSides + cs], int64_t{n_near - 1} - mid);
     const int64_t value = int64_t{mid} + delta;
     v = (value < 0 || value > span) ? span + 1 : static_cast<uint32_t>(value);
   }

@@ -24,6 +24,7 @@ inline constexpr int kAbsBuckets = 6;
 inline constexpr int kMaxCountLog = 32;
 inline constexpr uint32_t kSmallCountMax = 17;  // counts 3..17 use a full distribution
 inline constexpr int kFractionBuckets = 5;
+inline constexpr int kHintDistances = 5;
 
 /// Where a signed offset, in units of the parent's half-size along the cut axis, falls: the
 /// number of edges {-1.5, -0.75, -0.35, -0.12, 0, 0.12, 0.35, 0.75, 1.5} that are <= d, counted
@@ -168,6 +169,12 @@ struct GeometryModels {
   std::array<entropy::TreeModel<4>, kFractionBuckets *(kSmallCountMax - 2) * kCountSides> small{};
   // n > 17: its offset from the volume share
   std::array<entropy::SignedGolombModel, kMaxCountLog * kCountSides> large{};
+  // The same for a cell whose centroid interval is narrow (centroid_hint, §5.2): by |offset| at
+  // {0.05, 0.1, 0.2, 0.3}; by the signed offset times 4; by the expected share's bucket; from it.
+  std::array<BitModel, kFractionBuckets * 4 * kHintDistances> hint_some_empty{};
+  std::array<BitModel, kSignedBuckets> hint_which_empty{};
+  std::array<entropy::TreeModel<4>, kFractionBuckets *(kSmallCountMax - 2) * kCountSides> hint_small{};
+  std::array<entropy::SignedGolombModel, kMaxCountLog * kCountSides> hint_large{};
 };
 
 struct ConnectivityModels {
