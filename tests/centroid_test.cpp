@@ -9,6 +9,7 @@
 #include "codec/centroid.h"
 #include "codec_checks.h"
 #include "salient/samples.h"
+#include "test_meshes.h"
 
 namespace salient {
 namespace {
@@ -89,6 +90,14 @@ TEST(Centroid, IntervalsHoldTheInputCentroidsDataCutsOneBit) {
   expect_centroids_hold(make_sample(SampleKind::kPainted, 400), centroid_params(2, 1, SplitMode::kData));
 }
 
+// Three bits per coordinate: many vertices share a grid point, cells are tiny (codec_test's
+// LowPrecisionMergesManyPointsIntoOneCell found a decoder failure here).
+TEST(Centroid, IntervalsHoldAtLowPrecision) {
+  StreamParams p = centroid_params(16, 3);
+  p.position_bits = 3;
+  expect_centroids_hold(testing::sphere_mesh(4), p);
+}
+
 TEST(Centroid, LosslessAndPrefixesMatchTheEncoder) {
   const Mesh mesh = make_sample(SampleKind::kPainted, 300);
   for (const StreamParams& p : {centroid_params(2, 3), centroid_params(16, 5, SplitMode::kData)}) {
@@ -106,6 +115,31 @@ TEST(Centroid, FieldsRoundTripThroughTheHeader) {
   EXPECT_EQ(h->params.centroid_bits, 2);
   EXPECT_FALSE(centroid_params(1, 3).validate());
   EXPECT_FALSE(centroid_params(4, 9).validate());
+}
+
+}  // namespace
+}  // namespace salient
+
+namespace salient {
+namespace {
+
+// Transactional events (FORMAT §4) with centroids: a stream fed a byte at a time decodes as
+// the whole stream does.
+TEST(Centroid, ByteAtATimeMatchesWholeDecode) {
+  for (const StreamParams& p : {centroid_params(0, 3), centroid_params(16, 3), centroid_params(2, 3)}) {
+    SCOPED_TRACE(p.centroid_threshold);
+    Expected<EncodeResult> enc = encode(make_sample(SampleKind::kPainted, 400), p);
+    ASSERT_TRUE(enc);
+    Expected<DecodeResult> whole = decode(enc->bytes);
+    ASSERT_TRUE(whole) << whole.status().to_string();
+    ProgressiveDecoder dec;
+    for (size_t pos = 0; pos < enc->bytes.size(); ++pos) {
+      const Status fed = dec.feed(std::span(enc->bytes).subspan(pos, 1));
+      ASSERT_TRUE(fed) << "at byte " << pos << ": " << fed.to_string();
+    }
+    ASSERT_TRUE(dec.complete());
+    EXPECT_EQ(dec.current_mesh().positions, whole->mesh.positions);
+  }
 }
 
 }  // namespace

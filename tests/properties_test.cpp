@@ -298,8 +298,10 @@ TEST(Properties, StreamingFeedMatchesWholeDecode) {
   for (size_t chunk : {1, 5, 4096}) {
     SCOPED_TRACE(chunk);
     ProgressiveDecoder dec;
-    for (size_t pos = 0; pos < enc->bytes.size(); pos += chunk)
-      ASSERT_TRUE(dec.feed(std::span(enc->bytes).subspan(pos, std::min(chunk, enc->bytes.size() - pos))));
+    for (size_t pos = 0; pos < enc->bytes.size(); pos += chunk) {
+      const Status fed = dec.feed(std::span(enc->bytes).subspan(pos, std::min(chunk, enc->bytes.size() - pos)));
+      ASSERT_TRUE(fed) << "at byte " << pos << ": " << fed.to_string();
+    }
     ASSERT_TRUE(dec.complete());
     const Mesh out = dec.current_mesh();
     EXPECT_EQ(out.positions, whole->mesh.positions);

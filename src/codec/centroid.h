@@ -98,8 +98,9 @@ inline void derive_interval(const CentroidBox& p, const CentroidBox& o, uint32_t
                             int a, int64_t& lo, int64_t& hi) {
   using centroid_detail::Wide;
   const Wide n = Wide{nk} + no;
-  const Wide l = centroid_detail::ceil_div(n * p.lo[a] - Wide{no} * o.hi[a], nk);
-  const Wide h = centroid_detail::floor_div(n * p.hi[a] - Wide{no} * o.lo[a], nk);
+  // Rounded outwards: the centroid is a rational, not a grid value.
+  const Wide l = centroid_detail::floor_div(n * p.lo[a] - Wide{no} * o.hi[a], nk);
+  const Wide h = centroid_detail::ceil_div(n * p.hi[a] - Wide{no} * o.lo[a], nk);
   lo = static_cast<int64_t>(std::max<Wide>(l, first_point(box, a)));
   hi = static_cast<int64_t>(std::min<Wide>(h, last_point(box, a)));
 }
@@ -114,8 +115,9 @@ inline int64_t centroid_slot(uint64_t sum, uint32_t count, const Box& box, int a
 }
 
 /// Codes the centroid intervals of the two children of a split of `c` into d.centroid1 and
-/// d.centroid2 (docs/FORMAT.md §5.7), after the event's other symbols. The encoder's truth is
+/// d.centroid2 (docs/FORMAT.md §5.7). The encoder's truth is
 /// d.position_sum1 and d.position_sum2. Nothing is written when the stream has no centroids.
+/// Called between the connectivity and the properties (event.h says why).
 template <typename IO>
 void code_centroids(IO& io, CentroidModels& m, const StreamHeader& h, const complex::Complex& cx, complex::NodeId c,
                     int cut_axis, complex::SplitDecisions& d) {

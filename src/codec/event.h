@@ -1,6 +1,6 @@
 // One split event (docs/FORMAT.md §5), the skeleton both sides run: the unit-cell test, the cut
 // and the count, the empty child kept, the axis history, the child boxes, the connectivity and
-// the properties, the centroids, the split applied, the event done. Written once, as the coders are, so that
+// the centroids, the properties, the split applied, the event done. Written once, as the coders are, so that
 // encoder and decoder cannot drift apart.
 //
 // `Side` is a handle on the state both sides keep, and supplies its own steps:
@@ -75,9 +75,11 @@ bool code_event(Side side, IO& io, NodeId c) {
   const NodeId c2(static_cast<uint32_t>(cx.node_count()));  // the node apply_split appends
   side.derive_split(c, c2, n1);
   code_connectivity(io, side.models(), cx, c, cut.axis, d, side.scratch());
+  // Before the properties: their records count an event once it is whole, at their end
+  // (docs/FORMAT.md §5.6), so they must stay the event's last symbols.
+  code_centroids(io, side.models().centroid, side.header(), cx, c, cut.axis, d);
   if (side.code_properties_now(io))
     properties::code_properties(io, side.property_models(), cx, c, side.header().properties, d);
-  code_centroids(io, side.models().centroid, side.header(), cx, c, cut.axis, d);
   if (const Check s = side.check_split(io); s != Check::kGo) return s == Check::kWait;
   cx.apply_split(c, d, history);
   side.split_applied(c, n1);
