@@ -83,7 +83,7 @@ struct StreamParams {
   // centroid_threshold vertices gets the centroid of its vertices coded to 2^centroid_bits
   // slots per axis of its box, which the level of detail draws it at (§6.1). 0 = off.
   uint32_t centroid_threshold = 16;  // 0 or 2..2^28 (16 measured in docs/RESULTS.md §4)
-  int centroid_bits = 3;            // 1..8
+  int centroid_bits = 3;             // 1..8
   PropertyParams properties;
 
   Status validate() const;

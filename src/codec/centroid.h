@@ -94,8 +94,8 @@ inline Wide ceil_div(Wide a, Wide b) { return -floor_div(-a, b); }
 /// The interval of child k's centroid, on axis `a`, that the parent's interval `p` (n vertices)
 /// and the sibling's `o` (its `no` vertices) leave for the `nk` vertices of child k within the
 /// points of `box`: C_k = (n·P − no·O) / nk. Empty (lo > hi) only in corrupt data.
-inline void derive_interval(const CentroidBox& p, const CentroidBox& o, uint32_t nk, uint32_t no, const Box& box,
-                            int a, int64_t& lo, int64_t& hi) {
+inline void derive_interval(const CentroidBox& p, const CentroidBox& o, uint32_t nk, uint32_t no, const Box& box, int a,
+                            int64_t& lo, int64_t& hi) {
   using centroid_detail::Wide;
   const Wide n = Wide{nk} + no;
   // Rounded outwards: the centroid is a rational, not a grid value.
@@ -154,8 +154,8 @@ void code_centroids(IO& io, CentroidModels& m, const StreamHeader& h, const comp
       }
       // Predicted from the interval's middle on the cut axis; on the others the child's centroid
       // is most likely level with the parent's.
-      const int64_t mid = a == cut_axis ? lo + (hi - lo) / 2
-                                        : std::clamp(parent.lo[a] + (parent.hi[a] - parent.lo[a]) / 2, lo, hi);
+      const int64_t mid =
+          a == cut_axis ? lo + (hi - lo) / 2 : std::clamp(parent.lo[a] + (parent.hi[a] - parent.lo[a]) / 2, lo, hi);
       const int64_t pred = std::clamp((mid - base) / w, jlo, jhi);
       const int kind = (k - 1) * 2 + (a == cut_axis);
       const int64_t span = jhi - jlo + 1;

@@ -350,7 +350,8 @@ void KdEncoder::derive_split(NodeId c, NodeId c2, uint32_t n1) {
   if (cx_.has_centroids()) {  // the truth of §5.7: coordinates in 2x units, 2q + 1
     d_.position_sum1 = d_.position_sum2 = {};
     for (uint32_t i = b; i < b + n; ++i)
-      for (int a = 0; a < 3; ++a) (i < b + n1 ? d_.position_sum1 : d_.position_sum2)[a] += 2 * uint64_t{qpos_[perm_[i]][a]} + 1;
+      for (int a = 0; a < 3; ++a)
+        (i < b + n1 ? d_.position_sum1 : d_.position_sum2)[a] += 2 * uint64_t{qpos_[perm_[i]][a]} + 1;
   }
   d_.sums1.assign(stride_, 0);
   for (uint32_t i = b; i < b + n1; ++i)

@@ -153,8 +153,9 @@ uint32_t code_count(IO& io, GeometryModels& m, const Complex& cx, NodeId c, cons
   if (io.bit(some, n1 == 0 || n1 == n)) {
     // A centroid on one side of the cut has vertices on that side: that child is the full one.
     if (hint.below || hint.above) return hint.below ? n : 0;
-    BitModel& which = hint.narrow ? m.hint_which_empty[signed_bucket(4 * hint.offset)]
-                                  : m.which_empty[fb * (kSignedBuckets + 1) + (has ? signed_bucket(d) : kSignedBuckets)];
+    BitModel& which = hint.narrow
+                          ? m.hint_which_empty[signed_bucket(4 * hint.offset)]
+                          : m.which_empty[fb * (kSignedBuckets + 1) + (has ? signed_bucket(d) : kSignedBuckets)];
     return io.bit(which, n1 == 0) ? 0 : n;
   }
   if (n == 2) return 1;
@@ -170,7 +171,8 @@ uint32_t code_count(IO& io, GeometryModels& m, const Complex& cx, NodeId c, cons
   const int fm = mirror ? kFractionBuckets - 1 - fb : fb;
   // With a narrow centroid interval, its expected share of the near side instead of the cut's.
   const double share_near = mirror ? 1.0 - hint.share : hint.share;
-  const int sb = share_near < 0.3 ? 0 : (share_near < 0.45 ? 1 : (share_near <= 0.55 ? 2 : (share_near <= 0.7 ? 3 : 4)));
+  const int sb =
+      share_near < 0.3 ? 0 : (share_near < 0.45 ? 1 : (share_near <= 0.55 ? 2 : (share_near <= 0.7 ? 3 : 4)));
   uint32_t v;
   if (n <= kSmallCountMax) {
     const int ctx = ((hint.narrow ? sb : fm) * (kSmallCountMax - 2) + (n - 3)) * kCountSides + cs;
