@@ -206,10 +206,17 @@ TEST(Properties, NormalsStayWithinTheOctahedralGrid) {
   }
 }
 
-TEST(Properties, LevelOfDetailCarriesTheCellAverage) {
+// Every level carries its cells' averages of the input: exactly (to the 8-bit output's
+// rounding) with mean_slack 0, and within 2^(mean_slack - 3) grid units while a split's low
+// parts wait (docs/FORMAT.md §5.6.1).
+class LevelOfDetailAverage : public ::testing::TestWithParam<int> {};
+
+TEST_P(LevelOfDetailAverage, CarriesTheCellAverage) {
   const Mesh m = coloured_grid(5);
   StreamParams sp;
   sp.properties.color = ColorSpace::kRgb8;
+  sp.properties.mean_slack = GetParam();
+  const double slack = GetParam() == 0 ? 0 : std::ldexp(1.0, GetParam() - 3);
   Expected<EncodeResult> enc = encode(m, sp);
   ASSERT_TRUE(enc);
   for (uint64_t events : {5, 40, 200, 800}) {
@@ -234,11 +241,14 @@ TEST(Properties, LevelOfDetailCarriesTheCellAverage) {
       ASSERT_NE(out, nullptr);
       for (size_t i = 0; i < nodes; ++i) {
         ASSERT_GT(count[i], 0);
-        EXPECT_LE(std::fabs(out->values[i] - sum[i] / count[i]), 0.5 + 1e-9) << "node " << i << " after " << events;
+        EXPECT_LE(std::fabs(out->values[i] - sum[i] / count[i]), 0.5 + slack + 1e-9)
+            << "node " << i << " after " << events;
       }
     }
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(MeanSlack, LevelOfDetailAverage, ::testing::Values(0, 2, 3, 6));
 
 TEST(Properties, PrefixesWithPropertiesAreValid) {
   const Mesh m = coloured_grid(6);

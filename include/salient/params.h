@@ -44,6 +44,9 @@ Expected<ColorSpace> parse_color_space(const std::string& name);
 /// The most bits per coordinate (StreamParams::position_bits) and per property component.
 inline constexpr int kMaxPositionBits = 30;
 inline constexpr int kMaxPropertyBits = 24;
+/// The largest mean_slack (PropertyParams): shifts stay below 2^38, far from overflowing sums
+/// of 2^32 vertices times 2^24.
+inline constexpr int kMaxMeanSlack = 8;
 
 /// How per-vertex properties are quantized; each attribute of the input becomes part of a
 /// colour, a normal or a scalar property (nothing is dropped).
@@ -57,6 +60,9 @@ struct PropertyParams {
   // nx ny nz that are not unit vectors are kept as three scalars unless this says to code
   // their directions (lengths are then lost, as in Draco). Encoder-only: not in the stream.
   bool normals_as_directions = false;
+  // How coarsely coarse cells' means are coded until their cells split (docs/FORMAT.md §5.6):
+  // 0 exact; m in 1..8 keeps a mean within 2^(m-2) grid units. The full decode is exact either way.
+  int mean_slack = 0;
 
   Status validate() const;
 };

@@ -64,6 +64,8 @@ Expected<PropertyDescriptor> parse_property(ByteReader& r, uint64_t vertex_count
     if (!std::isfinite(d.scalar_min + static_cast<double>((1u << d.bits[0]) - 1) * d.scalar_step))
       return bad(r, "scalar range ends beyond the largest double");
   }
+  if (!r.u8(d.mean_slack)) return r.status();
+  if (d.mean_slack > salient::kMaxMeanSlack) return bad(r, "mean_slack out of range");
   for (int k = 0; k < components; ++k) {
     uint64_t sum = 0;
     if (!r.varint(sum)) return r.status();
@@ -93,6 +95,7 @@ void write_property(ByteWriter& w, const PropertyDescriptor& d, RefinementOrder 
     w.f64(d.scalar_min);
     w.f64(d.scalar_step);
   }
+  w.u8(d.mean_slack);
   for (uint64_t s : d.root_sum) w.varint(s);
   if (order == RefinementOrder::kData) w.u8(d.order_weight);
 }

@@ -178,6 +178,7 @@ Status KdEncoder::prepare(const Mesh& mesh, const StreamParams& params, const En
         pq_[v * stride_ + offset + j] = q[v * c + j];
         p.root_sum[j] += q[v * c + j];
       }
+    p.mean_slack = static_cast<uint8_t>(params.properties.mean_slack);
     root_sums.insert(root_sums.end(), p.root_sum.begin(), p.root_sum.end());
     offset += c;
   }
@@ -346,9 +347,13 @@ void KdEncoder::derive_split(NodeId c, NodeId c2, uint32_t n1) {
   const uint32_t b = begin_[c.value], n = cx_.cell(c).count;
   for (uint32_t i = b + n1; i < b + n; ++i) vnode_[perm_[i]] = c2;
   derive_truth(c, c2, b, b + n);
+  // The exact sums: the property coder codes them to the children's precision (FORMAT §5.6).
   d_.sums1.assign(stride_, 0);
-  for (uint32_t i = b; i < b + n1; ++i)
-    for (size_t k = 0; k < stride_; ++k) d_.sums1[k] += pq_[size_t{perm_[i]} * stride_ + k];
+  d_.sums2.assign(stride_, 0);
+  for (uint32_t i = b; i < b + n; ++i) {
+    std::vector<uint64_t>& sums = i < b + n1 ? d_.sums1 : d_.sums2;
+    for (size_t k = 0; k < stride_; ++k) sums[k] += pq_[size_t{perm_[i]} * stride_ + k];
+  }
 }
 
 void KdEncoder::derive_truth(NodeId c, NodeId c2, uint32_t begin, uint32_t end) {

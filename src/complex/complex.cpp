@@ -54,11 +54,9 @@ NodeId Complex::apply_split(NodeId c, const SplitDecisions& d, uint8_t history) 
   marks_.push_back(0);
   cells_[c.value] = {d.box1, d.n1, history};
   cells_.push_back({d.box2, d.n2, history});
-  // The second child's sums follow from the parent's (docs/FORMAT.md §5.5).
   for (size_t k = 0; k < stride_; ++k) {
-    const uint64_t parent = sums_[c.value * stride_ + k];
     sums_[c.value * stride_ + k] = d.sums1[k];
-    sums_.push_back(parent - d.sums1[k]);
+    sums_.push_back(d.sums2[k]);
   }
   Node& p = nodes_[c.value];
   Node& q = nodes_.back();

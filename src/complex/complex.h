@@ -49,7 +49,9 @@ struct SplitDecisions {
   std::vector<uint8_t> new_tri;      // per neighbour: Orientation of (c1, c2, x), kNone if absent
   std::vector<uint8_t> child1;       // per triangle: Orientation of its child-1 image, kNone if absent
   std::vector<uint8_t> child2;       // per triangle: Orientation of its child-2 image, kNone if absent
-  std::vector<uint64_t> sums1;  // per property component: the sum over the first child
+  // Per property component, the children's sums as the decoder knows them (representative
+  // sums, docs/FORMAT.md §5.6); the encoder passes the exact sums in.
+  std::vector<uint64_t> sums1, sums2;
 
   void reset(size_t nbr_count, size_t tri_count) {
     // resize() then a fill: assign() was an out-of-line call each, on every split.
@@ -81,6 +83,7 @@ class Complex {
 
   /// Property component sums of a node's vertices (property_stride() values).
   const uint64_t* sums(NodeId id) const { return sums_.data() + id.value * stride_; }
+  uint64_t* sums(NodeId id) { return sums_.data() + id.value * stride_; }
   size_t property_stride() const { return stride_; }
 
   size_t node_count() const { return nodes_.size(); }

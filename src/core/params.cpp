@@ -61,6 +61,9 @@ Status PropertyParams::validate() const {
   SALIENT_RETURN_IF_ERROR(check("normal", normal_bits));
   SALIENT_RETURN_IF_ERROR(check("scalar", scalar_bits));
   for (const auto& [name, b] : scalar_bits_by_name) SALIENT_RETURN_IF_ERROR(check("scalar '" + name + "'", b));
+  if (mean_slack < 0 || mean_slack > kMaxMeanSlack)
+    return {StatusCode::kInvalidArgument,
+            "mean slack must be in [0, " + std::to_string(kMaxMeanSlack) + "], got " + std::to_string(mean_slack)};
   return Status::ok();
 }
 

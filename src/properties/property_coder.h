@@ -17,6 +17,15 @@
 // lean and cross are added to the prediction at the weight (0, 1/2 or 1) with the best track
 // record in their context, so that fields where they mislead (noise, steps) stop using them;
 // lean, side and the neighbours' activity then select the first bins' context.
+//
+// Precision follows the level (issue 10, item 3): a coarse level needs its means to a fraction
+// of a grid unit, not the exact sums. A split's residual is coded only to 2^shift
+// (bitstream::sum_shift of the smaller child), and its low part waits: it comes first in the
+// next property split of either child, which needs the exact sums (a "pending pair"). Until
+// then both children stand for the middle of their ranges. The total is the same residual,
+// coded in two parts, so the full decode stays exact and a flat field (residual 0) costs no
+// more; what a prefix saves is the low parts of the splits at its finest level. With
+// mean_slack 0 every shift is 0 and nothing waits.
 #pragma once
 
 #include <algorithm>
@@ -26,6 +35,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "bitstream/header.h"
 #include "complex/complex.h"
 #include "entropy/binarization.h"
 #include "salient/stream_info.h"
@@ -49,11 +59,26 @@ struct ComponentModels {
   /// left. lean's by (count bucket, lean bucket), cross's by (count bucket, moved).
   std::array<std::array<uint64_t, kWeights>, kRecordCountBuckets * kLeanBuckets> lean_record{};
   std::array<std::array<uint64_t, kCrossChoices>, kRecordCountBuckets * kMovedBuckets> cross_record{};
+  /// A pending pair's low part, by the split's bins context at full precision and whether its
+  /// high part was zero.
+  std::array<entropy::BoundedSignedBins, 2 * kActivityBuckets * kLeanBuckets * kLeanBuckets> low_bins{};
+  entropy::BoundedSignedGolomb low_deep;
+};
+
+/// One component of a split whose residual's low part is still to come (FORMAT §5.6).
+struct PendingPart {
+  int64_t base = 0;        // share + prediction: the residual's origin
+  int64_t high = 0;        // the residual rounded to a multiple of 2^shift, in those units
+  int64_t lo = 0, hi = 0;  // the first child's possible sums
+  uint64_t parent = 0;     // the parent's exact sum
+  int shift = 0;
+  int context = 0;         // of the low part (FORMAT §5.6.1)
 };
 
 /// What the neighbours say about one component of the event being coded.
 struct ComponentForecast {
   int64_t lo = 0, hi = 0;  // the first child's possible sums
+  int shift = 0;           // the low bits of the residual left for later (sum_shift)
   int64_t share = 0;       // the first child's sum if it averaged like the parent
   int64_t lean = 0;        // gradient prediction - share
   int64_t side = 0;        // side prediction - share
@@ -76,10 +101,28 @@ struct PropertyModels {
   };
   std::vector<RecordUpdate> pending;  // applied only once the event is whole
 
+  // Pending pairs (FORMAT §5.6): the two nodes, and stride PendingParts each.
+  std::vector<uint32_t> pair_of;  // per node: 1 + its pending pair, or 0
+  std::vector<std::array<complex::NodeId, 2>> pairs;
+  std::vector<PendingPart> parts;
+  std::vector<uint32_t> free_pairs;
+  // What the event changes, applied by apply_property_split once it is whole.
+  std::vector<uint64_t> parent_sums;   // the split node's exact sums, its pair resolved
+  std::vector<uint64_t> sibling_sums;  // the exact sums of the other node of that pair
+  complex::NodeId sibling{0};
+  bool resolves = false;               // the split node was pending
+  std::vector<PendingPart> new_parts;  // the split's own parts
+  bool new_pending = false;            // some component waits
+
   void reset(const std::vector<PropertyDescriptor>& props) {
     size_t c = 0;
     for (const auto& p : props) c += p.components();
     component.assign(c, {});
+    pair_of.assign(1, 0);
+    pairs.clear();
+    parts.clear();
+    free_pairs.clear();
+    resolves = new_pending = false;
   }
 };
 
@@ -118,9 +161,16 @@ int best_choice(const std::array<uint64_t, N>& r) {
   return static_cast<int>(w);
 }
 
-inline uint32_t error_bits(int64_t a, int64_t b) {
+/// The bit length of |a - b| >> shift: an error in the units the sum is coded in.
+inline uint32_t error_bits(int64_t a, int64_t b, int shift) {
   const int64_t e = a - b;
-  return static_cast<uint32_t>(std::bit_width(static_cast<uint64_t>(e < 0 ? -e : e)));
+  return static_cast<uint32_t>(std::bit_width(static_cast<uint64_t>(e < 0 ? -e : e) >> shift));
+}
+
+/// v / 2^shift rounded to nearest (halves up, an arithmetic shift): symmetric about zero, so a
+/// small value either way falls in the zero bucket.
+inline int64_t scaled(int64_t v, int shift) {
+  return shift == 0 ? v : (v + (int64_t{1} << (shift - 1))) >> shift;
 }
 
 /// The slopes of component `j` of the property whose first component is `first` on its
@@ -172,11 +222,11 @@ inline double apply_slopes(const std::array<double, kMaxComponents>& beta, size_
 /// count share when there is nothing to fit. Plain double arithmetic in a fixed order: both
 /// sides must round identically (docs/FORMAT.md §5).
 inline void forecast_first_sums(PropertyModels& m, const complex::Complex& cx, complex::NodeId c,
-                                const complex::SplitDecisions& d, const std::vector<PropertyDescriptor>& props) {
+                                const complex::SplitDecisions& d, const std::vector<PropertyDescriptor>& props,
+                                const uint64_t* parent) {
   const size_t stride = cx.property_stride();
   m.forecast.assign(stride, {});
   if (stride == 0) return;
-  const uint64_t* parent = cx.sums(c);
   const uint32_t n = d.n1 + d.n2;
   const complex::Node& p = cx.node(c);
   const size_t nbrs = p.nbrs.size();
@@ -228,6 +278,7 @@ inline void forecast_first_sums(PropertyModels& m, const complex::Complex& cx, c
   for (const PropertyDescriptor& prop : props) {
     for (size_t j = 0; j < prop.components(); ++j, ++k) {
       ComponentForecast& f = m.forecast[k];
+      f.shift = bitstream::sum_shift(std::min(d.n1, d.n2), prop.mean_slack);
       const uint64_t top = (uint64_t{1} << prop.bits[j]) - 1;
       const uint64_t lo = parent[k] > uint64_t{d.n2} * top ? parent[k] - uint64_t{d.n2} * top : 0;
       const uint64_t hi = std::min<uint64_t>(uint64_t{d.n1} * top, parent[k]);
@@ -264,7 +315,9 @@ inline void forecast_first_sums(PropertyModels& m, const complex::Complex& cx, c
         // Spread of the neighbours' means and the parent's (deviation 0) about their mean.
         const double cnt = static_cast<double>(nbrs + 1);
         const double mean = f.dev_sum / cnt;
-        const double spread = h * h * (f.dev_sum2 / cnt - mean * mean);
+        // In the units the first child's sum is coded in.
+        const double unit = static_cast<double>(uint64_t{1} << f.shift);
+        const double spread = h * h * (f.dev_sum2 / cnt - mean * mean) / (unit * unit);
         f.activity = 0;
         for (double t : kActivity) f.activity += spread >= t;
       }
@@ -272,17 +325,67 @@ inline void forecast_first_sums(PropertyModels& m, const complex::Complex& cx, c
   }
 }
 
+/// The low parts of the pending pair of `c`, if it is one of a pair: coded before the split's
+/// own properties, which need the exact sums (FORMAT §5.6). Returns the exact sums of `c`; the
+/// sibling's go into m.sibling_sums. The encoder's truth: d.sums1 + d.sums2, c's exact sums.
+template <typename IO>
+const uint64_t* resolve_pending(IO& io, PropertyModels& m, const complex::Complex& cx, complex::NodeId c,
+                                const std::vector<PropertyDescriptor>& props, const complex::SplitDecisions& d) {
+  const uint32_t pair = m.pair_of[c.value];
+  if (pair == 0) return cx.sums(c);
+  const size_t stride = cx.property_stride();
+  const auto [first, second] = m.pairs[pair - 1];
+  const bool is_first = c == first;
+  m.resolves = true;
+  m.sibling = is_first ? second : first;
+  m.parent_sums.resize(stride);
+  m.sibling_sums.resize(stride);
+  size_t k = 0;
+  for (size_t p = 0; p < props.size(); ++p) {
+    io.category(property_category(p));
+    for (size_t j = 0; j < props[p].components(); ++j, ++k) {
+      const PendingPart& part = m.parts[(pair - 1) * stride + k];
+      const int64_t origin = part.base + part.high * (int64_t{1} << part.shift);
+      int64_t low = 0;
+      if (part.shift > 0) {
+        const int64_t half = int64_t{1} << (part.shift - 1);
+        const int64_t llo = std::max(-half, part.lo - origin), lhi = std::min(half - 1, part.hi - origin);
+        // Coded about 0, or about the nearer end where the child's range cuts 0 off.
+        const int64_t centre = std::clamp<int64_t>(0, llo, lhi);
+        const int64_t exact_c = static_cast<int64_t>(d.sums1[k] + d.sums2[k]);
+        const int64_t truth = (is_first ? exact_c : static_cast<int64_t>(part.parent) - exact_c) - origin;
+        ComponentModels& cm = m.component[k];
+        low = centre + io.bounded(cm.low_deep, cm.low_bins[static_cast<size_t>(part.context)], truth - centre,
+                                  llo - centre, lhi - centre);
+        if (low < llo || low > lhi) {
+          io.fail("a property sum outside the values its children can hold");
+          return cx.sums(c);
+        }
+      }
+      const uint64_t s1 = static_cast<uint64_t>(origin + low), s2 = part.parent - s1;
+      m.parent_sums[k] = is_first ? s1 : s2;
+      m.sibling_sums[k] = is_first ? s2 : s1;
+    }
+  }
+  return m.parent_sums.data();
+}
+
 /// Out of line: where the compiler chose to inline it into the decoder's event, a decode took
 /// 1.7% more instructions.
 template <typename IO>
 [[gnu::noinline]] void code_properties(IO& io, PropertyModels& m, const complex::Complex& cx, complex::NodeId c,
                      const std::vector<PropertyDescriptor>& props, complex::SplitDecisions& d) {
+  m.resolves = m.new_pending = false;
   if (props.empty()) return;
-  forecast_first_sums(m, cx, c, d, props);
   const size_t stride = cx.property_stride();
+  d.sums1.resize(stride);  // the encoder's truth is in them already
+  d.sums2.resize(stride);
+  const uint64_t* parent = resolve_pending(io, m, cx, c, props, d);
+  if (!io.ok()) return;
+  forecast_first_sums(m, cx, c, d, props, parent);
   const size_t nbrs = cx.node(c).nbrs.size();
   const int cb = std::min(static_cast<int>(std::bit_width(std::min(d.n1, d.n2))), kRecordCountBuckets - 1);
-  d.sums1.resize(stride);
+  m.new_parts.assign(stride, {});
   m.pending.clear();
   size_t k = 0;
   for (size_t p = 0; p < props.size(); ++p) {
@@ -302,11 +405,14 @@ template <typename IO>
       const int64_t rlo = f.lo - f.share, rhi = f.hi - f.share;
       if (rlo == rhi) {  // every value at 0 or at the top: nothing to code
         d.sums1[k] = static_cast<uint64_t>(f.lo);
+        d.sums2[k] = parent[k] - d.sums1[k];
+        m.new_parts[k] = {f.lo, 0, f.lo, f.hi, parent[k], 0, 0};  // exact: nothing waits
         raw[j] = after_lean[j] = 0;
         moved = 0;
         continue;
       }
-      const int lb = detail::value_bucket(f.lean);
+      const int s = f.shift;
+      const int lb = detail::value_bucket(detail::scaled(f.lean, s));
       auto& lean_record = cm.lean_record[static_cast<size_t>(cb * kLeanBuckets + lb)];
       const std::array<int64_t, kWeights> with_lean = {0, detail::half(f.lean), f.lean};
       const int64_t own = with_lean[static_cast<size_t>(detail::best_choice(lean_record))];
@@ -326,26 +432,39 @@ template <typename IO>
         pred = with_cross[static_cast<size_t>(detail::best_choice(*cross_record))];
       }
       entropy::BoundedSignedBins& bins =
-          cm.bins[static_cast<size_t>((f.activity * kLeanBuckets + lb) * kLeanBuckets + detail::value_bucket(f.side))];
+          cm.bins[static_cast<size_t>((f.activity * kLeanBuckets + lb) * kLeanBuckets +
+                                      detail::value_bucket(detail::scaled(f.side, s)))];
+      // The residual about the prediction, rounded to a multiple of 2^s: its high part now, its
+      // low part with the pair's next split (resolve_pending). r is where it leaves the first
+      // child: the middle of its range.
       const int64_t truth = static_cast<int64_t>(d.sums1[k]) - f.share - pred;
-      const int64_t r = pred + io.bounded(cm.deep, bins, truth, rlo - pred, rhi - pred);
-      if (r < rlo || r > rhi) {
+      const int64_t hlo = detail::scaled(rlo - pred, s), hhi = detail::scaled(rhi - pred, s);
+      const int64_t high = io.bounded(cm.deep, bins, detail::scaled(truth, s), hlo, hhi);
+      if (high < hlo || high > hhi) {
         io.fail("a property sum outside the values its children can hold");
         return;
       }
+      const int64_t r = std::clamp(pred + high * (int64_t{1} << s), rlo, rhi);
+      // With s = 0 the part holds the exact sum, for the pair's other components' sake.
+      const int unscaled = (f.activity * kLeanBuckets + detail::value_bucket(f.lean)) * kLeanBuckets +
+                           detail::value_bucket(f.side);
+      m.new_parts[k] = {f.share + pred, high, f.lo, f.hi, parent[k], s, 2 * unscaled + (high == 0)};
+      m.new_pending = m.new_pending || s > 0;
       d.sums1[k] = static_cast<uint64_t>(f.share + r);
+      d.sums2[k] = parent[k] - d.sums1[k];
       PropertyModels::RecordUpdate u{lean_record.data(), kWeights, {}};
-      for (size_t w = 0; w < kWeights; ++w) u.cost[w] = detail::error_bits(r, with_lean[w]);
+      for (size_t w = 0; w < kWeights; ++w) u.cost[w] = detail::error_bits(r, with_lean[w], s);
       m.pending.push_back(u);
       if (cross_record) {
         u = {cross_record->data(), kCrossChoices, {}};
-        for (size_t w = 0; w < kCrossChoices; ++w) u.cost[w] = detail::error_bits(r, with_cross[w]);
+        for (size_t w = 0; w < kCrossChoices; ++w) u.cost[w] = detail::error_bits(r, with_cross[w], s);
         m.pending.push_back(u);
       }
       raw[j] = r;
       after_lean[j] = r - own;
-      const uint64_t mag = static_cast<uint64_t>(r < 0 ? -r : r);
-      moved = mag == 0 ? 0 : (mag <= 2 ? 1 : 3) + (r < 0 ? 1 : 0);
+      const int64_t rq = detail::scaled(r, s);
+      const uint64_t mag = static_cast<uint64_t>(rq < 0 ? -rq : rq);
+      moved = mag == 0 ? 0 : (mag <= 2 ? 1 : 3) + (rq < 0 ? 1 : 0);
     }
   }
   // The records change only with an event the decoder keeps (one cut short by missing bytes
@@ -353,6 +472,32 @@ template <typename IO>
   if (!io.ok()) return;
   for (const auto& u : m.pending)
     for (int w = 0; w < u.size; ++w) u.record[w] += u.cost[static_cast<size_t>(w)];
+}
+
+/// After cx.apply_split(c, ...) appended c2: the resolved pair's sibling takes its exact sums,
+/// and the split's own pending pair, if any, is recorded (FORMAT §5.6).
+inline void apply_property_split(PropertyModels& m, complex::Complex& cx, complex::NodeId c, complex::NodeId c2) {
+  const size_t stride = cx.property_stride();
+  m.pair_of.resize(cx.node_count(), 0);
+  if (m.resolves) {
+    std::copy(m.sibling_sums.begin(), m.sibling_sums.end(), cx.sums(m.sibling));
+    const uint32_t pair = m.pair_of[c.value];
+    m.pair_of[m.sibling.value] = m.pair_of[c.value] = 0;
+    m.free_pairs.push_back(pair - 1);
+  }
+  if (!m.new_pending) return;
+  uint32_t pair;
+  if (m.free_pairs.empty()) {
+    pair = static_cast<uint32_t>(m.pairs.size());
+    m.pairs.push_back({c, c2});
+    m.parts.resize(m.parts.size() + stride);
+  } else {
+    pair = m.free_pairs.back();
+    m.free_pairs.pop_back();
+    m.pairs[pair] = {c, c2};
+  }
+  std::copy(m.new_parts.begin(), m.new_parts.end(), m.parts.begin() + static_cast<ptrdiff_t>(pair * stride));
+  m.pair_of[c.value] = m.pair_of[c2.value] = pair + 1;
 }
 
 }  // namespace salient::properties

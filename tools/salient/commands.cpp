@@ -59,6 +59,7 @@ Status parse_property_params(const EncodeArgs& args, PropertyParams& p) {
   p.color_bits = {l, u, v};
   p.normal_bits = args.normal_bits;
   p.normals_as_directions = args.normals_as_directions;
+  p.mean_slack = args.mean_slack;
   for (const std::string& s : args.scalar_bits) {
     const size_t eq = s.rfind('=');
     const std::string bits = eq == std::string::npos ? s : s.substr(eq + 1);
@@ -369,6 +370,7 @@ Status run_rd(const RdArgs& args) {
   Expected<ColorSpace> space = parse_color_space(args.color);
   if (!space) return space.status();
   options.params.properties.color = *space;
+  options.params.properties.mean_slack = args.mean_slack;
   options.params.nmax = args.nmax;
   options.params.data_share = args.data_share;
   Expected<std::vector<DriveTerm>> drive = parse_drive(args.drive);

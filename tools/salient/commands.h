@@ -46,6 +46,7 @@ struct EncodeArgs {
   int normal_bits = PropertyParams{}.normal_bits;                    // --qn
   std::vector<std::string> scalar_bits;                              // --qs B and/or --qs NAME=B
   bool normals_as_directions = PropertyParams{}.normals_as_directions;  // --normals-as-directions
+  int mean_slack = PropertyParams{}.mean_slack;                      // --mean-slack
   std::string drive;  // --drive color[=W],normal[=W],scalar:NAME[=W]
   int nmax = StreamParams{}.nmax;                                    // --nmax
   uint32_t data_share = StreamParams{}.data_share;                   // --data-share
@@ -113,6 +114,7 @@ struct RdArgs {
   std::vector<double> rates = RdOptions{}.rates;     // --rates: bits per vertex of the full mesh
   int position_bits = StreamParams{}.position_bits;  // --qp
   std::string color = color_space_name(PropertyParams{}.color);  // --color luv|rgb8
+  int mean_slack = PropertyParams{}.mean_slack;      // --mean-slack
   std::string drive;                                 // --drive, as for encode
   int nmax = StreamParams{}.nmax;                    // --nmax
   uint32_t data_share = StreamParams{}.data_share;   // --data-share

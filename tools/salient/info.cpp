@@ -73,7 +73,8 @@ std::vector<Field> header_fields(const StreamHeader& h, size_t file_bytes) {
                                                                      : std::string(),
                                       h.params.order == RefinementOrder::kData
                                           ? fmt::format(" order_weight {}", d.order_weight)
-                                          : std::string()));
+                                          : std::string()) +
+                          (d.mean_slack ? fmt::format(" mean_slack {}", d.mean_slack) : std::string()));
   }
   f.push_back(std::move(props));
   f.push_back({"payload_bytes", h.payload_bytes});

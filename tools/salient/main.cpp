@@ -94,6 +94,10 @@ int main(int argc, char** argv) {
   encode->add_option("--color-bits", enc.color_bits, "Bits of L, u and v with --color luv")->capture_default_str();
   encode->add_option("--qn", enc.normal_bits, "Bits per octahedral coordinate of normals")->capture_default_str();
   encode->add_option("--qs", enc.scalar_bits, "Bits of scalar properties: B for all, NAME=B for one (repeatable)");
+  encode->add_option("--mean-slack", enc.mean_slack,
+                     "How coarsely coarse levels' property means are coded: 0 exact, M in 1..8 within 2^(M-2) "
+                     "units (the full decode is exact)")
+      ->capture_default_str();
   encode->add_option("--drive", enc.drive,
                      "With --split data: what drives the cut, color[=W],normal[=W],scalar:NAME[=W],curvature[=W] "
                      "(default: color; curvature is computed from the mesh, not stored)");
@@ -219,6 +223,7 @@ int main(int argc, char** argv) {
   rd->add_option("--qp", rda.position_bits, "Bits per coordinate over the bounding cube (Draco's -qp)")
       ->capture_default_str();
   rd->add_option("--color", rda.color, "Colour quantization: rgb8 or luv")->capture_default_str();
+  rd->add_option("--mean-slack", rda.mean_slack, "As for encode")->capture_default_str();
   rd->add_option("--order", rda.order, "Refinement order of every stream: largest, data, auto (as for encode)")
       ->check(CLI::IsMember({"auto", "largest", "data"}))
       ->capture_default_str();
