@@ -34,6 +34,8 @@ constexpr Golden kGolden[] = {
     {"painted300_v4_data.spm", 4, SplitMode::kData},
     {"painted300_v5_middle.spm", 5, SplitMode::kMiddle},
     {"painted300_v5_data.spm", 5, SplitMode::kData},
+    {"painted300_v6_middle.spm", 6, SplitMode::kMiddle},
+    {"painted300_v6_data.spm", 6, SplitMode::kData},
 };
 
 void PrintTo(const Golden& g, std::ostream* os) { *os << g.file; }

@@ -60,9 +60,10 @@ struct PropertyParams {
   // nx ny nz that are not unit vectors are kept as three scalars unless this says to code
   // their directions (lengths are then lost, as in Draco). Encoder-only: not in the stream.
   bool normals_as_directions = false;
-  // How coarsely coarse cells' means are coded until their cells split (docs/FORMAT.md §5.6):
-  // 0 exact; m in 1..8 keeps a mean within 2^(m-2) grid units. The full decode is exact either way.
-  int mean_slack = 0;
+  // How coarsely a level's property means are coded until their cells split again
+  // (docs/FORMAT.md §5.6.1): 0 exact; m in 1..8 keeps a mean within 2^(m-3) grid units. The
+  // full decode is exact either way. The default is measured in docs/RESULTS.md §4.
+  int mean_slack = 3;
 
   Status validate() const;
 };

@@ -27,9 +27,9 @@ struct PropertyDescriptor {
   double scalar_min = 0, scalar_step = 1;      // scalar only: value = min + q * step
   std::vector<uint64_t> root_sum;              // per component: sum over all vertices
   uint8_t order_weight = 0;  // data-driven order only: the property's weight in sixteenths
-  // How coarsely a cell's sums are known before its cell splits further (docs/FORMAT.md §5.6):
-  // 0 exact; m >= 1 leaves the mean of a cell of n >= 2 vertices within 2^(m-2) grid units
-  // (sum_shift in properties/property_coder.h).
+  // How coarsely a split's residuals are coded until its children split (docs/FORMAT.md
+  // §5.6.1): 0 exactly; m >= 1 leaves the children's means within 2^(m-3) grid units until then
+  // (bitstream::sum_shift).
   uint8_t mean_slack = 0;
 
   size_t components() const { return bits.size(); }
