@@ -67,11 +67,9 @@ NodeId Complex::apply_split(NodeId c, const SplitDecisions& d, uint8_t history) 
     centroids_[c.value] = d.centroid1;
     centroids_.push_back(d.centroid2);
   }
-  // The second child's sums follow from the parent's (docs/FORMAT.md §5.5).
   for (size_t k = 0; k < stride_; ++k) {
-    const uint64_t parent = sums_[c.value * stride_ + k];
     sums_[c.value * stride_ + k] = d.sums1[k];
-    sums_.push_back(parent - d.sums1[k]);
+    sums_.push_back(d.sums2[k]);
   }
   Node& p = nodes_[c.value];
   Node& q = nodes_.back();
