@@ -82,7 +82,7 @@ bool code_event(Side side, IO& io, NodeId c) {
     properties::code_properties(io, side.property_models(), cx, c, side.header().properties, d);
   if (const Check s = side.check_split(io); s != Check::kGo) return s == Check::kWait;
   cx.apply_split(c, d, history);
-  properties::apply_property_split(side.property_models(), cx, c, c2);
+  properties::apply_pending(side.property_models().pending_pairs, cx, c, c2);
   side.split_applied(c, n1);
   side.order().done(cx, c, c2);
   return true;

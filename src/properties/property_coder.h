@@ -38,6 +38,7 @@
 #include "bitstream/header.h"
 #include "complex/complex.h"
 #include "entropy/binarization.h"
+#include "properties/pending_pairs.h"
 #include "salient/stream_info.h"
 
 namespace salient::properties {
@@ -49,6 +50,7 @@ inline constexpr int kMovedBuckets = 5;
 inline constexpr int kWeights = 3;  // lean is taken 0, 1/2 or 1 times
 inline constexpr int kCrossChoices = 5;  // cross: none, or either form at 1/2 or 1
 inline constexpr size_t kMaxComponents = 4;
+static_assert(kLowContexts == 2 * kActivityBuckets * kLeanBuckets * kLeanBuckets);
 
 /// The models of one property component.
 struct ComponentModels {
@@ -59,23 +61,8 @@ struct ComponentModels {
   /// left. lean's by (count bucket, lean bucket), cross's by (count bucket, moved).
   std::array<std::array<uint64_t, kWeights>, kRecordCountBuckets * kLeanBuckets> lean_record{};
   std::array<std::array<uint64_t, kCrossChoices>, kRecordCountBuckets * kMovedBuckets> cross_record{};
-  /// A pending pair's low part, by the split's bins context at full precision and whether its
-  /// high part was zero.
-  std::array<entropy::BoundedSignedBins, 2 * kActivityBuckets * kLeanBuckets * kLeanBuckets> low_bins{};
-  entropy::BoundedSignedGolomb low_deep;
 };
 
-/// One component of a split whose residual's low part is still to come (FORMAT §5.6).
-struct PendingPart {
-  int64_t base = 0;        // share + prediction: the residual's origin
-  int64_t high = 0;        // the residual rounded to a multiple of 2^shift, in those units
-  int64_t lo = 0, hi = 0;  // the first child's possible sums
-  uint64_t parent = 0;     // the parent's exact sum
-  int shift = 0;
-  int context = 0;         // of the low part (FORMAT §5.6.1)
-};
-
-/// What the neighbours say about one component of the event being coded.
 struct ComponentForecast {
   int64_t lo = 0, hi = 0;  // the first child's possible sums
   int shift = 0;           // the low bits of the residual left for later (sum_shift)
@@ -100,29 +87,13 @@ struct PropertyModels {
     std::array<uint32_t, kCrossChoices> cost;
   };
   std::vector<RecordUpdate> pending;  // applied only once the event is whole
-
-  // Pending pairs (FORMAT §5.6): the two nodes, and stride PendingParts each.
-  std::vector<uint32_t> pair_of;  // per node: 1 + its pending pair, or 0
-  std::vector<std::array<complex::NodeId, 2>> pairs;
-  std::vector<PendingPart> parts;
-  std::vector<uint32_t> free_pairs;
-  // What the event changes, applied by apply_property_split once it is whole.
-  std::vector<uint64_t> parent_sums;   // the split node's exact sums, its pair resolved
-  std::vector<uint64_t> sibling_sums;  // the exact sums of the other node of that pair
-  complex::NodeId sibling{0};
-  bool resolves = false;               // the split node was pending
-  std::vector<PendingPart> new_parts;  // the split's own parts
-  bool new_pending = false;            // some component waits
+  PendingPairs pending_pairs;         // splits whose residuals' low parts are still to come
 
   void reset(const std::vector<PropertyDescriptor>& props) {
     size_t c = 0;
     for (const auto& p : props) c += p.components();
     component.assign(c, {});
-    pair_of.assign(1, 0);
-    pairs.clear();
-    parts.clear();
-    free_pairs.clear();
-    resolves = new_pending = false;
+    pending_pairs.reset(c);
   }
 };
 
@@ -325,67 +296,23 @@ inline void forecast_first_sums(PropertyModels& m, const complex::Complex& cx, c
   }
 }
 
-/// The low parts of the pending pair of `c`, if it is one of a pair: coded before the split's
-/// own properties, which need the exact sums (FORMAT §5.6). Returns the exact sums of `c`; the
-/// sibling's go into m.sibling_sums. The encoder's truth: d.sums1 + d.sums2, c's exact sums.
-template <typename IO>
-const uint64_t* resolve_pending(IO& io, PropertyModels& m, const complex::Complex& cx, complex::NodeId c,
-                                const std::vector<PropertyDescriptor>& props, const complex::SplitDecisions& d) {
-  const uint32_t pair = m.pair_of[c.value];
-  if (pair == 0) return cx.sums(c);
-  const size_t stride = cx.property_stride();
-  const auto [first, second] = m.pairs[pair - 1];
-  const bool is_first = c == first;
-  m.resolves = true;
-  m.sibling = is_first ? second : first;
-  m.parent_sums.resize(stride);
-  m.sibling_sums.resize(stride);
-  size_t k = 0;
-  for (size_t p = 0; p < props.size(); ++p) {
-    io.category(property_category(p));
-    for (size_t j = 0; j < props[p].components(); ++j, ++k) {
-      const PendingPart& part = m.parts[(pair - 1) * stride + k];
-      const int64_t origin = part.base + part.high * (int64_t{1} << part.shift);
-      int64_t low = 0;
-      if (part.shift > 0) {
-        const int64_t half = int64_t{1} << (part.shift - 1);
-        const int64_t llo = std::max(-half, part.lo - origin), lhi = std::min(half - 1, part.hi - origin);
-        // Coded about 0, or about the nearer end where the child's range cuts 0 off.
-        const int64_t centre = std::clamp<int64_t>(0, llo, lhi);
-        const int64_t exact_c = static_cast<int64_t>(d.sums1[k] + d.sums2[k]);
-        const int64_t truth = (is_first ? exact_c : static_cast<int64_t>(part.parent) - exact_c) - origin;
-        ComponentModels& cm = m.component[k];
-        low = centre + io.bounded(cm.low_deep, cm.low_bins[static_cast<size_t>(part.context)], truth - centre,
-                                  llo - centre, lhi - centre);
-        if (low < llo || low > lhi) {
-          io.fail("a property sum outside the values its children can hold");
-          return cx.sums(c);
-        }
-      }
-      const uint64_t s1 = static_cast<uint64_t>(origin + low), s2 = part.parent - s1;
-      m.parent_sums[k] = is_first ? s1 : s2;
-      m.sibling_sums[k] = is_first ? s2 : s1;
-    }
-  }
-  return m.parent_sums.data();
-}
-
 /// Out of line: where the compiler chose to inline it into the decoder's event, a decode took
 /// 1.7% more instructions.
 template <typename IO>
 [[gnu::noinline]] void code_properties(IO& io, PropertyModels& m, const complex::Complex& cx, complex::NodeId c,
                      const std::vector<PropertyDescriptor>& props, complex::SplitDecisions& d) {
-  m.resolves = m.new_pending = false;
+  m.pending_pairs.resolves = m.pending_pairs.new_pending = false;
   if (props.empty()) return;
   const size_t stride = cx.property_stride();
   d.sums1.resize(stride);  // the encoder's truth is in them already
   d.sums2.resize(stride);
-  const uint64_t* parent = resolve_pending(io, m, cx, c, props, d);
+  const uint64_t* parent = resolve_pending(io, m.pending_pairs, cx, c, props, d);
   if (!io.ok()) return;
   forecast_first_sums(m, cx, c, d, props, parent);
   const size_t nbrs = cx.node(c).nbrs.size();
   const int cb = std::min(static_cast<int>(std::bit_width(std::min(d.n1, d.n2))), kRecordCountBuckets - 1);
-  m.new_parts.assign(stride, {});
+  std::vector<PendingPart>& new_parts = m.pending_pairs.new_parts;
+  new_parts.assign(stride, {});
   m.pending.clear();
   size_t k = 0;
   for (size_t p = 0; p < props.size(); ++p) {
@@ -406,7 +333,7 @@ template <typename IO>
       if (rlo == rhi) {  // every value at 0 or at the top: nothing to code
         d.sums1[k] = static_cast<uint64_t>(f.lo);
         d.sums2[k] = parent[k] - d.sums1[k];
-        m.new_parts[k] = {f.lo, 0, f.lo, f.hi, parent[k], 0, 0};  // exact: nothing waits
+        new_parts[k] = {f.lo, 0, f.lo, f.hi, parent[k], 0, 0};  // exact: nothing waits
         raw[j] = after_lean[j] = 0;
         moved = 0;
         continue;
@@ -448,8 +375,8 @@ template <typename IO>
       // With s = 0 the part holds the exact sum, for the pair's other components' sake.
       const int unscaled = (f.activity * kLeanBuckets + detail::value_bucket(f.lean)) * kLeanBuckets +
                            detail::value_bucket(f.side);
-      m.new_parts[k] = {f.share + pred, high, f.lo, f.hi, parent[k], s, 2 * unscaled + (high == 0)};
-      m.new_pending = m.new_pending || s > 0;
+      new_parts[k] = {f.share + pred, high, f.lo, f.hi, parent[k], s, 2 * unscaled + (high == 0)};
+      m.pending_pairs.new_pending = m.pending_pairs.new_pending || s > 0;
       d.sums1[k] = static_cast<uint64_t>(f.share + r);
       d.sums2[k] = parent[k] - d.sums1[k];
       PropertyModels::RecordUpdate u{lean_record.data(), kWeights, {}};
@@ -472,32 +399,6 @@ template <typename IO>
   if (!io.ok()) return;
   for (const auto& u : m.pending)
     for (int w = 0; w < u.size; ++w) u.record[w] += u.cost[static_cast<size_t>(w)];
-}
-
-/// After cx.apply_split(c, ...) appended c2: the resolved pair's sibling takes its exact sums,
-/// and the split's own pending pair, if any, is recorded (FORMAT §5.6).
-inline void apply_property_split(PropertyModels& m, complex::Complex& cx, complex::NodeId c, complex::NodeId c2) {
-  const size_t stride = cx.property_stride();
-  m.pair_of.resize(cx.node_count(), 0);
-  if (m.resolves) {
-    std::copy(m.sibling_sums.begin(), m.sibling_sums.end(), cx.sums(m.sibling));
-    const uint32_t pair = m.pair_of[c.value];
-    m.pair_of[m.sibling.value] = m.pair_of[c.value] = 0;
-    m.free_pairs.push_back(pair - 1);
-  }
-  if (!m.new_pending) return;
-  uint32_t pair;
-  if (m.free_pairs.empty()) {
-    pair = static_cast<uint32_t>(m.pairs.size());
-    m.pairs.push_back({c, c2});
-    m.parts.resize(m.parts.size() + stride);
-  } else {
-    pair = m.free_pairs.back();
-    m.free_pairs.pop_back();
-    m.pairs[pair] = {c, c2};
-  }
-  std::copy(m.new_parts.begin(), m.new_parts.end(), m.parts.begin() + static_cast<ptrdiff_t>(pair * stride));
-  m.pair_of[c.value] = m.pair_of[c2.value] = pair + 1;
 }
 
 }  // namespace salient::properties
