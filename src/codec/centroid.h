@@ -87,8 +87,18 @@ inline CentroidHint centroid_hint(const CentroidBox& b, const Box& box, int axis
 
 namespace centroid_detail {
 __extension__ using Wide = __int128;  // n × a coordinate passes 2^64 (GCC's and clang's type)
-inline Wide floor_div(Wide a, Wide b) { return a / b - ((a % b != 0) && ((a < 0) != (b < 0))); }
-inline Wide ceil_div(Wide a, Wide b) { return -floor_div(-a, b); }
+template <typename T>
+T floor_div(T a, T b) {
+  return a / b - ((a % b != 0) && ((a < 0) != (b < 0)));
+}
+template <typename T>
+T ceil_div(T a, T b) {
+  return -floor_div<T>(-a, b);
+}
+/// Below this many vertices n × a coordinate (at most 2 × 2^30 × 256 = 2^39, §6.1) stays below
+/// 2^61, and 64-bit arithmetic is exact: a 128-bit division is a library call (__divmodti4),
+/// which took 2.4% of a decode's instructions.
+inline constexpr uint32_t kNarrowCount = uint32_t{1} << 22;
 }  // namespace centroid_detail
 
 /// The interval of child k's centroid, on axis `a`, that the parent's interval `p` (n vertices)
@@ -97,10 +107,16 @@ inline Wide ceil_div(Wide a, Wide b) { return -floor_div(-a, b); }
 inline void derive_interval(const CentroidBox& p, const CentroidBox& o, uint32_t nk, uint32_t no, const Box& box, int a,
                             int64_t& lo, int64_t& hi) {
   using centroid_detail::Wide;
-  const Wide n = Wide{nk} + no;
   // Rounded outwards: the centroid is a rational, not a grid value.
-  const Wide l = centroid_detail::floor_div(n * p.lo[a] - Wide{no} * o.hi[a], nk);
-  const Wide h = centroid_detail::ceil_div(n * p.hi[a] - Wide{no} * o.lo[a], nk);
+  if (uint64_t{nk} + no < centroid_detail::kNarrowCount) {
+    const int64_t n = int64_t{nk} + no;
+    lo = std::max(centroid_detail::floor_div<int64_t>(n * p.lo[a] - int64_t{no} * o.hi[a], nk), first_point(box, a));
+    hi = std::min(centroid_detail::ceil_div<int64_t>(n * p.hi[a] - int64_t{no} * o.lo[a], nk), last_point(box, a));
+    return;
+  }
+  const Wide n = Wide{nk} + no;
+  const Wide l = centroid_detail::floor_div<Wide>(n * p.lo[a] - Wide{no} * o.hi[a], nk);
+  const Wide h = centroid_detail::ceil_div<Wide>(n * p.hi[a] - Wide{no} * o.lo[a], nk);
   lo = static_cast<int64_t>(std::max<Wide>(l, first_point(box, a)));
   hi = static_cast<int64_t>(std::min<Wide>(h, last_point(box, a)));
 }
