@@ -63,6 +63,7 @@ struct ComponentModels {
   std::array<std::array<uint64_t, kCrossChoices>, kRecordCountBuckets * kMovedBuckets> cross_record{};
 };
 
+/// What the neighbours say about one component of the event being coded.
 struct ComponentForecast {
   int64_t lo = 0, hi = 0;  // the first child's possible sums
   int shift = 0;           // the low bits of the residual left for later (sum_shift)
