@@ -139,7 +139,7 @@ void code_centroids(IO& io, CentroidModels& m, const StreamHeader& h, const comp
                     int cut_axis, complex::SplitDecisions& d) {
   if (!cx.has_centroids()) return;
   io.category(CostPart::kGeometry);
-  const CentroidBox& parent = cx.centroid(c);
+  const CentroidBox parent = cx.centroid(c);
   const int bits = h.params.centroid_bits;
   const CentroidBox sibling2 = box_range(d.box2);  // all child 1 knows of child 2 when it is coded
   for (int k = 1; k <= 2; ++k) {

@@ -60,8 +60,15 @@ bool code_event(Side side, IO& io, NodeId c) {
   if (const Check g = side.check_geometry(io); g != Check::kGo) return g == Check::kWait;
   const uint8_t history = unit ? p.history : kdtree::next_axis_history(p.history, cut.axis);
   if (n1 == 0 || n1 == n) {
-    if (!unit) kdtree::keep_child(p.box, cut, n1 == 0);  // (a unit cell always splits in two)
-    if (cx.has_centroids()) narrow_centroid(cx.centroid(c), p.box);  // §5.7
+    // (a unit cell always splits in two) The centroid is stored against the box: read it before.
+    if (cx.has_centroids()) {
+      CentroidBox centroid = cx.centroid(c);
+      if (!unit) kdtree::keep_child(p.box, cut, n1 == 0);
+      narrow_centroid(centroid, p.box);  // §5.7
+      cx.set_centroid(c, centroid);
+    } else if (!unit) {
+      kdtree::keep_child(p.box, cut, n1 == 0);
+    }
     p.history = history;
     side.order().done(cx, c);
     return true;

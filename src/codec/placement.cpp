@@ -67,25 +67,26 @@ std::vector<int64_t> place_nodes(const Complex& cx) {
   // in it, even without neighbours to pull it.
   const bool centroids = cx.has_centroids();
   if (movable.empty() && !(centroids && coarse)) return {};
-  std::vector<int64_t> p(3 * n);
-  for (size_t i = 0; i < n; ++i)
-    for (int a = 0; a < 3; ++a) {
-      if (!centroids) {
-        p[3 * i + a] = cx.cells()[i].box.center2(a) * kPlacementScale;
-        continue;
-      }
-      const CentroidBox& b = cx.centroid(NodeId(static_cast<uint32_t>(i)));
-      p[3 * i + a] = b.lo[a] + (b.hi[a] - b.lo[a]) / 2;
+  // Where each movable node may go: its centroid's interval, or the grid points of its cell
+  // (grid point g is at 2g + 1 in 2x units: a cell [lo, hi) holds 2 lo + 1 .. 2 hi − 1).
+  std::vector<int64_t> p(3 * n), lowest(3 * movable.size()), highest(3 * movable.size());
+  for (size_t i = 0; i < n; ++i) {
+    if (!centroids) {
+      for (int a = 0; a < 3; ++a) p[3 * i + a] = cx.cells()[i].box.center2(a) * kPlacementScale;
+      continue;
     }
-
-  // Grid point g is at 2g + 1 in 2x units: a cell [lo, hi) holds 2 lo + 1 .. 2 hi − 1; the
-  // centroid's interval lies within.
-  auto lowest = [&](uint32_t i, int a) {
-    return centroids ? cx.centroid(NodeId(i)).lo[a] : (2 * int64_t{cx.cells()[i].box.lo[a]} + 1) * kPlacementScale;
-  };
-  auto highest = [&](uint32_t i, int a) {
-    return centroids ? cx.centroid(NodeId(i)).hi[a] : (2 * int64_t{cx.cells()[i].box.hi[a]} - 1) * kPlacementScale;
-  };
+    const CentroidBox b = cx.centroid(NodeId(static_cast<uint32_t>(i)));
+    for (int a = 0; a < 3; ++a) p[3 * i + a] = b.lo[a] + (b.hi[a] - b.lo[a]) / 2;
+  }
+  for (size_t k = 0; k < movable.size(); ++k) {
+    const uint32_t i = movable[k];
+    const CentroidBox b = centroids ? cx.centroid(NodeId(i)) : CentroidBox{};
+    const Box& box = cx.cells()[i].box;
+    for (int a = 0; a < 3; ++a) {
+      lowest[3 * k + a] = centroids ? b.lo[a] : (2 * int64_t{box.lo[a]} + 1) * kPlacementScale;
+      highest[3 * k + a] = centroids ? b.hi[a] : (2 * int64_t{box.hi[a]} - 1) * kPlacementScale;
+    }
+  }
 
   std::vector<int64_t> next(3 * movable.size());
   for (int round = 0; round < kRounds; ++round) {
@@ -100,7 +101,7 @@ std::vector<int64_t> place_nodes(const Complex& cx) {
         for (int a = 0; a < 3; ++a) {
           const int64_t here = p[3 * i + a];
           const int64_t moved = here + floor_div((floor_div(sum[a], deg) - here) * num, den);
-          next[3 * k + a] = std::clamp(moved, lowest(i, a), highest(i, a));
+          next[3 * k + a] = std::clamp(moved, lowest[3 * k + a], highest[3 * k + a]);
         }
       }
       for (size_t k = 0; k < movable.size(); ++k)

@@ -19,6 +19,7 @@ namespace salient::codec {
 /// Fixed-point units of a placed coordinate: 2x grid units (kdtree::Box::center2) times
 /// kPlacementScale. Integers, so that every build (native, WASM) draws the same positions.
 inline constexpr int64_t kPlacementScale = 256;
+static_assert(kPlacementScale == complex::kCentroidScale, "centroid intervals are in placement units");
 
 /// Places every node of `cx`: three coordinates per node, in 2x grid units times
 /// kPlacementScale, each within the grid points of the node's box. Empty when every node is a

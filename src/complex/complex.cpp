@@ -13,6 +13,7 @@ void Complex::reset(const Box& root, uint32_t count, const std::vector<uint64_t>
   tris_.clear();
   sums_.clear();
   centroids_.clear();
+  wide_centroids_.clear();
   has_centroids_ = false;
   stride_ = root_sums.size();
   edges_ = 0;
@@ -30,7 +31,45 @@ void Complex::reset(const Box& root, uint32_t count, const std::vector<uint64_t>
 void Complex::enable_centroids(const CentroidBox& root) {
   has_centroids_ = true;
   centroids_.clear();
-  if (!cells_.empty()) centroids_.push_back(root);
+  wide_centroids_.clear();
+  if (cells_.empty()) return;
+  centroids_.emplace_back();
+  set_centroid(NodeId(0), root);
+}
+
+namespace {
+bool packs(const Box& box, uint32_t side) {
+  return box.size(0) < side && box.size(1) < side && box.size(2) < side;
+}
+}  // namespace
+
+CentroidBox Complex::centroid(NodeId id) const {
+  const Box& box = cells_[id.value].box;
+  if (!packs(box, kPackedSide)) return wide_centroids_.at(id.value);
+  const PackedCentroid& p = centroids_[id.value];
+  CentroidBox b;
+  for (int a = 0; a < 3; ++a) {
+    const int64_t corner = 2 * int64_t{box.lo[a]} * kCentroidScale;
+    b.lo[a] = corner + p.lo[a];
+    b.hi[a] = corner + p.hi[a];
+  }
+  return b;
+}
+
+void Complex::set_centroid(NodeId id, const CentroidBox& b) {
+  const Box& box = cells_[id.value].box;
+  if (!wide_centroids_.empty()) wide_centroids_.erase(id.value);
+  if (!packs(box, kPackedSide)) {
+    wide_centroids_[id.value] = b;
+    return;
+  }
+  // Within the box's points, [(2 lo + 1) × scale, (2 hi − 1) × scale]: below 2^32 from its corner.
+  PackedCentroid& p = centroids_[id.value];
+  for (int a = 0; a < 3; ++a) {
+    const int64_t corner = 2 * int64_t{box.lo[a]} * kCentroidScale;
+    p.lo[a] = static_cast<uint32_t>(b.lo[a] - corner);
+    p.hi[a] = static_cast<uint32_t>(b.hi[a] - corner);
+  }
 }
 
 void Complex::reserve(size_t nodes, size_t tris) {
@@ -64,8 +103,9 @@ NodeId Complex::apply_split(NodeId c, const SplitDecisions& d, uint8_t history) 
   cells_[c.value] = {d.box1, d.n1, history};
   cells_.push_back({d.box2, d.n2, history});
   if (has_centroids_) {
-    centroids_[c.value] = d.centroid1;
-    centroids_.push_back(d.centroid2);
+    centroids_.emplace_back();
+    set_centroid(c, d.centroid1);
+    set_centroid(c2, d.centroid2);
   }
   for (size_t k = 0; k < stride_; ++k) {
     sums_[c.value * stride_ + k] = d.sums1[k];

@@ -11,6 +11,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <unordered_map>
 #include <vector>
 
 #include "core/huge_page_allocator.h"
@@ -40,6 +41,8 @@ struct CentroidBox {
   std::array<int64_t, 3> lo{};
   std::array<int64_t, 3> hi{};
 };
+/// The units of a CentroidBox per 2x grid unit (codec::kPlacementScale).
+inline constexpr int64_t kCentroidScale = 256;
 
 struct Tri {
   std::array<NodeId, 3> v;
@@ -87,8 +90,9 @@ class Complex {
   /// after reset(), before any split.
   void enable_centroids(const CentroidBox& root);
   bool has_centroids() const { return has_centroids_; }
-  CentroidBox& centroid(NodeId id) { return centroids_[id.value]; }
-  const CentroidBox& centroid(NodeId id) const { return centroids_[id.value]; }
+  CentroidBox centroid(NodeId id) const;
+  /// Stores the interval against the node's box as it is now: set it again when the box changes.
+  void set_centroid(NodeId id, const CentroidBox& b);
 
   /// Reserves room for this many nodes and triangles: growing the big arrays by doubling
   /// touched every page again and again (page faults were 15% of a 1M-vertex decode).
@@ -168,7 +172,15 @@ class Complex {
   uint64_t edges_ = 0;
   size_t exact_sum_count_ = 0;
   BigVector<uint64_t> sums_;
-  BigVector<CentroidBox> centroids_;  // one per node when has_centroids_
+  // Centroid intervals as offsets from the corner of the node's box: 32 bits while every side
+  // of the box is below 2^23 grid points (24 bytes a node instead of 48, which issue 12's
+  // memory budget of 400 bytes a vertex needs); those of wider boxes in `wide_centroids_`.
+  struct PackedCentroid {
+    std::array<uint32_t, 3> lo{}, hi{};
+  };
+  static constexpr uint32_t kPackedSide = uint32_t{1} << 23;
+  BigVector<PackedCentroid> centroids_;  // one per node when has_centroids_
+  std::unordered_map<uint32_t, CentroidBox> wide_centroids_;
   bool has_centroids_ = false;
   size_t stride_ = 0;
   std::vector<NodeId> fans_;  // scratch of apply_split
