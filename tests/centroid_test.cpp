@@ -90,6 +90,14 @@ TEST(Centroid, IntervalsHoldTheInputCentroidsDataCutsOneBit) {
   expect_centroids_hold(make_sample(SampleKind::kPainted, 400), centroid_params(2, 1, SplitMode::kData));
 }
 
+// 28 bits per coordinate: the first cells span 2^23 grid points or more, and their intervals
+// are kept apart from the packed 32-bit offsets (complex.h).
+TEST(Centroid, IntervalsHoldWithWideBoxes) {
+  StreamParams p = centroid_params(4, 3);
+  p.position_bits = 28;
+  expect_centroids_hold(make_sample(SampleKind::kPainted, 400), p);
+}
+
 // Three bits per coordinate: many vertices share a grid point, cells are tiny (codec_test's
 // LowPrecisionMergesManyPointsIntoOneCell found a decoder failure here).
 TEST(Centroid, IntervalsHoldAtLowPrecision) {

@@ -68,16 +68,17 @@ struct CentroidHint {
   bool below = false, above = false, narrow = false;
   double offset = 0, share = 0.5;
 };
-inline CentroidHint centroid_hint(const CentroidBox& b, const Box& box, int axis, uint32_t position) {
+inline CentroidHint centroid_hint(std::array<int64_t, 2> interval, const Box& box, int axis, uint32_t position) {
   CentroidHint h;
+  const auto [lo, hi] = interval;
   const int64_t cut = 2 * int64_t{position} * kPlacementScale;
-  h.below = b.hi[axis] < cut;
-  h.above = b.lo[axis] > cut;
+  h.below = hi < cut;
+  h.above = lo > cut;
   const int64_t size = 2 * int64_t{box.size(axis)} * kPlacementScale;
-  const int64_t width = b.hi[axis] - b.lo[axis];
+  const int64_t width = hi - lo;
   h.narrow = 4 * width <= size;
   if (!h.narrow) return h;
-  const int64_t mid = b.lo[axis] + width / 2;
+  const int64_t mid = lo + width / 2;
   const double f = static_cast<double>(mid - 2 * int64_t{box.lo[axis]} * kPlacementScale) / static_cast<double>(size);
   const double t = static_cast<double>(position - box.lo[axis]) / static_cast<double>(box.size(axis));
   h.offset = f - t;

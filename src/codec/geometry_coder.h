@@ -127,7 +127,7 @@ uint32_t code_count(IO& io, GeometryModels& m, const Complex& cx, NodeId c, cons
   // Where the centroid interval (§5.7) lies: a single vertex on one side of the cut is known;
   // a narrow interval predicts the counts better than the neighbours do.
   CentroidHint hint;
-  if (cx.has_centroids()) hint = centroid_hint(cx.centroid(c), cx.cell(c).box, cut.axis, cut.position);
+  if (cx.has_centroids()) hint = centroid_hint(cx.centroid_on(c, cut.axis), cx.cell(c).box, cut.axis, cut.position);
   if (n == 1 && (hint.below || hint.above)) return hint.below ? 1 : 0;
   if (n == 1) {
     const int k = static_cast<int>(std::min<size_t>(p.nbrs.size(), 3));

@@ -37,39 +37,15 @@ void Complex::enable_centroids(const CentroidBox& root) {
   set_centroid(NodeId(0), root);
 }
 
-namespace {
-bool packs(const Box& box, uint32_t side) {
-  return box.size(0) < side && box.size(1) < side && box.size(2) < side;
-}
-}  // namespace
+CentroidBox Complex::wide_centroid(NodeId id) const { return wide_centroids_.at(id.value); }
 
-CentroidBox Complex::centroid(NodeId id) const {
-  const Box& box = cells_[id.value].box;
-  if (!packs(box, kPackedSide)) return wide_centroids_.at(id.value);
-  const PackedCentroid& p = centroids_[id.value];
-  CentroidBox b;
-  for (int a = 0; a < 3; ++a) {
-    const int64_t corner = 2 * int64_t{box.lo[a]} * kCentroidScale;
-    b.lo[a] = corner + p.lo[a];
-    b.hi[a] = corner + p.hi[a];
+bool Complex::set_wide_centroid(NodeId id, const CentroidBox& b) {
+  if (packs(cells_[id.value].box)) {
+    wide_centroids_.erase(id.value);
+    return false;
   }
-  return b;
-}
-
-void Complex::set_centroid(NodeId id, const CentroidBox& b) {
-  const Box& box = cells_[id.value].box;
-  if (!wide_centroids_.empty()) wide_centroids_.erase(id.value);
-  if (!packs(box, kPackedSide)) {
-    wide_centroids_[id.value] = b;
-    return;
-  }
-  // Within the box's points, [(2 lo + 1) × scale, (2 hi − 1) × scale]: below 2^32 from its corner.
-  PackedCentroid& p = centroids_[id.value];
-  for (int a = 0; a < 3; ++a) {
-    const int64_t corner = 2 * int64_t{box.lo[a]} * kCentroidScale;
-    p.lo[a] = static_cast<uint32_t>(b.lo[a] - corner);
-    p.hi[a] = static_cast<uint32_t>(b.hi[a] - corner);
-  }
+  wide_centroids_[id.value] = b;
+  return true;
 }
 
 void Complex::reserve(size_t nodes, size_t tris) {

@@ -90,9 +90,52 @@ class Complex {
   /// after reset(), before any split.
   void enable_centroids(const CentroidBox& root);
   bool has_centroids() const { return has_centroids_; }
-  CentroidBox centroid(NodeId id) const;
+  [[gnu::always_inline]] CentroidBox centroid(NodeId id) const {
+    const Box& box = cells_[id.value].box;
+    if (!packs(box)) [[unlikely]]
+      return wide_centroid(id);
+    const PackedCentroid& p = centroids_[id.value];
+    CentroidBox b;
+    for (int a = 0; a < 3; ++a) {
+      const int64_t corner = 2 * int64_t{box.lo[a]} * kCentroidScale;
+      b.lo[a] = corner + p.lo[a];
+      b.hi[a] = corner + p.hi[a];
+    }
+    return b;
+  }
+  /// The interval on axis `a` alone, {lo, hi}.
+  [[gnu::always_inline]] std::array<int64_t, 2> centroid_on(NodeId id, int a) const {
+    const Box& box = cells_[id.value].box;
+    if (!packs(box)) [[unlikely]] {
+      const CentroidBox b = wide_centroid(id);
+      return {b.lo[a], b.hi[a]};
+    }
+    const int64_t corner = 2 * int64_t{box.lo[a]} * kCentroidScale;
+    return {corner + centroids_[id.value].lo[a], corner + centroids_[id.value].hi[a]};
+  }
+  /// True when the node's interval is stored packed and no wide one is kept: then a change of
+  /// its box on one axis needs only that axis stored again (set_centroid_on).
+  bool centroid_packed(NodeId id) const { return wide_centroids_.empty() && packs(cells_[id.value].box); }
+  /// After the box changed on axis `a` only (centroid_packed before and after): stores that axis.
+  [[gnu::always_inline]] void set_centroid_on(NodeId id, int a, int64_t lo, int64_t hi) {
+    const int64_t corner = 2 * int64_t{cells_[id.value].box.lo[a]} * kCentroidScale;
+    centroids_[id.value].lo[a] = static_cast<uint32_t>(lo - corner);
+    centroids_[id.value].hi[a] = static_cast<uint32_t>(hi - corner);
+  }
   /// Stores the interval against the node's box as it is now: set it again when the box changes.
-  void set_centroid(NodeId id, const CentroidBox& b);
+  [[gnu::always_inline]] void set_centroid(NodeId id, const CentroidBox& b) {
+    const Box& box = cells_[id.value].box;
+    if (!packs(box) || !wide_centroids_.empty()) [[unlikely]] {
+      if (set_wide_centroid(id, b)) return;
+    }
+    // Within the box's points, [(2 lo + 1) × scale, (2 hi − 1) × scale]: below 2^32 from its corner.
+    PackedCentroid& p = centroids_[id.value];
+    for (int a = 0; a < 3; ++a) {
+      const int64_t corner = 2 * int64_t{box.lo[a]} * kCentroidScale;
+      p.lo[a] = static_cast<uint32_t>(b.lo[a] - corner);
+      p.hi[a] = static_cast<uint32_t>(b.hi[a] - corner);
+    }
+  }
 
   /// Reserves room for this many nodes and triangles: growing the big arrays by doubling
   /// touched every page again and again (page faults were 15% of a 1M-vertex decode).
@@ -179,6 +222,13 @@ class Complex {
     std::array<uint32_t, 3> lo{}, hi{};
   };
   static constexpr uint32_t kPackedSide = uint32_t{1} << 23;
+  CentroidBox wide_centroid(NodeId id) const;
+  /// Out of line, the rare case: keeps `b` in the side table if the box is wide (true), or
+  /// drops the node from it.
+  bool set_wide_centroid(NodeId id, const CentroidBox& b);
+  static bool packs(const Box& box) {
+    return box.size(0) < kPackedSide && box.size(1) < kPackedSide && box.size(2) < kPackedSide;
+  }
   BigVector<PackedCentroid> centroids_;  // one per node when has_centroids_
   std::unordered_map<uint32_t, CentroidBox> wide_centroids_;
   bool has_centroids_ = false;
