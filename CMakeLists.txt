@@ -42,6 +42,13 @@ add_compile_options(-ffp-contract=off -fno-fast-math)
 if(SALIENT_WASM)
   option(SALIENT_WASM_SIMD "WebAssembly decoder with -msimd128" OFF)
   add_compile_options(-fno-exceptions -fno-rtti)
+  # Post-MVP features every engine of 2021 on has (Chrome 75, Firefox 79, Safari 15, Node 16):
+  # bulk memory makes memset and memcpy one instruction each (without it, the decoder's
+  # zero-filled arrays took 9% of a 1M-vertex decode in a byte-loop memset); saturating
+  # float-to-int and sign extension are single instructions instead of checked sequences.
+  # Compile and link both: the link picks the matching libc.
+  add_compile_options(-mbulk-memory -mnontrapping-fptoint -msign-ext)
+  add_link_options(-mbulk-memory -mnontrapping-fptoint -msign-ext)
   if(SALIENT_WASM_SIMD)
     add_compile_options(-msimd128)
   endif()

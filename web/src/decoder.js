@@ -34,6 +34,10 @@ export class SalientError extends Error {
 // holds at most 4 GB, about 200 bytes per decoded vertex (docs/FORMAT.md limits are wider).
 const DEFAULT_LIMITS = { maxVertices: 2 ** 23, maxTriangles: 2 ** 24 };
 
+// Events a salient_feed call decodes at most: a few milliseconds of work, so that the call
+// overhead is nothing and the optimised code takes over early.
+const EVENTS_PER_CALL = 1 << 14;
+
 function cString(heap, at) {
   let end = at;
   while (heap[end] !== 0) ++end;
@@ -78,7 +82,10 @@ export class Decoder {
     const m = this._stage(bytes);
     let code;
     try {
-      code = m._salient_feed(this._h);
+      // In slices of events, so that V8 swaps its optimised code in after the first slices
+      // (web/wasm/salient_wasm.cpp, salient_feed).
+      code = m._salient_feed(this._h, EVENTS_PER_CALL);
+      while (code === 0 && m._salient_paused(this._h)) code = m._salient_feed(this._h, EVENTS_PER_CALL);
     } catch (e) {
       // The one failure that is not a Status: the WASM memory cannot grow (4 GB at most, or
       // what the browser grants). The instance is left as it is, and this decoder unusable.

@@ -36,6 +36,7 @@ struct Handle {
   salient::ProgressiveDecoder decoder;
   salient::Status status;
   std::vector<uint8_t> staging;  // the chunk JavaScript writes before salient_feed
+  uint64_t event_limit = 0;      // where the last salient_feed was to stop
   std::unique_ptr<salient::MeshSource> source;  // of `level`, kept for the attribute names
   Level level;
 };
@@ -122,10 +123,21 @@ uint8_t* salient_staging(Handle* h, uint32_t n) {
   h->staging.resize(n);
   return h->staging.data();
 }
-uint32_t salient_feed(Handle* h) {
+/// Feeds the staged bytes (none on a second call) and decodes at most `max_events` more events;
+/// salient_paused says whether it stopped there. JavaScript calls it again until not paused:
+/// V8 runs a WASM function in its baseline code until that call returns (it has no on-stack
+/// replacement for WASM), so one call decoding a whole stream ran the event loop unoptimised
+/// throughout, a seventh of the decode time.
+uint32_t salient_feed(Handle* h, double max_events) {
+  h->event_limit = h->decoder.events_decoded() + static_cast<uint64_t>(max_events);
+  h->decoder.set_event_limit(h->event_limit);
   salient::Status status = h->decoder.feed(h->staging);
+  h->staging.clear();
   if (!status) return fail(*h, std::move(status));
   return 0;
+}
+uint32_t salient_paused(const Handle* h) {
+  return !h->decoder.complete() && h->decoder.events_decoded() == h->event_limit;
 }
 
 /// Parses just the header of the staged bytes (read_header) into `fields`: vertex_count,
