@@ -101,6 +101,7 @@ console.log(`
 chromium WASM salient / native salient (wall): ${r(web.salientMs, nativeSalient.wall)} (target <= 1.5)
 node WASM salient / native salient (CPU):      ${r(nodeSalient.cpu, nativeSalient.cpu)}
 chromium WASM salient / draco3d (same page):   ${r(web.salientMs, web.dracoMs)} (target <= 1.5, floor 3)
+node draco3d / native draco CLI (CPU):         ${r(nodeDraco.cpu, nativeDraco.cpu)} (the CLI is no yardstick for draco3d)
 package: ${gzipped} bytes gzipped, WASM + JS (target <= 81920)
 streams: salient ${web.spmBytes} bytes, draco ${web.drcBytes} bytes; vertices decoded: salient ${web.salientVertices}, draco ${web.dracoVertices}
 load average while measuring: ${(await import('node:os')).loadavg().map((x) => x.toFixed(1)).join(' ')} on ${(await import('node:os')).cpus().length} cores`);

@@ -1,7 +1,8 @@
 // Decode speed in the browser (web/bench/bench.mjs opens this page): the whole .spm stream with
 // salient-decoder against the Draco file of the same mesh with draco3d's WebAssembly decoder,
-// in the same page and run, alternating, best of `runs`. Both times include the instance, the
-// decode and copying positions and indices out of the WASM memory.
+// in the same page and run, alternating, best of `runs`. Both times include the decode and
+// copying positions and indices out of the WASM memory; salient's also a fresh instance of its
+// module (decode() makes one per call: under 1% of the 1M-vertex decode), draco3d's made once.
 // ?spm=URL&drc=URL&runs=N; the result goes to window.benchResult.
 import draco3d from 'draco3d';
 import wasmUrl from 'draco3d/draco_decoder.wasm?url';
