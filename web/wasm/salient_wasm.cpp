@@ -25,7 +25,7 @@ using salient::ScalarType;
 // The level of detail last asked for, in the layouts JavaScript reads.
 struct Level {
   std::vector<float> positions;   // x y z per vertex
-  std::vector<uint32_t> indices;  // three per triangle
+  std::vector<salient::Triangle> triangles;  // three uint32 indices each, read as one array
   std::vector<std::vector<uint8_t>> attributes;  // values in the attribute's ScalarType
   std::vector<const salient::VertexAttribute*> sources;
 };
@@ -85,12 +85,12 @@ void build_level(Handle& h) {
     for (const salient::Position& p : part)
       for (double c : p) *out++ = static_cast<float>(c);
   }
-  level.indices.clear();
-  level.indices.reserve(3 * mesh.triangle_count());
-  std::vector<salient::Triangle> triangles(4096);
+  // Straight into the array JavaScript copies (a MeshSource may hand out fewer per call).
+  level.triangles.resize(mesh.triangle_count());
+  const std::span<salient::Triangle> all(level.triangles);
   size_t cursor = 0;
-  for (size_t got; (got = mesh.triangles(cursor, triangles)) > 0;)
-    for (size_t i = 0; i < got; ++i) level.indices.insert(level.indices.end(), triangles[i].begin(), triangles[i].end());
+  for (size_t filled = 0, got; filled < all.size(); filled += got)
+    if ((got = mesh.triangles(cursor, all.subspan(filled))) == 0) break;
   const std::vector<salient::VertexAttribute>& attributes = mesh.attributes();
   level.attributes.resize(attributes.size());
   level.sources.clear();
@@ -168,9 +168,13 @@ uint32_t salient_split_mode(const Handle* h) { return static_cast<uint32_t>(h->d
 /// Builds the current level of detail; the accessors below read it until the next call.
 void salient_build_level(Handle* h) { build_level(*h); }
 uint32_t salient_level_vertices(const Handle* h) { return static_cast<uint32_t>(h->level.positions.size() / 3); }
-uint32_t salient_level_triangles(const Handle* h) { return static_cast<uint32_t>(h->level.indices.size() / 3); }
+uint32_t salient_level_triangles(const Handle* h) { return static_cast<uint32_t>(h->level.triangles.size()); }
 const float* salient_level_positions(const Handle* h) { return h->level.positions.data(); }
-const uint32_t* salient_level_indices(const Handle* h) { return h->level.indices.data(); }
+// std::array has no padding, so the triangles are 3 × count uint32 values in a row.
+static_assert(sizeof(salient::Triangle) == 3 * sizeof(uint32_t));
+const uint32_t* salient_level_indices(const Handle* h) {
+  return reinterpret_cast<const uint32_t*>(h->level.triangles.data());
+}
 uint32_t salient_level_attribute_count(const Handle* h) { return static_cast<uint32_t>(h->level.sources.size()); }
 const char* salient_level_attribute_name(const Handle* h, uint32_t i) { return h->level.sources[i]->name.c_str(); }
 /// The attribute's ScalarType (include/salient/mesh.h order: int8 .. float64).
