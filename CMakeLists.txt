@@ -37,8 +37,9 @@ add_compile_options(-ffp-contract=off -fno-fast-math)
 # The WebAssembly decoder needs none of the packages below: the decoder target depends on none.
 # It builds without exceptions or RTTI (docs/style.md: the decoder path never throws).
 # SALIENT_WASM_SIMD lets the compiler use WebAssembly's 128-bit SIMD: off, as measured on a
-# 200k-vertex sphere in Node 20 it decoded in the same CPU time (1.04-1.08 s either way) and
-# added 7 KB to the gzipped package (82 KB against 75 KB; issue 11 asks for at most 80).
+# 200k-vertex sphere in Node 20 it decoded in the same CPU time (1.04-1.08 s either way), and
+# on the 1M-vertex sphere 15% slower (best of seven, alternating with the default build); the
+# package would be 78 KB gzipped against 73 KB (issue 11 asks for at most 80).
 if(SALIENT_WASM)
   option(SALIENT_WASM_SIMD "WebAssembly decoder with -msimd128" OFF)
   add_compile_options(-fno-exceptions -fno-rtti)
