@@ -44,8 +44,8 @@ if(SALIENT_WASM)
   option(SALIENT_WASM_SIMD "WebAssembly decoder with -msimd128" OFF)
   add_compile_options(-fno-exceptions -fno-rtti)
   # Post-MVP features every engine of 2021 on has (Chrome 75, Firefox 79, Safari 15, Node 16):
-  # bulk memory makes memset and memcpy one instruction each (without it, the decoder's
-  # zero-filled arrays took 9% of a 1M-vertex decode in a byte-loop memset); saturating
+  # bulk memory makes memset and memcpy one instruction each (without it, memset ran as a
+  # WASM loop, 9% of a 1M-vertex decode's profile, zero-filling the big arrays); saturating
   # float-to-int and sign extension are single instructions instead of checked sequences.
   # Compile and link both: the link picks the matching libc.
   add_compile_options(-mbulk-memory -mnontrapping-fptoint -msign-ext)

@@ -25,9 +25,9 @@ target_link_options(salient_wasm PRIVATE
   -sFILESYSTEM=0 -sALLOW_MEMORY_GROWTH=1 -sMAXIMUM_MEMORY=4GB
   # The package's size (issue 11: at most 80 KB gzipped). The sources are compiled at -O3
   # (Release); -Oz here only sets how binaryen rewrites the linked module and how the glue is
-  # minified: 10% smaller gzipped, and the same decode time in Node 20 (best of five, 1M-vertex
-  # sphere). emmalloc instead of dlmalloc: 4 KB less, same time (the decoder allocates its big
-  # arrays once, and few small blocks).
+  # minified: 9% smaller gzipped, and the same decode time in Node 20 (best of five, 1M-vertex
+  # sphere). emmalloc instead of dlmalloc: 2.7 KB less, same time (the decoder allocates its
+  # big arrays once, and few small blocks).
   -Oz -sMALLOC=emmalloc
   -sDISABLE_EXCEPTION_CATCHING=1
   "-sEXPORTED_FUNCTIONS=${SALIENT_WASM_EXPORT_LIST}"
