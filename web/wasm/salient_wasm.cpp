@@ -25,7 +25,7 @@ using salient::ScalarType;
 // The level of detail last asked for, in the layouts JavaScript reads.
 struct Level {
   std::vector<float> positions;   // x y z per vertex
-  std::vector<uint32_t> indices;  // three per triangle
+  std::vector<salient::Triangle> triangles;  // three uint32 indices each, read as one array
   std::vector<std::vector<uint8_t>> attributes;  // values in the attribute's ScalarType
   std::vector<const salient::VertexAttribute*> sources;
 };
@@ -36,6 +36,7 @@ struct Handle {
   salient::ProgressiveDecoder decoder;
   salient::Status status;
   std::vector<uint8_t> staging;  // the chunk JavaScript writes before salient_feed
+  uint64_t event_limit = 0;      // where the last salient_feed was to stop
   std::unique_ptr<salient::MeshSource> source;  // of `level`, kept for the attribute names
   Level level;
 };
@@ -84,12 +85,12 @@ void build_level(Handle& h) {
     for (const salient::Position& p : part)
       for (double c : p) *out++ = static_cast<float>(c);
   }
-  level.indices.clear();
-  level.indices.reserve(3 * mesh.triangle_count());
-  std::vector<salient::Triangle> triangles(4096);
+  // Straight into the array JavaScript copies (a MeshSource may hand out fewer per call).
+  level.triangles.resize(mesh.triangle_count());
+  const std::span<salient::Triangle> all(level.triangles);
   size_t cursor = 0;
-  for (size_t got; (got = mesh.triangles(cursor, triangles)) > 0;)
-    for (size_t i = 0; i < got; ++i) level.indices.insert(level.indices.end(), triangles[i].begin(), triangles[i].end());
+  for (size_t filled = 0, got; filled < all.size(); filled += got)
+    if ((got = mesh.triangles(cursor, all.subspan(filled))) == 0) break;
   const std::vector<salient::VertexAttribute>& attributes = mesh.attributes();
   level.attributes.resize(attributes.size());
   level.sources.clear();
@@ -122,10 +123,21 @@ uint8_t* salient_staging(Handle* h, uint32_t n) {
   h->staging.resize(n);
   return h->staging.data();
 }
-uint32_t salient_feed(Handle* h) {
+/// Feeds the staged bytes (none on a second call) and decodes at most `max_events` more events;
+/// salient_paused says whether it stopped there. JavaScript calls it again until not paused:
+/// V8 runs a WASM function in its baseline code until that call returns (it has no on-stack
+/// replacement for WASM), so one call decoding a whole stream ran the event loop unoptimised
+/// throughout, a seventh of the decode time.
+uint32_t salient_feed(Handle* h, double max_events) {
+  h->event_limit = h->decoder.events_decoded() + static_cast<uint64_t>(max_events);
+  h->decoder.set_event_limit(h->event_limit);
   salient::Status status = h->decoder.feed(h->staging);
+  h->staging.clear();
   if (!status) return fail(*h, std::move(status));
   return 0;
+}
+uint32_t salient_paused(const Handle* h) {
+  return !h->decoder.complete() && h->decoder.events_decoded() == h->event_limit;
 }
 
 /// Parses just the header of the staged bytes (read_header) into `fields`: vertex_count,
@@ -156,9 +168,13 @@ uint32_t salient_split_mode(const Handle* h) { return static_cast<uint32_t>(h->d
 /// Builds the current level of detail; the accessors below read it until the next call.
 void salient_build_level(Handle* h) { build_level(*h); }
 uint32_t salient_level_vertices(const Handle* h) { return static_cast<uint32_t>(h->level.positions.size() / 3); }
-uint32_t salient_level_triangles(const Handle* h) { return static_cast<uint32_t>(h->level.indices.size() / 3); }
+uint32_t salient_level_triangles(const Handle* h) { return static_cast<uint32_t>(h->level.triangles.size()); }
 const float* salient_level_positions(const Handle* h) { return h->level.positions.data(); }
-const uint32_t* salient_level_indices(const Handle* h) { return h->level.indices.data(); }
+// std::array has no padding, so the triangles are 3 × count uint32 values in a row.
+static_assert(sizeof(salient::Triangle) == 3 * sizeof(uint32_t));
+const uint32_t* salient_level_indices(const Handle* h) {
+  return reinterpret_cast<const uint32_t*>(h->level.triangles.data());
+}
 uint32_t salient_level_attribute_count(const Handle* h) { return static_cast<uint32_t>(h->level.sources.size()); }
 const char* salient_level_attribute_name(const Handle* h, uint32_t i) { return h->level.sources[i]->name.c_str(); }
 /// The attribute's ScalarType (include/salient/mesh.h order: int8 .. float64).
