@@ -90,8 +90,8 @@ TEST(Centroid, IntervalsHoldTheInputCentroidsDataCutsOneBit) {
   expect_centroids_hold(make_sample(SampleKind::kPainted, 400), centroid_params(2, 1, SplitMode::kData));
 }
 
-// 28 bits per coordinate: the first cells span 2^23 grid points or more, and their intervals
-// are kept apart from the packed 32-bit offsets (complex.h).
+// 28 bits per coordinate: the root spans more than 2^23 grid points, too many for the packed
+// 32-bit offsets, and the intervals are kept whole (complex.h).
 TEST(Centroid, IntervalsHoldWithWideBoxes) {
   StreamParams p = centroid_params(4, 3);
   p.position_bits = 28;

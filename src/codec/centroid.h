@@ -39,14 +39,6 @@ inline CentroidBox box_range(const Box& b) {
   return r;
 }
 
-/// A node's box shrank (a split with an empty child): its centroid is still among its points.
-inline void narrow_centroid(CentroidBox& c, const Box& b) {
-  for (int a = 0; a < 3; ++a) {
-    c.lo[a] = std::max(c.lo[a], first_point(b, a));
-    c.hi[a] = std::min(c.hi[a], last_point(b, a));
-  }
-}
-
 /// Contexts of the slot residual: the child (1, 2) by whether the axis is the cut's, and for
 /// the zero, sign and first bucket bins also by how many slots the interval allows (2, 3–4, 5+).
 /// The cut axis is apart: there the parent's centroid says little about a child's.

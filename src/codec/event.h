@@ -60,21 +60,16 @@ bool code_event(Side side, IO& io, NodeId c) {
   if (const Check g = side.check_geometry(io); g != Check::kGo) return g == Check::kWait;
   const uint8_t history = unit ? p.history : kdtree::next_axis_history(p.history, cut.axis);
   if (n1 == 0 || n1 == n) {
-    // (A unit cell always splits in two.) The centroid interval is narrowed to the box (§5.7);
-    // it is stored against the box, so it is read before the box changes, and only the cut's
-    // axis changes: a packed one is stored again on that axis alone.
+    // (A unit cell always splits in two.) The centroid interval is narrowed to the box (§5.7)
+    // on the cut's axis, the only one that changes; it is stored against the box, so it is read
+    // before the box changes.
     if (!cx.has_centroids()) {
       kdtree::keep_child(p.box, cut, n1 == 0);
-    } else if (cx.centroid_packed(c)) {
+    } else {
       const auto [lo, hi] = cx.centroid_on(c, cut.axis);
       kdtree::keep_child(p.box, cut, n1 == 0);
       cx.set_centroid_on(c, cut.axis, std::max(lo, first_point(p.box, cut.axis)),
                          std::min(hi, last_point(p.box, cut.axis)));
-    } else {
-      CentroidBox centroid = cx.centroid(c);
-      kdtree::keep_child(p.box, cut, n1 == 0);
-      narrow_centroid(centroid, p.box);
-      cx.set_centroid(c, centroid);
     }
     p.history = history;
     side.order().done(cx, c);

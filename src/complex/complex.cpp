@@ -14,7 +14,7 @@ void Complex::reset(const Box& root, uint32_t count, const std::vector<uint64_t>
   sums_.clear();
   centroids_.clear();
   wide_centroids_.clear();
-  has_centroids_ = false;
+  has_centroids_ = wide_ = false;
   stride_ = root_sums.size();
   edges_ = 0;
   // A centre coordinate in 2x units is lo + hi <= 2 * the root's extent (at most 2^31).
@@ -33,23 +33,18 @@ void Complex::enable_centroids(const CentroidBox& root) {
   centroids_.clear();
   wide_centroids_.clear();
   if (cells_.empty()) return;
-  centroids_.emplace_back();
+  const Box& box = cells_[0].box;
+  wide_ = box.size(0) > kPackedSide || box.size(1) > kPackedSide || box.size(2) > kPackedSide;
+  if (wide_) {
+    wide_centroids_.emplace_back();
+  } else {
+    centroids_.emplace_back();
+  }
   set_centroid(NodeId(0), root);
 }
 
-CentroidBox Complex::wide_centroid(NodeId id) const { return wide_centroids_.at(id.value); }
-
-bool Complex::set_wide_centroid(NodeId id, const CentroidBox& b) {
-  if (packs(cells_[id.value].box)) {
-    wide_centroids_.erase(id.value);
-    return false;
-  }
-  wide_centroids_[id.value] = b;
-  return true;
-}
-
 void Complex::reserve(size_t nodes, size_t tris) {
-  if (has_centroids_) centroids_.reserve(nodes);
+  if (has_centroids_) (wide_ ? wide_centroids_.reserve(nodes) : centroids_.reserve(nodes));
   nodes_.reserve(nodes);
   marks_.reserve(nodes);
   cells_.reserve(nodes);
@@ -79,7 +74,11 @@ NodeId Complex::apply_split(NodeId c, const SplitDecisions& d, uint8_t history) 
   cells_[c.value] = {d.box1, d.n1, history};
   cells_.push_back({d.box2, d.n2, history});
   if (has_centroids_) {
-    centroids_.emplace_back();
+    if (wide_) {
+      wide_centroids_.emplace_back();
+    } else {
+      centroids_.emplace_back();
+    }
     set_centroid(c, d.centroid1);
     set_centroid(c2, d.centroid2);
   }

@@ -11,7 +11,6 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
-#include <unordered_map>
 #include <vector>
 
 #include "core/huge_page_allocator.h"
@@ -91,9 +90,9 @@ class Complex {
   void enable_centroids(const CentroidBox& root);
   bool has_centroids() const { return has_centroids_; }
   [[gnu::always_inline]] CentroidBox centroid(NodeId id) const {
+    if (wide_) [[unlikely]]
+      return wide_centroids_[id.value];
     const Box& box = cells_[id.value].box;
-    if (!packs(box)) [[unlikely]]
-      return wide_centroid(id);
     const PackedCentroid& p = centroids_[id.value];
     CentroidBox b;
     for (int a = 0; a < 3; ++a) {
@@ -105,36 +104,26 @@ class Complex {
   }
   /// The interval on axis `a` alone, {lo, hi}.
   [[gnu::always_inline]] std::array<int64_t, 2> centroid_on(NodeId id, int a) const {
-    const Box& box = cells_[id.value].box;
-    if (!packs(box)) [[unlikely]] {
-      const CentroidBox b = wide_centroid(id);
-      return {b.lo[a], b.hi[a]};
-    }
-    const int64_t corner = 2 * int64_t{box.lo[a]} * kCentroidScale;
-    return {corner + centroids_[id.value].lo[a], corner + centroids_[id.value].hi[a]};
-  }
-  /// True when the node's interval is stored packed and no wide one is kept: then a change of
-  /// its box on one axis needs only that axis stored again (set_centroid_on).
-  bool centroid_packed(NodeId id) const { return wide_centroids_.empty() && packs(cells_[id.value].box); }
-  /// After the box changed on axis `a` only (centroid_packed before and after): stores that axis.
-  [[gnu::always_inline]] void set_centroid_on(NodeId id, int a, int64_t lo, int64_t hi) {
+    if (wide_) [[unlikely]]
+      return {wide_centroids_[id.value].lo[a], wide_centroids_[id.value].hi[a]};
     const int64_t corner = 2 * int64_t{cells_[id.value].box.lo[a]} * kCentroidScale;
-    centroids_[id.value].lo[a] = static_cast<uint32_t>(lo - corner);
-    centroids_[id.value].hi[a] = static_cast<uint32_t>(hi - corner);
+    return {corner + centroids_[id.value].lo[a], corner + centroids_[id.value].hi[a]};
   }
   /// Stores the interval against the node's box as it is now: set it again when the box changes.
   [[gnu::always_inline]] void set_centroid(NodeId id, const CentroidBox& b) {
-    const Box& box = cells_[id.value].box;
-    if (!packs(box) || !wide_centroids_.empty()) [[unlikely]] {
-      if (set_wide_centroid(id, b)) return;
+    for (int a = 0; a < 3; ++a) set_centroid_on(id, a, b.lo[a], b.hi[a]);
+  }
+  /// The same for axis `a` alone: after a change of the box on that axis only.
+  [[gnu::always_inline]] void set_centroid_on(NodeId id, int a, int64_t lo, int64_t hi) {
+    if (wide_) [[unlikely]] {
+      wide_centroids_[id.value].lo[a] = lo;
+      wide_centroids_[id.value].hi[a] = hi;
+      return;
     }
     // Within the box's points, [(2 lo + 1) × scale, (2 hi − 1) × scale]: below 2^32 from its corner.
-    PackedCentroid& p = centroids_[id.value];
-    for (int a = 0; a < 3; ++a) {
-      const int64_t corner = 2 * int64_t{box.lo[a]} * kCentroidScale;
-      p.lo[a] = static_cast<uint32_t>(b.lo[a] - corner);
-      p.hi[a] = static_cast<uint32_t>(b.hi[a] - corner);
-    }
+    const int64_t corner = 2 * int64_t{cells_[id.value].box.lo[a]} * kCentroidScale;
+    centroids_[id.value].lo[a] = static_cast<uint32_t>(lo - corner);
+    centroids_[id.value].hi[a] = static_cast<uint32_t>(hi - corner);
   }
 
   /// Reserves room for this many nodes and triangles: growing the big arrays by doubling
@@ -215,22 +204,16 @@ class Complex {
   uint64_t edges_ = 0;
   size_t exact_sum_count_ = 0;
   BigVector<uint64_t> sums_;
-  // Centroid intervals as offsets from the corner of the node's box: 32 bits while every side
-  // of the box is below 2^23 grid points (24 bytes a node instead of 48, which issue 12's
-  // memory budget of 400 bytes a vertex needs); those of wider boxes in `wide_centroids_`.
+  // Centroid intervals as offsets from the corner of the node's box: 32 bits while the root's
+  // side is at most 2^23 grid points (24 bytes a node instead of 48, which issue 12's memory
+  // budget of 400 bytes a vertex needs); finer grids keep them whole in `wide_centroids_`.
   struct PackedCentroid {
     std::array<uint32_t, 3> lo{}, hi{};
   };
   static constexpr uint32_t kPackedSide = uint32_t{1} << 23;
-  CentroidBox wide_centroid(NodeId id) const;
-  /// Out of line, the rare case: keeps `b` in the side table if the box is wide (true), or
-  /// drops the node from it.
-  bool set_wide_centroid(NodeId id, const CentroidBox& b);
-  static bool packs(const Box& box) {
-    return box.size(0) < kPackedSide && box.size(1) < kPackedSide && box.size(2) < kPackedSide;
-  }
-  BigVector<PackedCentroid> centroids_;  // one per node when has_centroids_
-  std::unordered_map<uint32_t, CentroidBox> wide_centroids_;
+  BigVector<PackedCentroid> centroids_;  // one per node when has_centroids_ and not wide_
+  BigVector<CentroidBox> wide_centroids_;  // one per node when wide_
+  bool wide_ = false;
   bool has_centroids_ = false;
   size_t stride_ = 0;
   std::vector<NodeId> fans_;  // scratch of apply_split
