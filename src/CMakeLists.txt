@@ -21,6 +21,14 @@ add_library(salient_decoder
   properties/normal.cpp
   properties/scalar.cpp
 )
+# In the WebAssembly package (issue 11: at most 80 KB gzipped) the parts a decode runs once,
+# or once per level drawn, are compiled for size: the header, statuses, parameters, the mesh
+# model and the properties' dequantization. The event loop keeps -O3.
+if(SALIENT_WASM)
+  set_source_files_properties(core/status.cpp mesh/mesh.cpp bitstream/header.cpp core/params.cpp
+    properties/property_types.cpp properties/color.cpp properties/normal.cpp properties/scalar.cpp
+    PROPERTIES COMPILE_OPTIONS -Oz)
+endif()
 target_include_directories(salient_decoder
   PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${PROJECT_SOURCE_DIR}/src)
