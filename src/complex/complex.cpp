@@ -35,11 +35,7 @@ void Complex::enable_centroids(const CentroidBox& root) {
   if (cells_.empty()) return;
   const Box& box = cells_[0].box;
   wide_ = box.size(0) > kPackedSide || box.size(1) > kPackedSide || box.size(2) > kPackedSide;
-  if (wide_) {
-    wide_centroids_.emplace_back();
-  } else {
-    centroids_.emplace_back();
-  }
+  append_centroid();
   set_centroid(NodeId(0), root);
 }
 
@@ -74,11 +70,7 @@ NodeId Complex::apply_split(NodeId c, const SplitDecisions& d, uint8_t history) 
   cells_[c.value] = {d.box1, d.n1, history};
   cells_.push_back({d.box2, d.n2, history});
   if (has_centroids_) {
-    if (wide_) {
-      wide_centroids_.emplace_back();
-    } else {
-      centroids_.emplace_back();
-    }
+    append_centroid();
     set_centroid(c, d.centroid1);
     set_centroid(c2, d.centroid2);
   }

@@ -214,6 +214,13 @@ class Complex {
   BigVector<PackedCentroid> centroids_;  // one per node when has_centroids_ and not wide_
   BigVector<CentroidBox> wide_centroids_;  // one per node when wide_
   bool wide_ = false;
+  void append_centroid() {
+    if (wide_) {
+      wide_centroids_.emplace_back();
+    } else {
+      centroids_.emplace_back();
+    }
+  }
   bool has_centroids_ = false;
   size_t stride_ = 0;
   std::vector<NodeId> fans_;  // scratch of apply_split
