@@ -53,6 +53,8 @@ printf '\003# vtk DataFile Version 3.0\nt\nASCII\nDATASET POLYDATA\nPOINTS 4 flo
 
 targets=("$@")
 [ ${#targets[@]} -gt 0 ] || targets=("${FUZZERS[@]}")
+# The targets run side by side (CI's time limit): each for FUZZ_SECONDS of wall time.
+pids=()
 for t in "${targets[@]}"; do
   corpus=$OUT/$t/corpus
   mkdir -p "$corpus"
@@ -61,7 +63,17 @@ for t in "${targets[@]}"; do
   [ "$t" = read_fuzzer ] || [ "$t" = encode_fuzzer ] && seeds=$SEEDS/read
   echo "fuzz: $t for ${FUZZ_SECONDS:-120} s" >&2
   "$BUILD/fuzz/$t" "$corpus" "$seeds" -max_total_time="${FUZZ_SECONDS:-120}" -max_len=65536 -rss_limit_mb=2048 \
-    -timeout=10 -artifact_prefix="$OUT/$t/" -print_final_stats=1 2>"$OUT/$t.log" ||
-    { echo "fuzz: $t found a problem; see $OUT/$t.log and $OUT/$t/crash-*" >&2; exit 1; }
-  tail -n 12 "$OUT/$t.log" >&2
+    -timeout=10 -artifact_prefix="$OUT/$t/" -print_final_stats=1 2>"$OUT/$t.log" &
+  pids+=($!)
 done
+failed=0
+for i in "${!targets[@]}"; do
+  t=${targets[$i]}
+  if wait "${pids[$i]}"; then
+    tail -n 12 "$OUT/$t.log" >&2
+  else
+    echo "fuzz: $t found a problem; see $OUT/$t.log and $OUT/$t/crash-*" >&2
+    failed=1
+  fi
+done
+exit "$failed"

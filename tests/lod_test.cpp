@@ -182,4 +182,49 @@ TEST(DataOrder, CurvatureSteersItByTheBendOfTheDecodedSurface) {
 }
 
 }  // namespace
+// docs/FORMAT.md §6.2: a coarse record with both orientations is drawn once, the way its
+// neighbours run.
+TEST(CleanLevels, APairIsDrawnTheWayItsNeighboursRun) {
+  auto draw = [](Triangle pair, std::vector<Triangle> one_sided) {
+    return codec::one_sided_pairs(std::span<const Triangle>(&pair, 1), [&](auto&& visit) {
+      for (const Triangle& t : one_sided) visit(t);
+    })[0];
+  };
+  // Neighbours across 0-1 and 1-2 that run 1 -> 0 and 2 -> 1 agree with the cycle 0 -> 1 -> 2.
+  EXPECT_EQ(draw({2, 1, 0}, {{1, 0, 3}, {2, 1, 4}}), (Triangle{0, 1, 2}));
+  // Two of three neighbours run 0 -> 1 and 1 -> 2 themselves: the pair is drawn 0 -> 2 -> 1.
+  EXPECT_EQ(draw({0, 1, 2}, {{0, 1, 3}, {1, 2, 4}, {0, 2, 5}}), (Triangle{0, 2, 1}));
+  // Without neighbours, either way it is given: the smallest index first, then the smaller.
+  EXPECT_EQ(draw({2, 0, 1}, {}), (Triangle{0, 1, 2}));
+  EXPECT_EQ(draw({2, 1, 0}, {{5, 6, 7}}), (Triangle{0, 1, 2}));
+}
+
+size_t opposite_pairs(const Mesh& m) {
+  std::vector<Triangle> faces;
+  for (Triangle t : m.triangles) {
+    std::rotate(t.begin(), std::min_element(t.begin(), t.end()), t.end());
+    faces.push_back(t);
+  }
+  std::sort(faces.begin(), faces.end());
+  size_t n = 0;
+  for (const Triangle& t : faces)
+    n += t[1] < t[2] && std::binary_search(faces.begin(), faces.end(), Triangle{t[0], t[2], t[1]});
+  return n;
+}
+
+TEST(CleanLevels, NoCoarseFaceIsDrawnInBothOrientations) {
+  // The painted sample is oriented and has no face twice: every pair in a level is a collapse.
+  const Mesh painted = make_sample(SampleKind::kPainted, 20000);
+  size_t coarse_both = 0;
+  for (uint64_t events : {300u, 1000u, 3000u, 8000u, 20000u}) {
+    Level level(painted, testing::bits_params(12), events);
+    const complex::Complex& cx = level.kd.complex();
+    for (const complex::Tri& t : cx.tris()) coarse_both += t.orient == complex::kBoth && codec::coarse_pair(cx, t.v);
+    const Mesh decoded = codec::lod_mesh(cx, level.kd.header());
+    EXPECT_EQ(opposite_pairs(decoded), 0u) << "after " << events << " events";
+    EXPECT_EQ(opposite_pairs(level.kd.image_mesh()), 0u) << "after " << events << " events";
+  }
+  EXPECT_GT(coarse_both, 0u) << "no level has a record with both orientations: the test checks nothing";
+}
+
 }  // namespace salient

@@ -13,7 +13,22 @@ size_t images(uint8_t orient) { return (orient & kSame ? 1 : 0) + (orient & kFli
 
 LodSource::LodSource(const Complex& cx, const StreamHeader& header)
     : cx_(cx), header_(header), placed_(place_nodes(cx)) {
-  for (const Tri& t : cx.tris()) triangles_ += images(t.orient);
+  const BigVector<Tri>& tris = cx.tris();
+  std::vector<Triangle> pairs;
+  for (size_t i = 0; i < tris.size(); ++i) {
+    triangles_ += images(tris[i].orient);
+    if (tris[i].orient == kBoth && coarse_pair(cx, tris[i].v)) {
+      pair_records_.push_back(i);
+      pairs.push_back({tris[i].v[0].value, tris[i].v[1].value, tris[i].v[2].value});
+    }
+  }
+  triangles_ -= pairs.size();
+  if (!pairs.empty())
+    pair_drawn_ = one_sided_pairs(pairs, [&](auto&& visit) {
+      for (const Tri& t : tris)
+        if (t.orient == kSame) visit({t.v[0].value, t.v[1].value, t.v[2].value});
+        else if (t.orient == kFlipped) visit({t.v[0].value, t.v[2].value, t.v[1].value});
+    });
   // Each vertex carries its cell's averages: the count-weighted means of the input values.
   size_t k = 0;
   for (const PropertyDescriptor& p : header.properties) {
@@ -46,6 +61,14 @@ size_t LodSource::triangles(size_t& cursor, std::span<Triangle> out) const {
   size_t n = 0;
   for (; cursor < tris.size(); ++cursor) {
     const Tri& t = tris[cursor];
+    if (t.orient == kBoth && !pair_records_.empty()) {
+      const auto it = std::lower_bound(pair_records_.begin(), pair_records_.end(), cursor);
+      if (it != pair_records_.end() && *it == cursor) {
+        if (n + 1 > out.size()) break;
+        out[n++] = pair_drawn_[it - pair_records_.begin()];
+        continue;
+      }
+    }
     if (n + images(t.orient) > out.size()) break;
     const uint32_t a = t.v[0].value, b = t.v[1].value, c = t.v[2].value;
     if (t.orient & kSame) out[n++] = {a, b, c};
