@@ -98,6 +98,8 @@ Status run_encode(const EncodeArgs& args) {
   params.data_share = args.data_share;
   params.centroid_threshold = args.centroid_threshold;
   params.centroid_bits = args.centroid_bits;
+  params.order_gain = args.order_gain;
+  params.order_step = args.order_step;
   SALIENT_RETURN_IF_ERROR(parse_property_params(args, params.properties));
   SALIENT_RETURN_IF_ERROR(params.validate());
 
@@ -377,6 +379,8 @@ Status run_rd(const RdArgs& args) {
   options.params.data_share = args.data_share;
   options.params.centroid_threshold = args.centroid_threshold;
   options.params.centroid_bits = args.centroid_bits;
+  options.params.order_gain = args.order_gain;
+  options.params.order_step = args.order_step;
   Expected<std::vector<DriveTerm>> drive = parse_drive(args.drive);
   if (!drive) return drive.status();
   options.encoder.drive = std::move(*drive);

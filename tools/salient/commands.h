@@ -52,6 +52,8 @@ struct EncodeArgs {
   uint32_t data_share = StreamParams{}.data_share;                   // --data-share
   uint32_t centroid_threshold = StreamParams{}.centroid_threshold;   // --centroid-threshold
   int centroid_bits = StreamParams{}.centroid_bits;                  // --centroid-bits
+  int order_gain = StreamParams{}.order_gain;                        // --order-gain
+  int order_step = StreamParams{}.order_step;                        // --order-step
   double threshold = EncoderOptions{}.saliency_threshold;            // --threshold
   bool quiet = false;             // only errors on stderr, nothing on stdout
   bool json = false;              // summary as one JSON object
@@ -122,6 +124,8 @@ struct RdArgs {
   uint32_t data_share = StreamParams{}.data_share;   // --data-share
   uint32_t centroid_threshold = StreamParams{}.centroid_threshold;  // --centroid-threshold
   int centroid_bits = StreamParams{}.centroid_bits;  // --centroid-bits
+  int order_gain = StreamParams{}.order_gain;        // --order-gain
+  int order_step = StreamParams{}.order_step;        // --order-step
   double threshold = EncoderOptions{}.saliency_threshold;  // --threshold
   uint64_t samples = EvalOptions().samples;          // --samples: area samples per surface
   bool no_draco = false;                             // --no-draco: skip draco_encoder

@@ -110,6 +110,12 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   encode->add_option("--centroid-bits", enc.centroid_bits, "Bits per axis of a coded centroid, relative to its cell (1..8)")
       ->capture_default_str();
+  encode->add_option("--order-gain", enc.order_gain,
+                     "With the data order: the most size buckets a contrasting cell moves ahead (1..32; FORMAT §3.1)")
+      ->capture_default_str();
+  encode->add_option("--order-step", enc.order_step,
+                     "With the data order: the contrast, in 256ths of a component's range, worth one bucket (1..255)")
+      ->capture_default_str();
   encode->add_option("--threshold", enc.threshold,
                      "With --split data: saliency below which the middle cut is kept (1 = ΔE 1, 1 degree, 1% of a range)")
       ->capture_default_str();
@@ -242,6 +248,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   rd->add_option("--centroid-bits", rda.centroid_bits, "Bits per axis of a coded centroid (1..8), as for encode")
       ->capture_default_str();
+  rd->add_option("--order-gain", rda.order_gain, "As for encode")->capture_default_str();
+  rd->add_option("--order-step", rda.order_step, "As for encode")->capture_default_str();
   rd->add_option("--threshold", rda.threshold, "With --split data: saliency below which the middle cut is kept")
       ->capture_default_str();
   rd->add_option("--samples", rda.samples, "Points sampled by area on each surface, per level")
