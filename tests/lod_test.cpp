@@ -2,6 +2,7 @@
 // data-driven refinement order.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "codec/kd_encoder.h"
@@ -186,7 +187,7 @@ TEST(DataOrder, CurvatureSteersItByTheBendOfTheDecodedSurface) {
 // neighbours run.
 TEST(CleanLevels, APairIsDrawnTheWayItsNeighboursRun) {
   auto draw = [](Triangle pair, std::vector<Triangle> one_sided) {
-    return codec::one_sided_pairs(std::span<const Triangle>(&pair, 1), [&](auto&& visit) {
+    return codec::one_sided_pairs(std::span<const Triangle>(&pair, 1), 8, [&](auto&& visit) {
       for (const Triangle& t : one_sided) visit(t);
     })[0];
   };

@@ -437,7 +437,7 @@ Mesh KdEncoder::image_mesh() const {
     if (!pair) kept.push_back(t);
     else if (t[1] < t[2]) pairs.push_back(t);
   }
-  const std::vector<Triangle> drawn = one_sided_pairs(pairs, [&](auto&& visit) {
+  const std::vector<Triangle> drawn = one_sided_pairs(pairs, cx_.node_count(), [&](auto&& visit) {
     for (const Triangle& t : faces)
       if (!has(opposite(t))) visit(t);
   });

@@ -1,5 +1,7 @@
 #include "codec/lod_mesh.h"
 
+#include <algorithm>
+
 #include "codec/placement.h"
 #include "properties/property.h"
 
@@ -24,7 +26,7 @@ LodSource::LodSource(const Complex& cx, const StreamHeader& header)
   }
   triangles_ -= pairs.size();
   if (!pairs.empty())
-    pair_drawn_ = one_sided_pairs(pairs, [&](auto&& visit) {
+    pair_drawn_ = one_sided_pairs(pairs, cx.node_count(), [&](auto&& visit) {
       for (const Tri& t : tris)
         if (t.orient == kSame) visit({t.v[0].value, t.v[1].value, t.v[2].value});
         else if (t.orient == kFlipped) visit({t.v[0].value, t.v[2].value, t.v[1].value});

@@ -1,8 +1,8 @@
 // The mesh of the current level of detail, from a complex (shared by decoder and encoder tests).
 #pragma once
 
-#include <algorithm>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "complex/complex.h"
@@ -46,12 +46,13 @@ class LodSource final : public MeshSource {
 /// Coarse levels draw a triangle that carries both orientations once (docs/FORMAT.md §6.2): a
 /// cell that swallowed a thin part of the surface leaves two coincident faces of opposite
 /// winding, which render as a dark, flickering patch. `pairs` are such cycles (either
-/// orientation); `for_each_one_sided(visit)` calls `visit(t)` for every triangle drawn in one
+/// orientation) among nodes below `node_count`; `for_each_one_sided(visit)` calls `visit(t)` for every triangle drawn in one
 /// orientation only. Returns per pair the orientation whose edges agree with more of those
 /// triangles' edges (a neighbour across an edge runs it the other way); a tie keeps the cycle
 /// (a, b, c) with a the smallest index and b < c. Decoder and encoder (image_mesh) both call it.
 template <class ForEachOneSided>
-std::vector<Triangle> one_sided_pairs(std::span<const Triangle> pairs, ForEachOneSided&& for_each_one_sided);
+std::vector<Triangle> one_sided_pairs(std::span<const Triangle> pairs, size_t node_count,
+                                      ForEachOneSided&& for_each_one_sided);
 
 /// Whether a record whose corners are `v` is drawn once when it carries both orientations: true
 /// unless every corner is a grid point, where both are faces of the input itself (lossless).
@@ -68,36 +69,37 @@ inline double world_coordinate(const StreamHeader& h, int axis, double center2) 
   return h.origin[axis] + 0.5 * center2 * step;
 }
 
+/// The cycle of `t` that starts at its smallest index, in either direction: (a, b, c), b < c.
+inline Triangle canonical_pair(Triangle t) {
+  while (t[0] > t[1] || t[0] > t[2]) t = {t[1], t[2], t[0]};
+  if (t[1] > t[2]) std::swap(t[1], t[2]);
+  return t;
+}
+
 template <class ForEachOneSided>
-std::vector<Triangle> one_sided_pairs(std::span<const Triangle> pairs, ForEachOneSided&& for_each_one_sided) {
-  // Canonical cycles, and their edges keyed by (low, high) with +1 where the cycle runs low -> high.
-  struct Edge {
-    uint64_t key;
-    uint32_t pair;
-    int8_t sign;
-    bool operator<(const Edge& o) const { return key < o.key; }
-  };
-  auto key = [](uint32_t u, uint32_t v) { return u < v ? (uint64_t{u} << 32 | v) : (uint64_t{v} << 32 | u); };
-  std::vector<Triangle> drawn(pairs.begin(), pairs.end());
-  std::vector<Edge> edges;
-  edges.reserve(3 * drawn.size());
-  for (uint32_t i = 0; i < drawn.size(); ++i) {
-    Triangle& t = drawn[i];
-    std::rotate(t.begin(), std::min_element(t.begin(), t.end()), t.end());
-    if (t[1] > t[2]) std::swap(t[1], t[2]);
-    for (int e = 0; e < 3; ++e) {
-      const uint32_t u = t[e], v = t[(e + 1) % 3];
-      edges.push_back({key(u, v), i, static_cast<int8_t>(u < v ? 1 : -1)});
-    }
-  }
-  std::sort(edges.begin(), edges.end());
+std::vector<Triangle> one_sided_pairs(std::span<const Triangle> pairs, size_t node_count,
+                                      ForEachOneSided&& for_each_one_sided) {
+  // The pairs at each node (a counting sort: pairs_at[first[u]] .. pairs_at[first[u + 1]] - 1),
+  // so a triangle's edge finds the pairs that share it. Plain loops rather than a sorted edge
+  // index or a hash map: this is cold code, and the WebAssembly package is counted in bytes.
+  std::vector<Triangle> drawn(pairs.size());
+  for (size_t i = 0; i < pairs.size(); ++i) drawn[i] = canonical_pair(pairs[i]);
+  std::vector<uint32_t> first(node_count + 1, 0), fill(node_count, 0), pairs_at(3 * drawn.size());
+  for (const Triangle& t : drawn)
+    for (uint32_t u : t) ++first[u + 1];
+  for (size_t u = 0; u < node_count; ++u) fill[u] = first[u + 1] += first[u];
+  for (uint32_t i = 0; i < drawn.size(); ++i)
+    for (uint32_t u : drawn[i]) pairs_at[--fill[u]] = i;
   std::vector<int64_t> votes(drawn.size(), 0);
   for_each_one_sided([&](const Triangle& t) {
     for (int e = 0; e < 3; ++e) {
       const uint32_t u = t[e], v = t[(e + 1) % 3];
-      const int8_t sign = u < v ? 1 : -1;
-      auto [lo, hi] = std::equal_range(edges.begin(), edges.end(), Edge{key(u, v), 0, 0});
-      for (auto it = lo; it != hi; ++it) votes[it->pair] += it->sign == sign ? -1 : 1;
+      for (uint32_t k = first[u]; k < first[u + 1]; ++k) {
+        const Triangle& f = drawn[pairs_at[k]];
+        const int j = f[0] == u ? 0 : (f[1] == u ? 1 : 2);
+        if (f[(j + 1) % 3] == v) --votes[pairs_at[k]];  // runs u -> v as t does: disagrees
+        if (f[(j + 2) % 3] == v) ++votes[pairs_at[k]];  // runs v -> u: a consistent neighbour
+      }
     }
   });
   for (size_t i = 0; i < drawn.size(); ++i)
