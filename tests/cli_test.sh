@@ -191,6 +191,16 @@ run bad_drive encode "$WORK/painted.ply" -o "$WORK/out/bad_drive.spm" --split da
 expect "--drive curvature=0 is an invalid argument, exit 2 (got $rc)" test "$rc" -eq 2
 expect "--drive curvature=0: no output file" out_is_empty
 
+# ---- the data order's gain and step reach the header; out of range is an invalid argument
+run encode_order encode "$WORK/painted.ply" -o "$WORK/order.spm" --split data --order-gain 12 --order-step 8
+expect "encode --order-gain 12 --order-step 8 exits 0 (got $rc)" test "$rc" -eq 0
+run info_order info "$WORK/order.spm"
+expect "info shows order_gain 12" grep -Eq '^order_gain +12$' "$WORK/info_order.out"
+expect "info shows order_step 8" grep -Eq '^order_step +8$' "$WORK/info_order.out"
+run bad_gain encode "$WORK/painted.ply" -o "$WORK/out/bad_gain.spm" --split data --order-gain 0
+expect "--order-gain 0 is an invalid argument, exit 2 (got $rc)" test "$rc" -eq 2
+expect "--order-gain 0: no output file" out_is_empty
+
 # ---- convert --drop-unreferenced: only the vertices no face uses go
 printf 'OFF\n5 1 0\n0 0 0\n1 0 0\n9 9 9\n0 1 0\n8 8 8\n3 0 1 3\n' >"$WORK/loose.off"
 run convert_keep convert "$WORK/loose.off" -o "$WORK/loose_kept.ply"
