@@ -213,6 +213,14 @@ expect "convert --drop-unreferenced keeps 3 of 5 vertices ($(ply_vertices "$WORK
 expect "convert --drop-unreferenced says what it dropped" grep -q '2 unreferenced vertices dropped' "$WORK/convert_drop.err"
 run convert_drop_roundtrip encode "$WORK/loose_dropped.ply" -o "$WORK/loose.spm" --qp 8
 expect "the dropped mesh encodes (got $rc)" test "$rc" -eq 0
+printf 'COFF\n5 1 0\n0 0 0 9 9 9\n1 0 0 9 9 9\n9 9 9 255 0 0\n0 1 0 9 9 9\n8 8 8 255 0 0\n3 0 1 3\n' >"$WORK/loose.coff"
+run encode_loose encode "$WORK/loose.coff" -o "$WORK/loose_colours.spm" --qp 8
+expect "encode of a coloured mesh with unused vertices exits 0 (got $rc)" test "$rc" -eq 0
+expect "encode says 2 of its 5 vertices feed the coarse means unused" \
+  grep -q '2 of 5 vertices are used by no face.*--drop-unreferenced' "$WORK/encode_loose.err"
+run encode_loose_q encode "$WORK/loose.coff" -o "$WORK/loose_colours_q.spm" --qp 8 -q
+expect "encode -q says nothing of them" test ! -s "$WORK/encode_loose_q.err"
+expect "without them no such note" test "$(grep -c 'used by no face' "$WORK/convert_drop_roundtrip.err")" -eq 0
 
 # ---- rd: argument errors leave no folder; a small sweep writes its table and pictures
 run rd_bad_rate rd "$WORK/painted.ply" -o "$WORK/out/rd" --rates 1,x --no-draco

@@ -111,6 +111,12 @@ Status run_encode(const EncodeArgs& args) {
   if (!args.quiet) {
     if (!skipped->empty()) note("left out of the stream: " + join(*skipped));
     if (args.draco_level) note(fmt::format("-cl {} has no effect: salient has one compression level", *args.draco_level));
+    // Their values enter every coarse level's cell means (colored_airplane's 1,617 pure red ones
+    // turn its coarse colours purple, docs/RESULTS.md §4): say so, and how to drop them.
+    if (const size_t loose = mesh->triangles.empty() ? 0 : unreferenced_count(*mesh); loose > 0 && !mesh->attributes.empty())
+      note(fmt::format("{} of {} vertices are used by no face: they are coded, and their values enter the coarse "
+                       "levels' means (salient convert --drop-unreferenced removes them)",
+                       loose, mesh->vertex_count()));
   }
 
   EncoderOptions options;

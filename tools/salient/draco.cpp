@@ -33,11 +33,23 @@ void make_draco_compatible(Mesh& mesh) {
   mesh.attributes = std::move(kept);
 }
 
+namespace {
+std::vector<uint32_t> referenced(const Mesh& mesh) {  // 1 for a vertex some face uses, else 0
+  std::vector<uint32_t> marks(mesh.vertex_count(), 0);
+  for (const Triangle& t : mesh.triangles)
+    for (uint32_t v : t) marks[v] = 1;
+  return marks;
+}
+}  // namespace
+
+size_t unreferenced_count(const Mesh& mesh) {
+  const std::vector<uint32_t> marks = referenced(mesh);
+  return static_cast<size_t>(std::count(marks.begin(), marks.end(), 0u));
+}
+
 size_t drop_unreferenced(Mesh& mesh) {
   const size_t n = mesh.vertex_count();
-  std::vector<uint32_t> remap(n, 0);
-  for (const Triangle& t : mesh.triangles)
-    for (uint32_t v : t) remap[v] = 1;
+  std::vector<uint32_t> remap = referenced(mesh);
   uint32_t kept = 0;
   for (size_t v = 0; v < n; ++v) {
     if (!remap[v]) continue;
