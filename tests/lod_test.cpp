@@ -182,7 +182,6 @@ TEST(DataOrder, CurvatureSteersItByTheBendOfTheDecodedSurface) {
   testing::expect_prefixes_valid(field, params, 211, options);
 }
 
-}  // namespace
 // docs/FORMAT.md §6.2: a coarse record with both orientations is drawn once, the way its
 // neighbours run.
 TEST(CleanLevels, APairIsDrawnTheWayItsNeighboursRun) {
@@ -228,4 +227,5 @@ TEST(CleanLevels, NoCoarseFaceIsDrawnInBothOrientations) {
   EXPECT_GT(coarse_both, 0u) << "no level has a record with both orientations: the test checks nothing";
 }
 
+}  // namespace
 }  // namespace salient

@@ -429,17 +429,17 @@ Mesh KdEncoder::image_mesh() const {
   std::sort(faces.begin(), faces.end());
   faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
   // A coarse face present in both orientations is drawn once, as the decoder draws it (§6.2).
-  auto opposite = [](const Triangle& t) { return Triangle{t[0], t[2], t[1]}; };
-  auto has = [&](const Triangle& t) { return std::binary_search(faces.begin(), faces.end(), t); };
+  std::vector<uint8_t> two_sided(faces.size());
   std::vector<Triangle> pairs, kept;
-  for (const Triangle& t : faces) {
-    const bool pair = has(opposite(t)) && coarse_pair(cx_, {NodeId(t[0]), NodeId(t[1]), NodeId(t[2])});
-    if (!pair) kept.push_back(t);
+  for (size_t i = 0; i < faces.size(); ++i) {
+    const Triangle& t = faces[i];
+    two_sided[i] = std::binary_search(faces.begin(), faces.end(), Triangle{t[0], t[2], t[1]});
+    if (!two_sided[i] || !coarse_pair(cx_, {NodeId(t[0]), NodeId(t[1]), NodeId(t[2])})) kept.push_back(t);
     else if (t[1] < t[2]) pairs.push_back(t);
   }
   const std::vector<Triangle> drawn = one_sided_pairs(pairs, cx_.node_count(), [&](auto&& visit) {
-    for (const Triangle& t : faces)
-      if (!has(opposite(t))) visit(t);
+    for (size_t i = 0; i < faces.size(); ++i)
+      if (!two_sided[i]) visit(faces[i]);
   });
   kept.insert(kept.end(), drawn.begin(), drawn.end());
   std::sort(kept.begin(), kept.end());

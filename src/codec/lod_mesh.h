@@ -46,10 +46,11 @@ class LodSource final : public MeshSource {
 /// Coarse levels draw a triangle that carries both orientations once (docs/FORMAT.md §6.2): a
 /// cell that swallowed a thin part of the surface leaves two coincident faces of opposite
 /// winding, which render as a dark, flickering patch. `pairs` are such cycles (either
-/// orientation) among nodes below `node_count`; `for_each_one_sided(visit)` calls `visit(t)` for every triangle drawn in one
-/// orientation only. Returns per pair the orientation whose edges agree with more of those
-/// triangles' edges (a neighbour across an edge runs it the other way); a tie keeps the cycle
-/// (a, b, c) with a the smallest index and b < c. Decoder and encoder (image_mesh) both call it.
+/// orientation) among nodes below `node_count`; `for_each_one_sided(visit)` calls `visit(t)`
+/// for every triangle drawn in one orientation only. Returns per pair the orientation whose
+/// edges agree with more of those triangles' edges (a neighbour across an edge runs it the
+/// other way); a tie keeps the cycle (a, b, c) with a the smallest index and b < c. Decoder and
+/// encoder (image_mesh) both call it.
 template <class ForEachOneSided>
 std::vector<Triangle> one_sided_pairs(std::span<const Triangle> pairs, size_t node_count,
                                       ForEachOneSided&& for_each_one_sided);
