@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <span>
 
 #include "bitstream/header.h"
 #include "complex/complex.h"
@@ -173,17 +174,20 @@ Status ProgressiveDecoder::State::run() {
   dec.set_undo_log(final_data ? nullptr : &undo);
   DecodeIO io{dec};
   while (!complete && events < event_limit) {
-    const codec::NodeId c = order.peek();
-    if (!c.valid()) {
+    // The events to come: the first is this one (peek()), those 3, 6 and 12 places on are
+    // prefetched (queued ids are always valid).
+    const std::span<const codec::NodeId> coming = order.coming();
+    if (coming.empty()) {
       if (cx.tri_count() != header.triangle_count)
         return fail_corrupt("stream gives " + std::to_string(cx.tri_count()) + " triangles, header says " +
                             std::to_string(header.triangle_count));
       complete = true;
       break;
     }
-    if (const codec::NodeId a = order.ahead(12); a.valid()) cx.prefetch_node(a);
-    if (const codec::NodeId a = order.ahead(6); a.valid()) cx.prefetch_neighbour_list(a);
-    if (const codec::NodeId a = order.ahead(3); a.valid()) cx.prefetch_neighbour_cells(a);
+    const codec::NodeId c = coming[0];
+    if (coming.size() > 12) cx.prefetch_node(coming[12]);
+    if (coming.size() > 6) cx.prefetch_neighbour_list(coming[6]);
+    if (coming.size() > 3) cx.prefetch_neighbour_cells(coming[3]);
     if (final_data) {
       if (!decode_event(c, io)) return error;
       if (dec.overrun()) return fail_corrupt("stream ends inside an event");

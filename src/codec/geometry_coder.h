@@ -78,9 +78,15 @@ inline double neighbour_offset(const Complex& cx, NodeId c, const kdtree::Cut& c
   return offset / half;
 }
 
-/// The deviation bucketed at {1/4, 1/2, 1, 2, 4}, from the variance (6 values).
+/// The deviation bucketed at {1/4, 1/2, 1, 2, 4}, from the variance (6 values): the number of
+/// the edges 2^-4, 2^-2, 1, 2^2, 2^4 that are <= s2. The edges are powers of two, so s2 >= 2^k
+/// exactly when s2's binary exponent is at least k, and the bucket is read off the exponent
+/// bits: the same values as the five comparisons, in a third of the instructions (this runs at
+/// every event). s2 is a clamped variance, finite and >= +0 (no sign bit); zero and subnormals
+/// have exponent bits 0, below every edge.
 inline int spread_bucket(double s2) {
-  return (s2 >= 0.0625) + (s2 >= 0.25) + (s2 >= 1.0) + (s2 >= 4.0) + (s2 >= 16.0);
+  const int e = static_cast<int>(bit_cast<uint64_t>(s2) >> 52) - 1023;
+  return std::clamp((e + 6) >> 1, 0, 5);
 }
 
 /// Where the neighbours of a multi-vertex cell lie from the cut, by |offset| at

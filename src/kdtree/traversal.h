@@ -12,6 +12,7 @@
 
 #include <bit>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "complex/complex.h"
@@ -61,6 +62,15 @@ class Traversal {
     push(cx, first);
     if (second.valid()) push(cx, second);
     if (pos_ == buckets_[top_].size()) next_bucket();
+  }
+
+  /// The front bucket's nodes from the front on, the next events in order (empty when peek()
+  /// is invalid): one look for the decoder's three prefetch distances, where ahead() looked
+  /// the bucket up for each.
+  std::span<const complex::NodeId> coming() const {
+    if (top_ < 0) return {};
+    const std::vector<complex::NodeId>& q = buckets_[top_];
+    return std::span<const complex::NodeId>(q).subspan(pos_);
   }
 
   /// The node `k` places after the front in its bucket, or invalid.
