@@ -52,8 +52,10 @@ inline double neighbour_offset(const Complex& cx, NodeId c, const kdtree::Cut& c
       isum += v;
       isum2 += v * v;
     }
-    sum = static_cast<double>(isum);
-    sum2 = static_cast<double>(isum2);
+    // Below 2^53, so converted as signed integers: the same doubles, without the unsigned
+    // conversion's test of the top bit.
+    sum = static_cast<double>(static_cast<int64_t>(isum));
+    sum2 = static_cast<double>(static_cast<int64_t>(isum2));
   } else {
     for (NodeId x : p.nbrs) {
       const auto v = static_cast<double>(cx.cell(x).box.center2(cut.axis));

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 
 namespace salient::entropy {
@@ -23,10 +24,23 @@ struct BitModel {
   uint8_t uses = 0;  // bits coded while young (codec::code_with_parent); fills padding
 
   void update(int bit) {
+    // Per count: the slow rate's shift, the fast rate's (the slow one's, at most 4), and the
+    // next count (capped at 15), from one table: every bit decoded runs this.
+    struct Step {
+      uint8_t slow, fast, next;
+    };
     static constexpr std::array<uint8_t, 16> kShift = {2, 3, 3, 4, 4, 4, 5, 5, 5, 5, 5, 6, 6, 6, 6, 7};
-    const int slow_shift = kShift[count];
-    if (count < kShift.size() - 1) ++count;
-    const int fast_shift = slow_shift < 4 ? slow_shift : 4;
+    static constexpr std::array<Step, 16> kSteps = [] {
+      std::array<Step, 16> t{};
+      for (size_t i = 0; i < t.size(); ++i)
+        t[i] = {kShift[i], static_cast<uint8_t>(kShift[i] < 4 ? kShift[i] : 4),
+                static_cast<uint8_t>(i + 1 < t.size() ? i + 1 : i)};
+      return t;
+    }();
+    const Step step = kSteps[count];
+    count = step.next;
+    const int slow_shift = step.slow;
+    const int fast_shift = step.fast;
     if (bit) {
       fast -= fast >> fast_shift;
       slow -= slow >> slow_shift;
