@@ -61,16 +61,11 @@ bool code_event(Side side, IO& io, NodeId c) {
   const uint8_t history = unit ? p.history : kdtree::next_axis_history(p.history, cut.axis);
   if (n1 == 0 || n1 == n) {
     // (A unit cell always splits in two.) The centroid interval is narrowed to the box (§5.7)
-    // on the cut's axis, the only one that changes; it is stored against the box, so it is read
-    // before the box changes.
-    if (!cx.has_centroids()) {
-      kdtree::keep_child(p.box, cut, n1 == 0);
-    } else {
-      const auto [lo, hi] = cx.centroid_on(c, cut.axis);
-      kdtree::keep_child(p.box, cut, n1 == 0);
-      cx.set_centroid_on(c, cut.axis, std::max(lo, first_point(p.box, cut.axis)),
-                         std::min(hi, last_point(p.box, cut.axis)));
-    }
+    // on the cut's axis, the only one that changes; it is stored against the box's corner, so
+    // the corner before the cut goes with it.
+    const uint32_t old_lo = p.box.lo[cut.axis];
+    kdtree::keep_child(p.box, cut, n1 == 0);
+    if (cx.has_centroids()) cx.keep_centroid_in_box(c, cut.axis, old_lo);
     p.history = history;
     side.order().done(cx, c);
     return true;

@@ -126,6 +126,28 @@ class Complex {
     centroids_[id.value].hi[a] = static_cast<uint32_t>(hi - corner);
   }
 
+  /// After a cut on axis `a` that keeps one child of node `id` (its box already shrunk; `old_lo`
+  /// the box's lower bound on `a` before): narrows the interval on `a` to the new box's grid
+  /// points, exactly as set_centroid_on(id, a, max(lo, first point), min(hi, last point)) from
+  /// centroid_on() before the cut, but on the stored offsets: against the new corner the first
+  /// point is at one scale unit and the last at 2 size - 1, and the old offsets move by the
+  /// corner's shift. Most events keep one child, and this spares the conversions both ways.
+  [[gnu::always_inline]] void keep_centroid_in_box(NodeId id, int a, uint32_t old_lo) {
+    const Box& box = cells_[id.value].box;
+    if (wide_) [[unlikely]] {
+      CentroidBox& w = wide_centroids_[id.value];
+      w.lo[a] = std::max(w.lo[a], (2 * int64_t{box.lo[a]} + 1) * kCentroidScale);
+      w.hi[a] = std::min(w.hi[a], (2 * int64_t{box.hi[a]} - 1) * kCentroidScale);
+      return;
+    }
+    PackedCentroid& p = centroids_[id.value];
+    const int64_t shift = 2 * int64_t{box.lo[a] - old_lo} * kCentroidScale;
+    const int64_t lo = std::max(int64_t{p.lo[a]} - shift, kCentroidScale);
+    const int64_t hi = std::min(int64_t{p.hi[a]} - shift, (2 * int64_t{box.size(a)} - 1) * kCentroidScale);
+    p.lo[a] = static_cast<uint32_t>(lo);
+    p.hi[a] = static_cast<uint32_t>(hi);
+  }
+
   /// Reserves room for this many nodes and triangles: growing the big arrays by doubling
   /// touched every page again and again (page faults were 15% of a 1M-vertex decode).
   void reserve(size_t nodes, size_t tris);
@@ -173,6 +195,8 @@ class Complex {
   /// over the triangle array): those are fetched for such cells alone, a tenth of the events.
   void prefetch_neighbour_cells(NodeId c) const {
     const Node& n = nodes_[c.value];
+    // Unrolled: this loop runs at every event, over every neighbour (-0.6% instructions).
+#pragma GCC unroll 2
     for (NodeId x : n.nbrs) __builtin_prefetch(&cells_[x.value]);
     if (cells_[c.value].count < 2) return;
     for (TriId t : n.tris) __builtin_prefetch(&tris_[t.value]);

@@ -121,6 +121,18 @@ inline int64_t clamp_round(double x, int64_t lo, int64_t hi) {
   return i;
 }
 
+/// std::round(x) (halves away from zero) without the library call, which ran at every split of
+/// a stream with properties. Below 2^52 in magnitude the fraction x - trunc(x) is exact; from
+/// 2^52 on every double is an integer already, and infinities and NaN stay as they are. (A
+/// result of -0.0 comes out as +0.0; callers compare it with 0, where the two are equal.)
+inline double round_half_away(double x) {
+  if (!(std::fabs(x) < 4503599627370496.0)) return x;  // 2^52
+  auto i = static_cast<int64_t>(x);
+  const double frac = x - static_cast<double>(i);
+  i += (frac >= 0.5) - (frac <= -0.5);
+  return static_cast<double>(i);
+}
+
 /// v / 2 rounded away from zero.
 inline int64_t half(int64_t v) { return v >= 0 ? (v + 1) / 2 : -((1 - v) / 2); }
 
@@ -273,7 +285,7 @@ inline void forecast_first_sums(PropertyModels& m, const complex::Complex& cx, c
           delta = g0 * sep[0] + g1 * sep[1] + g2 * sep[2];
         }
         const double mean1 = f.parent_mean + static_cast<double>(d.n2) / pn * delta;
-        const double want = std::round(mean1 * d.n1);
+        const double want = detail::round_half_away(mean1 * d.n1);
         v = want <= 0 ? 0 : (want >= 1.8e19 ? UINT64_MAX : static_cast<uint64_t>(want));
       }
       v = std::clamp(v, lo, std::max(lo, hi));
