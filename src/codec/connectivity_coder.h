@@ -125,8 +125,9 @@ T* scratch_of(std::vector<T>& v, size_t n) {
 inline constexpr size_t kSearchMax = 16;
 
 /// The last places of xy[0] and xy[1] among the k <= kSearchMax entries of `list` (~0 where
-/// absent), without branches: where a match falls is unpredictable. With SSE2 a list of up to
-/// kInlineEntries (whose storage always holds that many) is compared four entries at a time.
+/// absent), without branches: where a match falls is unpredictable. With SSE2 the list is
+/// compared four entries at a time: one of up to kInlineEntries as the whole inline storage
+/// (which always holds that many), a longer one in loads that stay within its entries.
 inline void last_places(const NodeId* list, size_t k, const std::array<NodeId, 2>& xy, uint32_t& a, uint32_t& b) {
 #if defined(__SSE2__)
   static_assert(kInlineEntries == 8 && sizeof(NodeId) == 4);
@@ -145,6 +146,22 @@ inline void last_places(const NodeId* list, size_t k, const std::array<NodeId, 2
     b = place(xy[1]);
     return;
   }
+  // Longer lists (up to kSearchMax, on the heap) four entries at a time, the last four from
+  // k - 4 so that no load passes the list's end; an entry seen twice sets the same bit.
+  // (Half the splits of the 1M-vertex sphere have more than 8 neighbours.)
+  const __m128i wa = _mm_set1_epi32(static_cast<int>(xy[0].value));
+  const __m128i wb = _mm_set1_epi32(static_cast<int>(xy[1].value));
+  unsigned ma = 0, mb = 0;
+  auto scan = [&](size_t from) {
+    const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(list + from));
+    ma |= static_cast<unsigned>(_mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(v, wa)))) << from;
+    mb |= static_cast<unsigned>(_mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(v, wb)))) << from;
+  };
+  for (size_t from = 0; from + 4 <= k; from += 4) scan(from);
+  if (k % 4 != 0) scan(k - 4);
+  a = ma == 0 ? ~uint32_t{0} : static_cast<uint32_t>(31 - std::countl_zero(ma));
+  b = mb == 0 ? ~uint32_t{0} : static_cast<uint32_t>(31 - std::countl_zero(mb));
+  return;
 #endif
   for (uint32_t j = 0; j < k; ++j) {
     a = list[j] == xy[0] ? j : a;

@@ -239,16 +239,22 @@ inline void forecast_first_sums(PropertyModels& m, const complex::Complex& cx, c
     count2 += state == 2;
     const double cnt = cx.cell(id).count;
     const uint64_t* sx = cx.sums(id);
+    // The three arrays do not overlap: said with __restrict, each store to one no longer
+    // makes the compiler reload the accumulators of the others (the same operations, in the
+    // same order).
+    ComponentForecast* __restrict forecast = m.forecast.data();
+    double* __restrict dev = m.dev.data() + x * stride;
+    double* __restrict grad_b = m.grad_b.data();
     for (size_t k = 0; k < stride; ++k) {
-      ComponentForecast& f = m.forecast[k];
+      ComponentForecast& f = forecast[k];
       const double dv = real(sx[k]) / cnt - f.parent_mean;
-      m.dev[x * stride + k] = dv;
+      dev[k] = dv;
       f.dev_sum += dv;
       f.dev_sum2 += dv * dv;
       if (state == 1) f.side1 += dv;
       if (state == 2) f.side2 += dv;
       if (fit)
-        for (int i = 0; i < 3; ++i) m.grad_b[3 * k + i] += dx[i] * dv;
+        for (int i = 0; i < 3; ++i) grad_b[3 * k + i] += dx[i] * dv;
     }
   }
   const double reg = 1e-3 * (a[0][0] + a[1][1] + a[2][2]) + 1e-9;
