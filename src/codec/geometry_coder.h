@@ -47,6 +47,9 @@ inline double neighbour_offset(const Complex& cx, NodeId c, const kdtree::Cut& c
     // The same sums in integers (exact, see exact_sum_count): no conversion per neighbour, and
     // the additions' chain is not the floating-point latency that held up every event.
     uint64_t isum = 0, isum2 = 0;
+    // Unrolled by two: this loop runs at nearly every event (-0.8% of a sphere decode's
+    // instructions, callgrind).
+#pragma GCC unroll 2
     for (NodeId x : p.nbrs) {
       const auto v = static_cast<uint64_t>(cx.cell(x).box.center2(cut.axis));
       isum += v;
