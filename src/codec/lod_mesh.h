@@ -80,22 +80,24 @@ inline Triangle canonical_pair(Triangle t) {
 template <class ForEachOneSided>
 std::vector<Triangle> one_sided_pairs(std::span<const Triangle> pairs, size_t node_count,
                                       ForEachOneSided&& for_each_one_sided) {
-  // The pairs at each node (a counting sort: pairs_at[first[u]] .. pairs_at[first[u + 1]] - 1),
-  // so a triangle's edge finds the pairs that share it. Plain loops rather than a sorted edge
-  // index or a hash map: this is cold code, and the WebAssembly package is counted in bytes.
+  // The pairs at each node, by a counting sort (node u's are pairs_at[start[u]] up to
+  // pairs_at[start[u + 1] - 1]), so a triangle's edge finds the pairs that share it. Plain loops
+  // rather than a sorted edge index or a hash map: this is cold code, and the WebAssembly
+  // package is counted in bytes.
   std::vector<Triangle> drawn(pairs.size());
   for (size_t i = 0; i < pairs.size(); ++i) drawn[i] = canonical_pair(pairs[i]);
-  std::vector<uint32_t> first(node_count + 1, 0), fill(node_count, 0), pairs_at(3 * drawn.size());
+  std::vector<uint32_t> start(node_count + 1, 0), pairs_at(3 * drawn.size());
   for (const Triangle& t : drawn)
-    for (uint32_t u : t) ++first[u + 1];
-  for (size_t u = 0; u < node_count; ++u) fill[u] = first[u + 1] += first[u];
+    for (uint32_t u : t) ++start[u];
+  uint32_t total = 0;
+  for (uint32_t& s : start) s = total += s;  // one past u's last slot
   for (uint32_t i = 0; i < drawn.size(); ++i)
-    for (uint32_t u : drawn[i]) pairs_at[--fill[u]] = i;
+    for (uint32_t u : drawn[i]) pairs_at[--start[u]] = i;  // down to u's first slot
   std::vector<int64_t> votes(drawn.size(), 0);
   for_each_one_sided([&](const Triangle& t) {
     for (int e = 0; e < 3; ++e) {
       const uint32_t u = t[e], v = t[(e + 1) % 3];
-      for (uint32_t k = first[u]; k < first[u + 1]; ++k) {
+      for (uint32_t k = start[u]; k < start[u + 1]; ++k) {
         const Triangle& f = drawn[pairs_at[k]];
         const int j = f[0] == u ? 0 : (f[1] == u ? 1 : 2);
         if (f[(j + 1) % 3] == v) --votes[pairs_at[k]];  // runs u -> v as t does: disagrees

@@ -65,19 +65,11 @@ class Traversal {
   }
 
   /// The front bucket's nodes from the front on, the next events in order (empty when peek()
-  /// is invalid): one look for the decoder's three prefetch distances, where ahead() looked
-  /// the bucket up for each.
+  /// is invalid): one look for the decoder's three prefetch distances.
   std::span<const complex::NodeId> coming() const {
     if (top_ < 0) return {};
     const std::vector<complex::NodeId>& q = buckets_[top_];
     return std::span<const complex::NodeId>(q).subspan(pos_);
-  }
-
-  /// The node `k` places after the front in its bucket, or invalid.
-  complex::NodeId ahead(size_t k) const {
-    if (top_ < 0) return {};
-    const std::vector<complex::NodeId>& q = buckets_[top_];
-    return pos_ + k < q.size() ? q[pos_ + k] : complex::NodeId();
   }
 
   /// How far the walk is, for progress reports: the bucket being split (falls towards 0).
