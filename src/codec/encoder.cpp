@@ -418,7 +418,12 @@ void KdEncoder::derive_truth(NodeId c, NodeId c2, uint32_t begin, uint32_t end) 
 }
 
 Mesh KdEncoder::image_mesh() const {
-  Mesh m = lod_mesh(cx_, header_);  // for its vertices: the triangles are recomputed below
+  // The level's vertices as the decoder draws them; the triangles are the input's, below.
+  LodSource source(cx_, header_);
+  Mesh m;
+  m.positions.resize(source.vertex_count());
+  source.positions(0, m.positions);
+  m.attributes = source.take_attributes();
   std::vector<std::array<uint32_t, 3>> faces;
   for (const Triangle& f : tris_) {
     std::array<uint32_t, 3> t = {vnode_[f[0]].value, vnode_[f[1]].value, vnode_[f[2]].value};
