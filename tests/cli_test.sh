@@ -216,8 +216,12 @@ expect "the dropped mesh encodes (got $rc)" test "$rc" -eq 0
 printf 'COFF\n5 1 0\n0 0 0 9 9 9\n1 0 0 9 9 9\n9 9 9 255 0 0\n0 1 0 9 9 9\n8 8 8 255 0 0\n3 0 1 3\n' >"$WORK/loose.coff"
 run encode_loose encode "$WORK/loose.coff" -o "$WORK/loose_colours.spm" --qp 8
 expect "encode of a coloured mesh with unused vertices exits 0 (got $rc)" test "$rc" -eq 0
-expect "encode says 2 of its 5 vertices feed the coarse means unused" \
-  grep -q '2 of 5 vertices are used by no face.*--drop-unreferenced' "$WORK/encode_loose.err"
+expect "encode says 2 of its 5 vertices go to a tree of their own" \
+  grep -q '2 of 5 vertices are used by no face: coded after the surface' "$WORK/encode_loose.err"
+run info_loose info --json "$WORK/loose_colours.spm"
+expect "info gives the stream's isolated_count, 2" grep -q '"isolated_count": *2' "$WORK/info_loose.out"
+run decode_loose decode "$WORK/loose_colours.spm" -o "$WORK/loose_full.ply"
+expect "the whole stream gives all 5 vertices back" test "$(ply_vertices "$WORK/loose_full.ply")" = 5
 run encode_loose_q encode "$WORK/loose.coff" -o "$WORK/loose_colours_q.spm" --qp 8 -q
 expect "encode -q says nothing of them" test ! -s "$WORK/encode_loose_q.err"
 expect "without them no such note" test "$(grep -c 'used by no face' "$WORK/convert_drop_roundtrip.err")" -eq 0

@@ -94,7 +94,8 @@ inline void expect_prefixes_valid(const Mesh& input, const StreamParams& params,
   uint64_t last_events = 0;
   const Expected<StreamHeader> h = read_header(enc->bytes);
   ASSERT_TRUE(h);
-  for (size_t len = h->header_bytes; len <= enc->bytes.size(); len += stride) {
+  // Every `stride` bytes, and the whole stream last.
+  for (size_t len = h->header_bytes;; len = std::min(len + stride, enc->bytes.size())) {
     DecodeOptions opt;
     opt.max_bytes = len;
     Expected<DecodeResult> dec = decode(enc->bytes, opt);
@@ -107,6 +108,7 @@ inline void expect_prefixes_valid(const Mesh& input, const StreamParams& params,
     last_events = dec->events;
     expect_matches_reconstruction(input, params, options, dec->mesh, dec->events);
     if (::testing::Test::HasFatalFailure()) return;
+    if (len == enc->bytes.size()) break;
   }
   EXPECT_EQ(last_vertices, input.positions.size());
 }

@@ -25,7 +25,8 @@ struct PropertyDescriptor {
   std::vector<uint8_t> bits;                   // per component, 1..24
   ColorSpace color_space = ColorSpace::kRgb8;  // colour only
   double scalar_min = 0, scalar_step = 1;      // scalar only: value = min + q * step
-  std::vector<uint64_t> root_sum;              // per component: sum over all vertices
+  std::vector<uint64_t> root_sum;              // per component: sum over the surface tree's vertices
+  std::vector<uint64_t> isolated_sum;          // per component: sum over the isolated tree's (§3.2)
   uint8_t order_weight = 0;  // data-driven order only: the property's weight in sixteenths
   // How coarsely a split's residuals are coded until its children split (docs/FORMAT.md
   // §5.6.1): 0 exactly; m >= 1 leaves the children's means within 2^(m-3) grid units until then
@@ -42,6 +43,7 @@ struct StreamHeader {
   StreamParams params;
   uint64_t vertex_count = 0;   // vertices of the full mesh
   uint64_t triangle_count = 0; // distinct oriented faces of the full mesh
+  uint64_t isolated_count = 0; // vertices no face uses, coded in a tree of their own (FORMAT.md §3.2)
   std::array<double, 3> origin{};  // world position of grid point (0,0,0)
   double cube_size = 1;             // world side of the quantization cube
   std::vector<PropertyDescriptor> properties;

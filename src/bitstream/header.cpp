@@ -15,7 +15,8 @@ Status bad(const ByteReader& r, const std::string& why) {
 }
 
 /// One property descriptor (docs/FORMAT.md §2.1), every field checked.
-Expected<PropertyDescriptor> parse_property(ByteReader& r, uint64_t vertex_count, RefinementOrder order) {
+Expected<PropertyDescriptor> parse_property(ByteReader& r, uint64_t vertex_count, uint64_t isolated_count,
+                                            RefinementOrder order) {
   PropertyDescriptor d;
   uint8_t kind = 0, components = 0, sources = 0;
   if (!r.u8(kind) || !r.u8(components)) return r.status();
@@ -66,16 +67,22 @@ Expected<PropertyDescriptor> parse_property(ByteReader& r, uint64_t vertex_count
   }
   if (!r.u8(d.mean_slack)) return r.status();
   if (d.mean_slack > salient::kMaxMeanSlack) return bad(r, "mean_slack out of range");
-  for (int k = 0; k < components; ++k) {
-    uint64_t sum = 0;
-    if (!r.varint(sum)) return r.status();
-    if (vertex_count > 0 && sum / vertex_count > (1u << d.bits[k]) - 1) return bad(r, "root_sum too large");
-    // Every node's sum is at most the root's: below 2^60 the property coder's signed
-    // arithmetic on sums cannot overflow (a real stream stays below 2^28 × 2^24).
-    if (sum >= (uint64_t{1} << 60)) return bad(r, "root_sum too large");
-    if (vertex_count == 0 && sum != 0) return bad(r, "root_sum of an empty mesh");
-    d.root_sum.push_back(sum);
-  }
+  // The sums of the two trees (docs/FORMAT.md §2.1, §3.2), each checked against its own
+  // vertex count. Every node's sum is at most its root's: below 2^60 the property coder's signed
+  // arithmetic on sums cannot overflow (a real stream stays below 2^28 × 2^24).
+  const auto read_sums = [&](uint64_t count, std::vector<uint64_t>& sums, const char* what) -> Status {
+    for (int k = 0; k < components; ++k) {
+      uint64_t sum = 0;
+      if (!r.varint(sum)) return r.status();
+      if (count > 0 && sum / count > (1u << d.bits[k]) - 1) return bad(r, std::string(what) + " too large");
+      if (sum >= (uint64_t{1} << 60)) return bad(r, std::string(what) + " too large");
+      if (count == 0 && sum != 0) return bad(r, std::string(what) + " of an empty tree");
+      sums.push_back(sum);
+    }
+    return Status::ok();
+  };
+  SALIENT_RETURN_IF_ERROR(read_sums(vertex_count - isolated_count, d.root_sum, "root_sum"));
+  if (isolated_count > 0) SALIENT_RETURN_IF_ERROR(read_sums(isolated_count, d.isolated_sum, "isolated_sum"));
   if (order == RefinementOrder::kData && !r.u8(d.order_weight)) return r.status();
   return d;
 }
@@ -97,6 +104,7 @@ void write_property(ByteWriter& w, const PropertyDescriptor& d, RefinementOrder 
   }
   w.u8(d.mean_slack);
   for (uint64_t s : d.root_sum) w.varint(s);
+  for (uint64_t s : d.isolated_sum) w.varint(s);
   if (order == RefinementOrder::kData) w.u8(d.order_weight);
 }
 
@@ -157,12 +165,16 @@ Expected<StreamHeader> parse_header(std::span<const uint8_t> bytes, const Decode
     h.params.centroid_bits = bits;
   }
   if (Status s = h.params.validate(); !s) return Status(StatusCode::kCorruptData, s.message(), 6);
-  if (!r.varint(h.vertex_count) || !r.varint(h.triangle_count)) return r.status();
+  if (!r.varint(h.vertex_count) || !r.varint(h.triangle_count) || !r.varint(h.isolated_count)) return r.status();
   if (h.vertex_count > limits.max_vertices)
     return Status(StatusCode::kLimitExceeded, "vertex_count " + std::to_string(h.vertex_count) + " above the limit");
   if (h.triangle_count > limits.max_triangles)
     return Status(StatusCode::kLimitExceeded,
                   "triangle_count " + std::to_string(h.triangle_count) + " above the limit");
+  // A tree of vertices no face uses only beside a surface tree of at least one vertex (§3.2).
+  if (h.isolated_count > 0 && (h.isolated_count >= h.vertex_count || h.triangle_count == 0))
+    return Status(StatusCode::kCorruptData, "isolated_count without a surface to set it apart from",
+                  static_cast<int64_t>(r.position()));
   for (double& o : h.origin)
     if (!r.f64(o)) return r.status();
   if (!r.f64(h.cube_size)) return r.status();
@@ -175,7 +187,7 @@ Expected<StreamHeader> parse_header(std::span<const uint8_t> bytes, const Decode
     if (!std::isfinite(o + h.cube_size)) return Status(StatusCode::kCorruptData, "origin + cube_size is not finite");
   if (!r.u8(property_count)) return r.status();
   for (int i = 0; i < property_count; ++i) {
-    Expected<PropertyDescriptor> d = parse_property(r, h.vertex_count, h.params.order);
+    Expected<PropertyDescriptor> d = parse_property(r, h.vertex_count, h.isolated_count, h.params.order);
     if (!d) return d.status();
     h.properties.push_back(std::move(*d));
   }
@@ -205,6 +217,7 @@ std::vector<uint8_t> write_header(const StreamHeader& h) {
   if (h.params.centroid_threshold > 0) w.u8(static_cast<uint8_t>(h.params.centroid_bits));
   w.varint(h.vertex_count);
   w.varint(h.triangle_count);
+  w.varint(h.isolated_count);
   for (double o : h.origin) w.f64(o);
   w.f64(h.cube_size);
   w.u8(static_cast<uint8_t>(h.properties.size()));

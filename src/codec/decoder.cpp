@@ -9,6 +9,7 @@
 #include "complex/complex.h"
 #include "codec/connectivity_coder.h"
 #include "codec/event.h"
+#include "codec/isolated_tree.h"
 #include "codec/lod_mesh.h"
 #include "codec/split_models.h"
 #include "entropy/range_decoder.h"
@@ -136,7 +137,8 @@ Status ProgressiveDecoder::feed(std::span<const uint8_t> bytes) {
     std::vector<uint64_t> root_sums;
     for (const PropertyDescriptor& p : s.header.properties)
       root_sums.insert(root_sums.end(), p.root_sum.begin(), p.root_sum.end());
-    s.cx.reset(root, static_cast<uint32_t>(s.header.vertex_count), root_sums);
+    // The surface tree first; the isolated tree's root is added when it is done (§3.2).
+    s.cx.reset(root, static_cast<uint32_t>(s.header.vertex_count - s.header.isolated_count), root_sums);
     if (s.header.params.centroid_threshold > 0) s.cx.enable_centroids(codec::box_range(root));
     s.property_models.reset(s.header.properties);
     // Room for the whole mesh, but never more than the payload could plausibly describe
@@ -178,6 +180,7 @@ Status ProgressiveDecoder::State::run() {
     // prefetched (queued ids are always valid).
     const std::span<const codec::NodeId> coming = order.coming();
     if (coming.empty()) {
+      if (codec::start_isolated_tree(cx, order, property_models, header).valid()) continue;
       if (cx.tri_count() != header.triangle_count)
         return fail_corrupt("stream gives " + std::to_string(cx.tri_count()) + " triangles, header says " +
                             std::to_string(header.triangle_count));

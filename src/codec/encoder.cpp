@@ -8,6 +8,7 @@
 
 #include "bitstream/header.h"
 #include "codec/event.h"
+#include "codec/isolated_tree.h"
 #include "codec/kd_encoder.h"
 #include "codec/lod_mesh.h"
 #include "kdtree/cell.h"
@@ -153,9 +154,19 @@ Status KdEncoder::prepare(const Mesh& mesh, const StreamParams& params, const En
   for (uint32_t f = 0; f < tris_.size(); ++f)
     for (uint32_t v : tris_[f]) vt_list_[fill[v]++] = f;
 
+  // Vertices that no kept face uses go to a tree of their own, after the surface's (FORMAT.md
+  // §3.2), when there is a surface: perm_ holds the surface's vertices first.
+  std::vector<uint8_t> used(n, tris_.empty() ? 1 : 0);
+  for (const Triangle& t : tris_)
+    for (uint32_t v : t) used[v] = 1;
   perm_.resize(n);
   for (uint32_t v = 0; v < n; ++v) perm_[v] = v;
-  vnode_.assign(n, NodeId(0));
+  const uint32_t surface = static_cast<uint32_t>(
+      std::stable_partition(perm_.begin(), perm_.end(), [&](uint32_t v) { return used[v] != 0; }) - perm_.begin());
+  header_.isolated_count = n - surface;
+  // An isolated vertex has no node until its tree starts (run()).
+  vnode_.assign(n, NodeId{});
+  for (uint32_t i = 0; i < surface; ++i) vnode_[perm_[i]] = NodeId(0);
   begin_.assign(n > 0 ? 1 : 0, 0);
   kdtree::Box root;
   root.hi = {cells, cells, cells};
@@ -173,16 +184,20 @@ Status KdEncoder::prepare(const Mesh& mesh, const StreamParams& params, const En
     properties::property_type(p.kind)->quantize(mesh, p, q);
     const size_t c = p.components();
     p.root_sum.assign(c, 0);
-    for (size_t v = 0; v < n; ++v)
+    if (surface < n) p.isolated_sum.assign(c, 0);
+    for (uint32_t i = 0; i < n; ++i) {
+      const uint32_t v = perm_[i];
+      std::vector<uint64_t>& sum = i < surface ? p.root_sum : p.isolated_sum;
       for (size_t j = 0; j < c; ++j) {
         pq_[v * stride_ + offset + j] = q[v * c + j];
-        p.root_sum[j] += q[v * c + j];
+        sum[j] += q[v * c + j];
       }
+    }
     p.mean_slack = static_cast<uint8_t>(params.properties.mean_slack);
     root_sums.insert(root_sums.end(), p.root_sum.begin(), p.root_sum.end());
     offset += c;
   }
-  cx_.reset(root, static_cast<uint32_t>(n), root_sums);
+  cx_.reset(root, surface, root_sums);
   if (params.centroid_threshold > 0) cx_.enable_centroids(box_range(root));
   cx_.reserve(n, header_.triangle_count);  // the final sizes: no regrowth, no copies
   order_.reset(cx_, n > 0);
@@ -309,8 +324,14 @@ uint64_t KdEncoder::run(entropy::RangeEncoder& enc, uint64_t max_events,
   EncodeIO io{enc};
   uint64_t events = 0;
   while (events < max_events) {
-    const NodeId c = order_.peek();
-    if (!c.valid()) break;
+    NodeId c = order_.peek();
+    if (!c.valid()) {
+      const NodeId root = start_isolated_tree(cx_, order_, property_models_, header_);
+      if (!root.valid()) break;
+      begin_.push_back(static_cast<uint32_t>(header_.vertex_count - header_.isolated_count));
+      for (uint32_t i = begin_.back(); i < perm_.size(); ++i) vnode_[perm_[i]] = root;
+      c = order_.peek();
+    }
     if (progress && (events & 0xffff) == 0) progress(std::min<uint64_t>(cx_.node_count(), qpos_.size()), qpos_.size());
     ++events;
     code_event(Side{*this}, io, c);

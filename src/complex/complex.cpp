@@ -39,6 +39,19 @@ void Complex::enable_centroids(const CentroidBox& root) {
   set_centroid(NodeId(0), root);
 }
 
+NodeId Complex::add_root(const Box& box, uint32_t count, const uint64_t* sums, const CentroidBox& centroid) {
+  const NodeId id(static_cast<uint32_t>(nodes_.size()));
+  nodes_.emplace_back();
+  marks_.push_back(0);
+  cells_.push_back({box, count});
+  sums_.insert(sums_.end(), sums, sums + stride_);
+  if (has_centroids_) {
+    append_centroid();
+    set_centroid(id, centroid);
+  }
+  return id;
+}
+
 void Complex::reserve(size_t nodes, size_t tris) {
   if (has_centroids_) (wide_ ? wide_centroids_.reserve(nodes) : centroids_.reserve(nodes));
   nodes_.reserve(nodes);

@@ -88,6 +88,10 @@ class Complex {
   /// Keeps a centroid interval per node from now on, the root's `root` (docs/FORMAT.md §5.7);
   /// after reset(), before any split.
   void enable_centroids(const CentroidBox& root);
+  /// Appends the root of a second tree (docs/FORMAT.md §3.2): a node of `count` vertices in
+  /// `box`, with no edges, whose sums are `sums` (property_stride() values) and, in a stream
+  /// with centroids, whose centroid interval is `centroid`.
+  NodeId add_root(const Box& box, uint32_t count, const uint64_t* sums, const CentroidBox& centroid);
   bool has_centroids() const { return has_centroids_; }
   [[gnu::always_inline]] CentroidBox centroid(NodeId id) const {
     if (wide_) [[unlikely]]

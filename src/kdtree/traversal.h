@@ -39,6 +39,9 @@ class Traversal {
     if (has_root) push(cx, complex::NodeId(0));
   }
 
+  /// Queues the root of a second tree (docs/FORMAT.md §3.2), once the first has no event left.
+  void add_root(const complex::Complex& cx, complex::NodeId id) { push(cx, id); }
+
   /// The data-driven order of `h` (docs/FORMAT.md §3.1), or none (largest first).
   void set_priority(const StreamHeader& h) { priority_.reset(h); }
 

@@ -106,6 +106,9 @@ const uint64_t* resolve_pending(IO& io, PendingPairs& pp, const complex::Complex
   return pp.split_sums.data();
 }
 
+/// After cx.add_root() appended a node outside any split: it has no pending pair.
+inline void root_added(PendingPairs& pp, const complex::Complex& cx) { pp.pair_of.resize(cx.node_count(), 0); }
+
 /// After cx.apply_split(c, ...) appended c2: the resolved pair's other node takes its exact
 /// sums, and the split's own pending pair, if any, is recorded.
 inline void apply_pending(PendingPairs& pp, complex::Complex& cx, complex::NodeId c, complex::NodeId c2) {

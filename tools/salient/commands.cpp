@@ -111,12 +111,6 @@ Status run_encode(const EncodeArgs& args) {
   if (!args.quiet) {
     if (!skipped->empty()) note("left out of the stream: " + join(*skipped));
     if (args.draco_level) note(fmt::format("-cl {} has no effect: salient has one compression level", *args.draco_level));
-    // Their values enter every coarse level's cell means (colored_airplane's 1,617 pure red ones
-    // turn its coarse colours purple, docs/RESULTS.md §4): say so, and how to drop them.
-    if (const size_t loose = mesh->triangles.empty() ? 0 : unreferenced_count(*mesh); loose > 0 && !mesh->attributes.empty())
-      note(fmt::format("{} of {} vertices are used by no face: they are coded, and their values enter the coarse "
-                       "levels' means (salient convert --drop-unreferenced removes them)",
-                       loose, mesh->vertex_count()));
   }
 
   EncoderOptions options;
@@ -161,6 +155,7 @@ Status run_encode(const EncodeArgs& args) {
     j.add("events", result->event_count);
     j.add("dropped_triangles", result->dropped_triangles);
     const StreamHeader header = *read_header(result->bytes);
+    j.add("isolated_vertices", header.isolated_count);
     for (size_t p = 0; p < header.properties.size(); ++p)
       j.add(header.properties[p].label() + "_bpv", bpv(cost.property_bits[p], vertices));
     fmt::print(summary, "{}", j.str());
@@ -172,6 +167,10 @@ Status run_encode(const EncodeArgs& args) {
                bpv(part_bits(cost, CostPart::kConnectivity), vertices),
                bpv(part_bits(cost, CostPart::kOrientation), vertices), args.output);
     const StreamHeader header = *read_header(result->bytes);
+    if (header.isolated_count > 0)
+      note(fmt::format("{} of {} vertices are used by no face: coded after the surface, in a tree of their own "
+                       "(docs/FORMAT.md §3.2)",
+                       header.isolated_count, vertices));
     for (size_t p = 0; p < header.properties.size(); ++p) {
       const PropertyDescriptor& d = header.properties[p];
       fmt::print(summary, "  {}: {:.3f} bpv\n", d.label(), bpv(cost.property_bits[p], vertices));

@@ -42,11 +42,6 @@ std::vector<uint32_t> referenced(const Mesh& mesh) {  // 1 for a vertex some fac
 }
 }  // namespace
 
-size_t unreferenced_count(const Mesh& mesh) {
-  const std::vector<uint32_t> marks = referenced(mesh);
-  return static_cast<size_t>(std::count(marks.begin(), marks.end(), 0u));
-}
-
 size_t drop_unreferenced(Mesh& mesh) {
   const size_t n = mesh.vertex_count();
   std::vector<uint32_t> remap = referenced(mesh);

@@ -21,8 +21,6 @@ void make_draco_compatible(Mesh& mesh);
 /// Removes the vertices no triangle uses, keeping the others in order; returns how many went
 /// (Draco's mesh coder drops them).
 size_t drop_unreferenced(Mesh& mesh);
-/// The vertices of a mesh with faces that no face uses (0 for a point cloud's: it has no faces).
-size_t unreferenced_count(const Mesh& mesh);
 
 /// Runs `draco_encoder -i IN.ply -o OUT.drc -qp QP -cl 10` on the draco-compatible conversion of
 /// `mesh` in a temporary folder (removed afterwards), its output discarded. nullopt, with a note

@@ -62,6 +62,7 @@ std::vector<Field> header_fields(const StreamHeader& h, size_t file_bytes) {
   if (h.params.centroid_threshold > 0) f.push_back({"centroid_bits", h.params.centroid_bits});
   f.push_back({"vertex_count", h.vertex_count});
   f.push_back({"triangle_count", h.triangle_count});
+  f.push_back({"isolated_count", h.isolated_count});
   f.push_back({"origin", Json::array({h.origin[0], h.origin[1], h.origin[2]})});
   f.push_back({"cube_size", h.cube_size});
   f.push_back({"header_bytes", h.header_bytes});
