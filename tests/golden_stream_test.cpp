@@ -36,6 +36,8 @@ constexpr Golden kGolden[] = {
     {"painted300_v5_data.spm", 5, SplitMode::kData},
     {"painted300_v6_middle.spm", 6, SplitMode::kMiddle},
     {"painted300_v6_data.spm", 6, SplitMode::kData},
+    {"painted300_v7_middle.spm", 7, SplitMode::kMiddle},
+    {"painted300_v7_data.spm", 7, SplitMode::kData},
 };
 
 void PrintTo(const Golden& g, std::ostream* os) { *os << g.file; }
