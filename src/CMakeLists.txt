@@ -14,6 +14,7 @@ add_library(salient_decoder
   complex/complex.cpp
   codec/split_models.cpp
   codec/decoder.cpp
+  codec/isolated_tree.cpp
   codec/lod_mesh.cpp
   codec/placement.cpp
   properties/property_types.cpp
@@ -25,7 +26,7 @@ add_library(salient_decoder
 # or once per level drawn, are compiled for size: the header, statuses, parameters, the mesh
 # model and the properties' dequantization. The event loop keeps -O3.
 if(SALIENT_WASM)
-  set_source_files_properties(core/status.cpp mesh/mesh.cpp bitstream/header.cpp core/params.cpp
+  set_source_files_properties(core/status.cpp mesh/mesh.cpp bitstream/header.cpp core/params.cpp codec/isolated_tree.cpp
     properties/property_types.cpp properties/color.cpp properties/normal.cpp properties/scalar.cpp
     PROPERTIES COMPILE_OPTIONS -Oz)
 endif()

@@ -153,10 +153,10 @@ std::vector<uint8_t> with_header(const Mesh& input, void (*edit)(StreamHeader&))
 
 TEST(IsolatedTreeHostile, ImpossibleHeadersAreCorruptData) {
   const Mesh input = surface_with_loose_vertices();
-  for (auto edit : {+[](StreamHeader& h) { h.isolated_count = h.vertex_count; },
-                    +[](StreamHeader& h) { h.triangle_count = 0; },
-                    +[](StreamHeader& h) { h.properties[0].isolated_sum[0] = 256 * h.isolated_count; },
-                    +[](StreamHeader& h) { h.properties[0].root_sum[0] = 256 * (h.vertex_count - h.isolated_count); }}) {
+  for (auto edit :
+       {+[](StreamHeader& h) { h.isolated_count = h.vertex_count; }, +[](StreamHeader& h) { h.triangle_count = 0; },
+        +[](StreamHeader& h) { h.properties[0].isolated_sum[0] = 256 * h.isolated_count; },
+        +[](StreamHeader& h) { h.properties[0].root_sum[0] = 256 * (h.vertex_count - h.isolated_count); }}) {
     Expected<DecodeResult> dec = decode(with_header(input, edit));
     ASSERT_FALSE(dec);
     EXPECT_EQ(dec.status().code(), StatusCode::kCorruptData) << dec.status().to_string();

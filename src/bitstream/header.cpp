@@ -70,19 +70,17 @@ Expected<PropertyDescriptor> parse_property(ByteReader& r, uint64_t vertex_count
   // The sums of the two trees (docs/FORMAT.md §2.1, §3.2), each checked against its own
   // vertex count. Every node's sum is at most its root's: below 2^60 the property coder's signed
   // arithmetic on sums cannot overflow (a real stream stays below 2^28 × 2^24).
-  const auto read_sums = [&](uint64_t count, std::vector<uint64_t>& sums, const char* what) -> Status {
+  for (int tree = 0; tree < (isolated_count > 0 ? 2 : 1); ++tree) {
+    const uint64_t count = tree == 0 ? vertex_count - isolated_count : isolated_count;
     for (int k = 0; k < components; ++k) {
       uint64_t sum = 0;
       if (!r.varint(sum)) return r.status();
-      if (count > 0 && sum / count > (1u << d.bits[k]) - 1) return bad(r, std::string(what) + " too large");
-      if (sum >= (uint64_t{1} << 60)) return bad(r, std::string(what) + " too large");
-      if (count == 0 && sum != 0) return bad(r, std::string(what) + " of an empty tree");
-      sums.push_back(sum);
+      if (sum >= (uint64_t{1} << 60) || (count > 0 && sum / count > (1u << d.bits[k]) - 1))
+        return bad(r, tree == 0 ? "root_sum too large" : "isolated_sum too large");
+      if (count == 0 && sum != 0) return bad(r, "root_sum of an empty mesh");
+      (tree == 0 ? d.root_sum : d.isolated_sum).push_back(sum);
     }
-    return Status::ok();
-  };
-  SALIENT_RETURN_IF_ERROR(read_sums(vertex_count - isolated_count, d.root_sum, "root_sum"));
-  if (isolated_count > 0) SALIENT_RETURN_IF_ERROR(read_sums(isolated_count, d.isolated_sum, "isolated_sum"));
+  }
   if (order == RefinementOrder::kData && !r.u8(d.order_weight)) return r.status();
   return d;
 }

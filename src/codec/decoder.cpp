@@ -73,6 +73,10 @@ struct ProgressiveDecoder::State {
   CostReport cost;
 
   Status run();
+  /// When no event is left: starts the isolated tree (docs/FORMAT.md §3.2) and returns true, or
+  /// ends the stream, complete or (with `error` set) corrupt. Out of line: once a stream, and
+  /// inlined it made the event loop's WASM a kilobyte larger.
+  [[gnu::noinline]] bool next_tree();
   /// False, with `error` set, if the stream is corrupt. (A bool, not a Status: this runs once
   /// per event, and a Status, with its string, is built and tested each time.)
   bool decode_event(codec::NodeId c, DecodeIO& io);
@@ -180,11 +184,8 @@ Status ProgressiveDecoder::State::run() {
     // prefetched (queued ids are always valid).
     const std::span<const codec::NodeId> coming = order.coming();
     if (coming.empty()) {
-      if (codec::start_isolated_tree(cx, order, property_models, header).valid()) continue;
-      if (cx.tri_count() != header.triangle_count)
-        return fail_corrupt("stream gives " + std::to_string(cx.tri_count()) + " triangles, header says " +
-                            std::to_string(header.triangle_count));
-      complete = true;
+      if (next_tree()) continue;
+      if (!error.is_ok()) return error;
       break;
     }
     const codec::NodeId c = coming[0];
@@ -211,6 +212,16 @@ Status ProgressiveDecoder::State::run() {
   cost.property_bits.resize(header.properties.size());
   for (size_t p = 0; p < header.properties.size(); ++p) cost.property_bits[p] = dec.cost()[property_category(p)];
   return Status::ok();
+}
+
+bool ProgressiveDecoder::State::next_tree() {
+  if (codec::start_isolated_tree(cx, order, property_models, header).valid()) return true;
+  if (cx.tri_count() != header.triangle_count)
+    (void)fail_corrupt("stream gives " + std::to_string(cx.tri_count()) + " triangles, header says " +
+                       std::to_string(header.triangle_count));
+  else
+    complete = true;
+  return false;
 }
 
 struct ProgressiveDecoder::State::Side {

@@ -39,12 +39,12 @@ void Complex::enable_centroids(const CentroidBox& root) {
   set_centroid(NodeId(0), root);
 }
 
-NodeId Complex::add_root(const Box& box, uint32_t count, const uint64_t* sums, const CentroidBox& centroid) {
+NodeId Complex::add_root(const Box& box, uint32_t count, const CentroidBox& centroid) {
   const NodeId id(static_cast<uint32_t>(nodes_.size()));
   nodes_.emplace_back();
   marks_.push_back(0);
   cells_.push_back({box, count});
-  sums_.insert(sums_.end(), sums, sums + stride_);
+  sums_.resize(sums_.size() + stride_);  // zeros, for the caller to fill
   if (has_centroids_) {
     append_centroid();
     set_centroid(id, centroid);

@@ -89,9 +89,9 @@ class Complex {
   /// after reset(), before any split.
   void enable_centroids(const CentroidBox& root);
   /// Appends the root of a second tree (docs/FORMAT.md §3.2): a node of `count` vertices in
-  /// `box`, with no edges, whose sums are `sums` (property_stride() values) and, in a stream
-  /// with centroids, whose centroid interval is `centroid`.
-  NodeId add_root(const Box& box, uint32_t count, const uint64_t* sums, const CentroidBox& centroid);
+  /// `box`, with no edges, sums 0 for the caller to set (sums()) and, in a stream with
+  /// centroids, the centroid interval `centroid`.
+  NodeId add_root(const Box& box, uint32_t count, const CentroidBox& centroid);
   bool has_centroids() const { return has_centroids_; }
   [[gnu::always_inline]] CentroidBox centroid(NodeId id) const {
     if (wide_) [[unlikely]]

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "complex/complex.h"
+#include "kdtree/cell.h"
 #include "kdtree/refinement_order.h"
 
 namespace salient::kdtree {
