@@ -37,6 +37,10 @@ for kind in painted scalar sphere; do
 done
 "$SALIENT" encode "$SEEDS/painted.ply" -o "$SEEDS/decode/painted.data.spm" --split data --data-share 64 -q
 "$SALIENT" encode "$SEEDS/scalar.ply" -o "$SEEDS/decode/scalar.data.spm" --split data --drive scalar:temperature -q
+# A stream with an isolated tree (docs/FORMAT.md §3.2): two red vertices that no face uses.
+printf 'COFF\n6 2 0\n0 0 0 9 9 9\n1 0 0 9 9 9\n9 9 9 255 0 0\n0 1 0 9 9 9\n8 8 8 255 0 0\n1 1 0 9 9 9\n3 0 1 3\n3 1 5 3\n' \
+  >"$SEEDS/loose.off"
+"$SALIENT" encode "$SEEDS/loose.off" -o "$SEEDS/decode/loose.middle.spm" --qp 8 -q
 for kind in painted scalar sphere; do
   for f in "$SEEDS/$kind.ply" "$SEEDS/$kind.ascii.ply"; do
     { printf '\000'; cat "$f"; } >"$SEEDS/read/$(basename "$f")"
