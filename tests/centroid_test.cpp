@@ -49,7 +49,7 @@ void expect_centroids_hold(const Mesh& mesh, const StreamParams& params) {
     ASSERT_TRUE(cx.has_centroids());
     std::vector<std::array<double, 3>> sum(cx.node_count(), {0, 0, 0});
     for (size_t v = 0; v < q.size(); ++v) {
-      const complex::NodeId node = kd.vertex_nodes()[v];
+      const complex::NodeId node = kd.vertex_node(static_cast<uint32_t>(v));
       const complex::Box& box = cx.cell(node).box;
       for (int a = 0; a < 3; ++a) {
         ASSERT_GE(q[v][a], box.lo[a]);  // the vertex is in its node's cell

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <random>
 #include <string>
 
 #include "codec_checks.h"
@@ -46,6 +47,32 @@ TEST(Codec, DuplicatePositionsAreKept) {
         ++moved;
       }
   expect_lossless(m, bits_params(14));
+}
+
+// The encoder renumbers the vertices by their grid points before the walk (for its caches):
+// the input's own order must not reach the stream. The painted sample with its vertices
+// shuffled (faces and colours following them) has no two vertices on one grid point, so its
+// stream is the same byte for byte, with either split mode.
+TEST(Codec, TheInputsVertexOrderDoesNotReachTheStream) {
+  const Mesh mesh = make_sample(SampleKind::kPainted, 3000);
+  std::vector<uint32_t> to(mesh.vertex_count());
+  for (uint32_t v = 0; v < to.size(); ++v) to[v] = v;
+  std::mt19937 rng(9);
+  std::shuffle(to.begin(), to.end(), rng);
+  Mesh shuffled = mesh;
+  for (size_t v = 0; v < to.size(); ++v) shuffled.positions[to[v]] = mesh.positions[v];
+  for (size_t a = 0; a < mesh.attributes.size(); ++a)
+    for (size_t v = 0; v < to.size(); ++v) shuffled.attributes[a].values[to[v]] = mesh.attributes[a].values[v];
+  for (Triangle& t : shuffled.triangles)
+    for (uint32_t& v : t) v = to[v];
+  for (SplitMode split : {SplitMode::kMiddle, SplitMode::kData}) {
+    StreamParams params;
+    params.split = split;
+    params.order = default_order(split);
+    Expected<EncodeResult> a = encode(mesh, params), b = encode(shuffled, params);
+    ASSERT_TRUE(a && b);
+    EXPECT_TRUE(a->bytes == b->bytes) << split_mode_name(split);
+  }
 }
 
 TEST(Codec, DegenerateFaces) {

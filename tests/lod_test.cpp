@@ -109,10 +109,11 @@ double colour_error(const Mesh& input, const Level& level) {
   if (!in_red || !out_red) return 0;
   const size_t r = in_red - input.attributes.data(), s = out_red - lod.attributes.data();
   double sum = 0;
-  const std::vector<complex::NodeId>& node = level.kd.vertex_nodes();
-  for (size_t v = 0; v < input.positions.size(); ++v)
+  for (size_t v = 0; v < input.positions.size(); ++v) {
+    const complex::NodeId node = level.kd.vertex_node(static_cast<uint32_t>(v));
     for (size_t k = 0; k < 3; ++k)
-      sum += std::fabs(input.attributes[r + k].values[v] - lod.attributes[s + k].values[node[v].value]);
+      sum += std::fabs(input.attributes[r + k].values[v] - lod.attributes[s + k].values[node.value]);
+  }
   return sum / static_cast<double>(input.positions.size());
 }
 

@@ -229,13 +229,13 @@ TEST_P(LevelOfDetailAverage, CarriesTheCellAverage) {
     ASSERT_TRUE(kd.prepare(m, sp));
     entropy::RangeEncoder sink;
     ASSERT_EQ(kd.run(sink, events), events);
-    const auto& node_of = kd.vertex_nodes();
     const size_t nodes = r->mesh.vertex_count();
     for (size_t a = 0; a < 3; ++a) {
       std::vector<double> sum(nodes, 0), count(nodes, 0);
       for (size_t v = 0; v < m.vertex_count(); ++v) {
-        sum[node_of[v].value] += m.attributes[a].values[v];
-        count[node_of[v].value] += 1;
+        const complex::NodeId node = kd.vertex_node(static_cast<uint32_t>(v));
+        sum[node.value] += m.attributes[a].values[v];
+        count[node.value] += 1;
       }
       const VertexAttribute* out = r->mesh.find_attribute(m.attributes[a].name);
       ASSERT_NE(out, nullptr);

@@ -145,6 +145,8 @@ Status KdEncoder::prepare(const Mesh& mesh, const StreamParams& params, const En
     for (const DriveTerm& t : options.drive)
       if (t.kind == DriveTerm::Kind::kCurvature && curvature_.empty()) SALIENT_RETURN_IF_ERROR(compute_curvature(mesh));
 
+  renumber_spatially();
+
   vt_offset_.assign(n + 1, 0);
   for (const Triangle& t : tris_)
     for (uint32_t v : t) ++vt_offset_[v + 1];
@@ -180,17 +182,20 @@ Status KdEncoder::prepare(const Mesh& mesh, const StreamParams& params, const En
   std::vector<uint64_t> root_sums;
   size_t offset = 0;
   std::vector<uint32_t> q;
+  std::vector<uint32_t> input_of(n);  // internal vertex -> input vertex
+  for (uint32_t v = 0; v < n; ++v) input_of[internal_of_[v]] = v;
   for (PropertyDescriptor& p : header_.properties) {
-    properties::property_type(p.kind)->quantize(mesh, p, q);
+    properties::property_type(p.kind)->quantize(mesh, p, q);  // in input order
     const size_t c = p.components();
     p.root_sum.assign(c, 0);
     if (surface < n) p.isolated_sum.assign(c, 0);
     for (uint32_t i = 0; i < n; ++i) {
       const uint32_t v = perm_[i];
       std::vector<uint64_t>& sum = i < surface ? p.root_sum : p.isolated_sum;
+      const uint32_t input = input_of[v];
       for (size_t j = 0; j < c; ++j) {
-        pq_[v * stride_ + offset + j] = q[v * c + j];
-        sum[j] += q[v * c + j];
+        pq_[v * stride_ + offset + j] = q[input * c + j];
+        sum[j] += q[input * c + j];
       }
     }
     p.mean_slack = static_cast<uint8_t>(params.properties.mean_slack);
@@ -207,6 +212,44 @@ Status KdEncoder::prepare(const Mesh& mesh, const StreamParams& params, const En
   if (params.order == RefinementOrder::kData) SALIENT_RETURN_IF_ERROR(prepare_order(options));
   order_.set_priority(header_);
   return Status::ok();
+}
+
+void KdEncoder::renumber_spatially() {
+  // The walk visits a cell's vertices, their faces and their faces' corners at every split
+  // (partition, derive_truth, the sums): in input order those are scattered over memory, and
+  // encoding was bound by the cache misses. In Morton order of the grid points, x above y above
+  // z as the middle cuts take them, a cell's vertices are mostly neighbours in memory: a 1M-vertex
+  // sphere whose vertices were shuffled now encodes 2.3 times as fast (docs/RESULTS.md §2). The
+  // numbering changes no coded symbol but one: where several vertices share a grid point, which
+  // of them a virtual split peels off first (and so the property sums it codes) follows it.
+  const size_t n = qpos_.size();
+  const int shift = std::max(0, header_.params.position_bits - 21);  // 21 bits an axis in 64
+  std::vector<std::pair<uint64_t, uint32_t>> key(n);
+  for (uint32_t v = 0; v < n; ++v) {
+    uint64_t k = 0;
+    for (int b = 20; b >= 0; --b)
+      for (int a = 0; a < 3; ++a) k = (k << 1) | ((qpos_[v][a] >> shift >> b) & 1u);
+    key[v] = {k, v};
+  }
+  std::sort(key.begin(), key.end());  // ties in input order
+  internal_of_.resize(n);
+  std::vector<std::array<uint32_t, 3>> moved(n);
+  for (uint32_t i = 0; i < n; ++i) {
+    internal_of_[key[i].second] = i;
+    moved[i] = qpos_[key[i].second];
+  }
+  qpos_ = std::move(moved);
+  for (Triangle& t : tris_)
+    for (uint32_t& v : t) v = internal_of_[v];
+  // And the faces by their first corner, so that a vertex's faces are near its neighbours'.
+  std::sort(tris_.begin(), tris_.end(), [](const Triangle& a, const Triangle& b) {
+    return std::min({a[0], a[1], a[2]}) < std::min({b[0], b[1], b[2]});
+  });
+  if (!curvature_.empty()) {
+    std::vector<float> c(n);
+    for (uint32_t v = 0; v < n; ++v) c[internal_of_[v]] = curvature_[v];
+    curvature_ = std::move(c);
+  }
 }
 
 std::vector<DriveTerm> KdEncoder::drive_terms(const EncoderOptions& options) {

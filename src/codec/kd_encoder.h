@@ -35,8 +35,8 @@ class KdEncoder {
   const StreamHeader& header() const { return header_; }
   uint64_t dropped_triangles() const { return dropped_; }
   const Complex& complex() const { return cx_; }
-  /// Per input vertex: the node (cell) holding it after the events run so far.
-  const std::vector<NodeId>& vertex_nodes() const { return vnode_; }
+  /// The node (cell) holding input vertex `v` after the events run so far.
+  NodeId vertex_node(uint32_t v) const { return vnode_[internal_of_[v]]; }
 
   /// The image of the input under the current cells: one vertex per node (cell centre), each
   /// input triangle whose corners lie in three cells once per orientation. Independent of the
@@ -53,6 +53,9 @@ class KdEncoder {
   void derive_split(NodeId c, NodeId c2, uint32_t n1);
   /// The data-driven choice for a cell: axis symbol (3 = middle) and plane index.
   std::pair<int, int> choose_plane(NodeId c);
+  /// Renumbers the vertices (qpos_, tris_, curvature_) in Morton order of their grid points,
+  /// into internal_of_: every array below is indexed by the internal number.
+  void renumber_spatially();
   Status prepare_drive(const EncoderOptions& options);
   /// The curvature drive's metric per vertex, into curvature_ (encoder only, never stored).
   Status compute_curvature(const Mesh& mesh);
@@ -67,6 +70,7 @@ class KdEncoder {
   std::vector<uint32_t> vt_offset_, vt_list_;  // vertex -> incident faces
   std::vector<uint32_t> perm_;                 // vertices, grouped by node
   std::vector<uint32_t> begin_;                // per node: first index into perm_
+  std::vector<uint32_t> internal_of_;          // input vertex -> internal number (renumber_spatially)
   std::vector<NodeId> vnode_;                  // per vertex: its node
   std::vector<uint32_t> pq_;                   // per vertex: quantized property components
   size_t stride_ = 0;                          // property components per vertex
