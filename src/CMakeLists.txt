@@ -60,6 +60,9 @@ target_include_directories(salient_encoder
   PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(salient_encoder PUBLIC salient_decoder PRIVATE Eigen3::Eigen TBB::tbb)
+if(SALIENT_HAVE_NO_FINITE_LOOPS)
+  target_compile_options(salient_encoder PRIVATE -fno-finite-loops)  # its walk takes the same cache hints
+endif()
 add_library(salient::encoder ALIAS salient_encoder)
 
 # --- salient::salient: the codec plus file formats and samples.

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <span>
 
 #include "bitstream/header.h"
 #include "codec/event.h"
@@ -376,6 +377,12 @@ uint64_t KdEncoder::run(entropy::RangeEncoder& enc, uint64_t max_events,
       c = order_.peek();
     }
     if (progress && (events & 0xffff) == 0) progress(std::min<uint64_t>(cx_.node_count(), qpos_.size()), qpos_.size());
+    // The decoder's cache hints for the events 3, 6 and 12 places on (decoder.cpp): the counts'
+    // contexts read the neighbours' cells, scattered over the node arrays, as they do there.
+    const std::span<const NodeId> coming = order_.coming();
+    if (coming.size() > 12) cx_.prefetch_node(coming[12]);
+    if (coming.size() > 6) cx_.prefetch_neighbour_list(coming[6]);
+    if (coming.size() > 3) cx_.prefetch_neighbour_cells(coming[3]);
     ++events;
     code_event(Side{*this}, io, c);
   }
