@@ -183,17 +183,14 @@ Status KdEncoder::prepare(const Mesh& mesh, const StreamParams& params, const En
   std::vector<uint64_t> root_sums;
   size_t offset = 0;
   std::vector<uint32_t> q;
-  std::vector<uint32_t> input_of(n);  // internal vertex -> input vertex
-  for (uint32_t v = 0; v < n; ++v) input_of[internal_of_[v]] = v;
   for (PropertyDescriptor& p : header_.properties) {
     properties::property_type(p.kind)->quantize(mesh, p, q);  // in input order
     const size_t c = p.components();
     p.root_sum.assign(c, 0);
     if (surface < n) p.isolated_sum.assign(c, 0);
-    for (uint32_t i = 0; i < n; ++i) {
-      const uint32_t v = perm_[i];
-      std::vector<uint64_t>& sum = i < surface ? p.root_sum : p.isolated_sum;
-      const uint32_t input = input_of[v];
+    for (uint32_t input = 0; input < n; ++input) {
+      const uint32_t v = internal_of_[input];
+      std::vector<uint64_t>& sum = used[v] ? p.root_sum : p.isolated_sum;
       for (size_t j = 0; j < c; ++j) {
         pq_[v * stride_ + offset + j] = q[input * c + j];
         sum[j] += q[input * c + j];
