@@ -435,11 +435,14 @@ void KdEncoder::derive_truth(NodeId c, NodeId c2, uint32_t begin, uint32_t end) 
   // Every image of an input face that touches the two children says which preimages exist.
   const Node& p = cx_.node(c);
   for (size_t j = 0; j < p.nbrs.size(); ++j) cx_.mark(p.nbrs[j]) = static_cast<uint32_t>(j + 1);
-  tri_index_.clear();
+  // A sorted array, not a hash map: it is built at every split, mostly of a dozen triangles,
+  // and a map's node per entry was an allocation each.
+  tri_keys_.clear();
   for (size_t i = 0; i < p.tris.size(); ++i) {
     const auto xy = cx_.others(p.tris[i], c);
-    tri_index_[pair_key(xy[0], xy[1])] = static_cast<uint32_t>(i);
+    tri_keys_.push_back({pair_key(xy[0], xy[1]), static_cast<uint32_t>(i)});
   }
+  std::sort(tri_keys_.begin(), tri_keys_.end());
   auto child_of = [&](NodeId v) { return v == c ? 1 : (v == c2 ? 2 : 0); };
   for (uint32_t k = begin; k < end; ++k) {
     const uint32_t v = perm_[k];
@@ -473,7 +476,10 @@ void KdEncoder::derive_truth(NodeId c, NodeId c2, uint32_t begin, uint32_t end) 
             x = img[(a + 1) % 3];
             y = img[(a + 2) % 3];
           }
-        const uint32_t i = tri_index_.at(pair_key(x, y));
+        // The image c'xy of an input face exists as a triangle of c (the walk's invariant).
+        const uint32_t i =
+            std::lower_bound(tri_keys_.begin(), tri_keys_.end(), std::pair<uint64_t, uint32_t>{pair_key(x, y), 0})
+                ->second;
         std::array<NodeId, 3> rec = cx_.tri(p.tris[i]).v;
         for (auto& r : rec)
           if (r == c) r = ci;

@@ -7,7 +7,6 @@
 #include <array>
 #include <cstdint>
 #include <functional>
-#include <unordered_map>
 #include <vector>
 
 #include "complex/complex.h"
@@ -87,7 +86,7 @@ class KdEncoder {
   kdtree::Traversal order_;
   SplitDecisions d_;
   ConnectivityScratch scratch_;
-  std::unordered_map<uint64_t, uint32_t> tri_index_;  // (x, y) -> index in the parent's tris
+  std::vector<std::pair<uint64_t, uint32_t>> tri_keys_;  // sorted (x, y) -> index in the parent's tris
 };
 
 /// EncoderOptions::verify: `bytes`, the stream `kd` has just finished, decodes completely to the
