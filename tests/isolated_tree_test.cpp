@@ -7,6 +7,7 @@
 #include <tuple>
 
 #include "bitstream/header.h"
+#include "codec/kd_encoder.h"
 #include "codec_checks.h"
 #include "salient/decoder.h"
 #include "salient/encoder.h"
@@ -120,6 +121,29 @@ TEST_P(IsolatedTree, NoLevelOfTheSurfaceMixesInTheLooseVertices) {
 
 TEST_P(IsolatedTree, EveryPrefixIsTheEncodersOwnLevel) {
   testing::expect_prefixes_valid(surface_with_loose_vertices(), params_of(GetParam()), 997);
+}
+
+// The level right after the surface's last event already holds the isolated root (FORMAT
+// §3.2), whether an event limit or the bytes end the decode, and it is the encoder's level.
+TEST_P(IsolatedTree, TheLooseRootComesRightAfterTheSurfacesLastEvent) {
+  const Mesh input = surface_with_loose_vertices();
+  const size_t surface = input.vertex_count() - kLoose;
+  const StreamParams params = params_of(GetParam());
+  codec::KdEncoder kd;
+  ASSERT_TRUE(kd.prepare(input, params));
+  entropy::RangeEncoder sink;
+  uint64_t events = 0;
+  while (kd.complex().node_count() <= surface && kd.run(sink, 1) == 1) ++events;
+  ASSERT_EQ(kd.complex().node_count(), surface + 1) << "after " << events << " events";
+  Expected<EncodeResult> enc = encode(input, params);
+  ASSERT_TRUE(enc);
+  DecodeOptions opt;
+  opt.max_events = events;
+  Expected<DecodeResult> dec = decode(enc->bytes, opt);
+  ASSERT_TRUE(dec) << dec.status().to_string();
+  EXPECT_EQ(dec->mesh.vertex_count(), surface + 1);
+  EXPECT_EQ(dec->mesh.triangles.size(), input.triangles.size());
+  testing::expect_matches_reconstruction(input, params, {}, dec->mesh, events);
 }
 
 INSTANTIATE_TEST_SUITE_P(BothSplits, IsolatedTree, ::testing::Values(SplitMode::kMiddle, SplitMode::kData),

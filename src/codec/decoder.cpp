@@ -179,15 +179,18 @@ Status ProgressiveDecoder::State::run() {
   }
   dec.set_undo_log(final_data ? nullptr : &undo);
   DecodeIO io{dec};
-  while (!complete && events < event_limit) {
+  while (!complete) {
     // The events to come: the first is this one (peek()), those 3, 6 and 12 places on are
     // prefetched (queued ids are always valid).
     const std::span<const codec::NodeId> coming = order.coming();
     if (coming.empty()) {
+      // Before the event limit: the isolated tree starts right after the surface's last event
+      // (docs/FORMAT.md §3.2), whatever stops the decode.
       if (next_tree()) continue;
       if (!error.is_ok()) return error;
       break;
     }
+    if (events >= event_limit) break;
     const codec::NodeId c = coming[0];
     if (coming.size() > 12) cx.prefetch_node(coming[12]);
     if (coming.size() > 6) cx.prefetch_neighbour_list(coming[6]);

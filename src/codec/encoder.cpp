@@ -364,15 +364,18 @@ uint64_t KdEncoder::run(entropy::RangeEncoder& enc, uint64_t max_events,
                         const std::function<void(uint64_t, uint64_t)>& progress) {
   EncodeIO io{enc};
   uint64_t events = 0;
-  while (events < max_events) {
-    NodeId c = order_.peek();
+  while (true) {
+    const NodeId c = order_.peek();
     if (!c.valid()) {
+      // Before the event limit, as in the decoder: the isolated tree starts right after the
+      // surface's last event (docs/FORMAT.md §3.2).
       const NodeId root = start_isolated_tree(cx_, order_, property_models_, header_);
       if (!root.valid()) break;
       begin_.push_back(static_cast<uint32_t>(header_.vertex_count - header_.isolated_count));
       for (uint32_t i = begin_.back(); i < perm_.size(); ++i) vnode_[perm_[i]] = root;
-      c = order_.peek();
+      continue;
     }
+    if (events >= max_events) break;
     if (progress && (events & 0xffff) == 0) progress(std::min<uint64_t>(cx_.node_count(), qpos_.size()), qpos_.size());
     // The decoder's cache hints for the events 3, 6 and 12 places on (decoder.cpp): the counts'
     // contexts read the neighbours' cells, scattered over the node arrays, as they do there.
