@@ -74,8 +74,8 @@ struct ProgressiveDecoder::State {
 
   Status run();
   /// When no event is left: starts the isolated tree (docs/FORMAT.md §3.2) and returns true, or
-  /// ends the stream, complete or (with `error` set) corrupt. Out of line: once a stream, and
-  /// inlined it made the event loop's WASM a kilobyte larger.
+  /// ends the stream, complete or (with `error` set) corrupt. Out of line: it runs once a
+  /// stream, and keeps the event loop as it was.
   [[gnu::noinline]] bool next_tree();
   /// False, with `error` set, if the stream is corrupt. (A bool, not a Status: this runs once
   /// per event, and a Status, with its string, is built and tested each time.)

@@ -17,8 +17,8 @@ namespace salient::codec {
 /// Called when `order` has no event left: if the stream has an isolated tree and the surface
 /// tree is done (it then has exactly vertex_count - isolated_count nodes, each a finished
 /// vertex), appends the isolated tree's root, which covers the whole grid, queues it and
-/// returns it; otherwise returns an invalid id and the stream is done. Out of line: it runs
-/// once a stream, and inlined into the decoder's event loop it cost the WASM package 1.7 KB.
+/// returns it; otherwise returns an invalid id and the stream is done. Out of line (in a file
+/// compiled for size in the WASM build): it runs once a stream.
 complex::NodeId start_isolated_tree(complex::Complex& cx, kdtree::Traversal& order, properties::PropertyModels& pm,
                                     const StreamHeader& h);
 
