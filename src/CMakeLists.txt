@@ -52,6 +52,7 @@ add_library(salient_encoder
   core/encoder_options.cpp
   entropy/range_encoder.cpp
   codec/encoder.cpp
+  codec/placement_choice.cpp
   kdtree/saliency.cpp
   properties/curvature.cpp
   properties/curvature_surface.cpp

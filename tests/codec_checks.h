@@ -106,7 +106,11 @@ inline void expect_prefixes_valid(const Mesh& input, const StreamParams& params,
     ASSERT_LE(dec->bytes_used, len);
     last_vertices = dec->mesh.positions.size();
     last_events = dec->events;
-    expect_matches_reconstruction(input, params, options, dec->mesh, dec->events);
+    // The encoder's placement choice (kAuto) is made at the end of its walk; mid-walk images
+    // are drawn with the one the stream says.
+    StreamParams drawn = params;
+    drawn.placement = h->params.placement;
+    expect_matches_reconstruction(input, drawn, options, dec->mesh, dec->events);
     if (::testing::Test::HasFatalFailure()) return;
     if (len == enc->bytes.size()) break;
   }

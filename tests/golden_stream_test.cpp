@@ -38,6 +38,8 @@ constexpr Golden kGolden[] = {
     {"painted300_v6_data.spm", 6, SplitMode::kData},
     {"painted300_v7_middle.spm", 7, SplitMode::kMiddle},
     {"painted300_v7_data.spm", 7, SplitMode::kData},
+    {"painted300_v8_middle.spm", 8, SplitMode::kMiddle},
+    {"painted300_v8_data.spm", 8, SplitMode::kData},
 };
 
 void PrintTo(const Golden& g, std::ostream* os) { *os << g.file; }

@@ -54,7 +54,7 @@ struct Level {
 TEST(Placement, KeepsEveryNodeOnTheGridPointsOfItsCell) {
   Level level(height_field(40));
   const complex::Complex& cx = level.kd.complex();
-  const std::vector<int64_t> p = codec::place_nodes(cx);
+  const std::vector<int64_t> p = codec::place_nodes(cx, Placement::kTaubin, 10);
   ASSERT_EQ(p.size(), 3 * cx.node_count());
   size_t moved = 0;
   for (size_t i = 0; i < cx.node_count(); ++i) {
@@ -86,13 +86,81 @@ TEST(Placement, BringsACoarseLevelCloserToTheSurfaceThanTheCellCentres) {
                                   << centres / cx.node_count();
 }
 
+// A low dome over a fine grid, like swirl_colorgradient: its flat top crosses the cells' layers
+// seldom, and Taubin's smoothing leaves those crossings as terraces (docs/RESULTS.md §4).
+double dome(double x, double y) { return 0.4 * (1.0 - 0.25 * ((x - 1) * (x - 1) + (y - 1) * (y - 1))); }
+
+Mesh dome_field(int n) {
+  Mesh m = height_field(n);
+  for (Position& p : m.positions) p[2] = dome(p[0], p[1]);
+  return m;
+}
+
+// Mean vertical distance of a level's placed nodes from the surface z = f(x, y).
+double mean_height_error(const Level& level, const std::vector<int64_t>& p, double (*f)(double, double)) {
+  const complex::Complex& cx = level.kd.complex();
+  const StreamHeader& h = level.kd.header();
+  double sum = 0;
+  for (size_t i = 0; i < cx.node_count(); ++i) {
+    std::array<double, 3> q;
+    for (int a = 0; a < 3; ++a)
+      q[a] = codec::world_coordinate(h, a, static_cast<double>(p[3 * i + a]) / codec::kPlacementScale);
+    sum += std::fabs(q[2] - f(q[0], q[1]));
+  }
+  return sum / static_cast<double>(cx.node_count());
+}
+
+TEST(Placement, ThinPlateBendsTheTerracesOfALowDomeAway) {
+  for (uint64_t events : {300, 900, 2000}) {
+    Level level(dome_field(64), testing::bits_params(10), events);
+    const complex::Complex& cx = level.kd.complex();
+    const std::vector<int64_t> taubin = codec::place_nodes(cx, Placement::kTaubin, 10);
+    const std::vector<int64_t> bent = codec::place_nodes(cx, Placement::kThinPlate, 10);
+    ASSERT_EQ(bent.size(), 3 * cx.node_count());
+    for (size_t i = 0; i < cx.node_count(); ++i) {
+      const complex::Box& box = cx.cells()[i].box;
+      for (int a = 0; a < 3; ++a) {
+        EXPECT_GE(bent[3 * i + a], (2 * int64_t{box.lo[a]} + 1) * codec::kPlacementScale) << "node " << i;
+        EXPECT_LE(bent[3 * i + a], (2 * int64_t{box.hi[a]} - 1) * codec::kPlacementScale) << "node " << i;
+        if (box.is_unit()) {
+          EXPECT_EQ(bent[3 * i + a], taubin[3 * i + a]) << "unit cell " << i;
+        }
+      }
+    }
+    EXPECT_LT(mean_height_error(level, bent, dome), 0.9 * mean_height_error(level, taubin, dome))
+        << "after " << events << " events";
+  }
+}
+
+TEST(Placement, TheEncoderWritesItsChoiceInTheHeader) {
+  const Mesh smooth = dome_field(64);
+  StreamParams params = testing::bits_params(10);
+  Expected<EncodeResult> enc = encode(smooth, params);  // kAuto
+  ASSERT_TRUE(enc);
+  Expected<StreamHeader> h = read_header(enc->bytes);
+  ASSERT_TRUE(h);
+  EXPECT_EQ(h->params.placement, Placement::kThinPlate);
+  params.placement = Placement::kTaubin;
+  enc = encode(smooth, params);
+  ASSERT_TRUE(enc);
+  h = read_header(enc->bytes);
+  ASSERT_TRUE(h);
+  EXPECT_EQ(h->params.placement, Placement::kTaubin);
+  // `placement` follows split, order, centroid_threshold (16, one byte) and centroid_bits.
+  std::vector<uint8_t> bad = enc->bytes;
+  ASSERT_EQ(bad[11], 0);
+  bad[11] = 2;
+  EXPECT_EQ(read_header(bad).status().code(), StatusCode::kUnsupportedVersion);
+}
+
 TEST(Placement, MovesNothingOnceEveryCellIsAGridPoint) {
   const Mesh mesh = height_field(12);
   codec::KdEncoder kd;
   ASSERT_TRUE(kd.prepare(mesh, testing::bits_params(8)));
   entropy::RangeEncoder sink;
   kd.run(sink, UINT64_MAX);
-  EXPECT_TRUE(codec::place_nodes(kd.complex()).empty());
+  EXPECT_TRUE(codec::place_nodes(kd.complex(), Placement::kTaubin, 8).empty());
+  EXPECT_TRUE(codec::place_nodes(kd.complex(), Placement::kThinPlate, 8).empty());
 }
 
 // Mean, over the input vertices, of the distance between a vertex's colour and its node's

@@ -27,6 +27,12 @@ enum class RefinementOrder : uint8_t {
 };
 
 const char* refinement_order_name(RefinementOrder order);
+
+/// Where a level draws its nodes (docs/FORMAT.md §6.1): Taubin's smoothing, or that followed by
+/// the thin-plate pass of §6.1.1. kAuto is the encoder's choice, never in a stream.
+enum class Placement : uint8_t { kTaubin = 0, kThinPlate = 1, kAuto = 255 };
+Expected<Placement> parse_placement(const std::string& name);
+const char* placement_name(Placement placement);
 /// The order a split mode takes unless told otherwise: data-driven with data-driven cuts.
 inline RefinementOrder default_order(SplitMode split) {
   return split == SplitMode::kData ? RefinementOrder::kData : RefinementOrder::kLargest;
@@ -91,6 +97,9 @@ struct StreamParams {
   // slots per axis of its box, which the level of detail draws it at (§6.1). 0 = off.
   uint32_t centroid_threshold = 16;  // 0 or 2..2^28 (16 measured in docs/RESULTS.md §4)
   int centroid_bits = 3;             // 1..8
+  // kAuto: the encoder draws a few of its own levels both ways and keeps the one whose nodes
+  // lie nearer their vertices' centroids (docs/RESULTS.md §4).
+  Placement placement = Placement::kAuto;
   PropertyParams properties;
 
   Status validate() const;

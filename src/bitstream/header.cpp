@@ -162,6 +162,12 @@ Expected<StreamHeader> parse_header(std::span<const uint8_t> bytes, const Decode
     if (!r.u8(bits)) return r.status();
     h.params.centroid_bits = bits;
   }
+  uint8_t placement = 0;
+  if (!r.u8(placement)) return r.status();
+  if (placement > static_cast<uint8_t>(Placement::kThinPlate))
+    return Status(StatusCode::kUnsupportedVersion, "unknown placement " + std::to_string(placement),
+                  static_cast<int64_t>(r.position()) - 1);
+  h.params.placement = static_cast<Placement>(placement);
   if (Status s = h.params.validate(); !s) return Status(StatusCode::kCorruptData, s.message(), 6);
   if (!r.varint(h.vertex_count) || !r.varint(h.triangle_count) || !r.varint(h.isolated_count)) return r.status();
   if (h.vertex_count > limits.max_vertices)
@@ -213,6 +219,7 @@ std::vector<uint8_t> write_header(const StreamHeader& h) {
   }
   w.varint(h.params.centroid_threshold);
   if (h.params.centroid_threshold > 0) w.u8(static_cast<uint8_t>(h.params.centroid_bits));
+  w.u8(static_cast<uint8_t>(h.params.placement));
   w.varint(h.vertex_count);
   w.varint(h.triangle_count);
   w.varint(h.isolated_count);

@@ -84,6 +84,8 @@ Status KdEncoder::prepare(const Mesh& mesh, const StreamParams& params, const En
   header_ = StreamHeader{};
   header_.format_version = bitstream::kFormatVersion;
   header_.params = params;
+  next_placement_check_ = params.placement == Placement::kAuto ? std::max<uint64_t>(n / 16, 16) : UINT64_MAX;
+  placement_error_ = {};
   header_.vertex_count = n;
 
   // Quantization over the bounding cube (docs/FORMAT.md §2, origin and cube_size): grid point q
@@ -370,7 +372,10 @@ uint64_t KdEncoder::run(entropy::RangeEncoder& enc, uint64_t max_events,
       // Before the event limit, as in the decoder: the isolated tree starts right after the
       // surface's last event (docs/FORMAT.md §3.2).
       const NodeId root = start_isolated_tree(cx_, order_, property_models_, header_);
-      if (!root.valid()) break;
+      if (!root.valid()) {
+        choose_placement();
+        break;
+      }
       begin_.push_back(static_cast<uint32_t>(header_.vertex_count - header_.isolated_count));
       for (uint32_t i = begin_.back(); i < perm_.size(); ++i) vnode_[perm_[i]] = root;
       continue;
@@ -385,6 +390,7 @@ uint64_t KdEncoder::run(entropy::RangeEncoder& enc, uint64_t max_events,
     if (coming.size() > 3) cx_.prefetch_neighbour_cells(coming[3]);
     ++events;
     code_event(Side{*this}, io, c);
+    if (cx_.node_count() >= next_placement_check_) [[unlikely]] measure_placement();
   }
   if (progress) progress(qpos_.size(), qpos_.size());
   return events;

@@ -37,7 +37,8 @@ class KdEncoder {
   /// The node (cell) holding input vertex `v` after the events run so far.
   NodeId vertex_node(uint32_t v) const { return vnode_[internal_of_[v]]; }
 
-  /// The image of the input under the current cells: one vertex per node (cell centre), each
+  /// The image of the input under the current cells: one vertex per node (placed as the decoder
+  /// places it: with Placement::kAuto, as Taubin's until the walk has ended and chosen), each
   /// input triangle whose corners lie in three cells once per orientation. Independent of the
   /// connectivity coder.
   Mesh image_mesh() const;
@@ -62,6 +63,11 @@ class KdEncoder {
   Expected<size_t> drive_property(const DriveTerm& t) const;  // the coded property a term names
   Status prepare_order(const EncoderOptions& options);
   void derive_truth(NodeId c, NodeId c2, uint32_t begin, uint32_t end);
+  /// Placement::kAuto (placement_choice.cpp): draws the current level both ways (§6.1) and adds,
+  /// for each, the squared distances of its nodes from their vertices' centroids.
+  void measure_placement();
+  /// Once the walk has ended, puts the placement that measured nearer into the header.
+  void choose_placement();
 
   StreamHeader header_;
   std::vector<std::array<uint32_t, 3>> qpos_;  // quantized positions
@@ -87,6 +93,8 @@ class KdEncoder {
   SplitDecisions d_;
   ConnectivityScratch scratch_;
   std::vector<std::pair<uint64_t, uint32_t>> tri_keys_;  // sorted (x, y) -> index in the parent's tris
+  std::array<double, 2> placement_error_{};           // Taubin, thin-plate (measure_placement)
+  uint64_t next_placement_check_ = UINT64_MAX;        // node count of the next measure
 };
 
 /// EncoderOptions::verify: `bytes`, the stream `kd` has just finished, decodes completely to the

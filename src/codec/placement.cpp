@@ -2,11 +2,14 @@
 // SIGGRAPH 1995) over the edges of the complex, each step clamped to the grid points of the
 // node's cell (docs/FORMAT.md §6.1). Plain Laplacian smoothing shrinks a curved surface towards
 // its inside; the μ step pushes back, so the level keeps its volume while the staircase of cell
-// centres is smoothed away. All in integers: native and WASM decoders must agree to the bit.
+// centres is smoothed away. With placement 1 (§6.1.1) a thin-plate pass follows. All in
+// integers: native and WASM decoders must agree to the bit.
 #include "codec/placement.h"
 
 #include <algorithm>
 #include <array>
+#include <bit>
+#include <cstdlib>
 
 namespace salient::codec {
 
@@ -46,9 +49,110 @@ void smoothing_neighbours(const Complex& cx, NodeId i, std::vector<uint32_t>& co
     if (border < 2 || counts[k] == 1) out.push_back(nbrs[k].value);
 }
 
+// Thin-plate pass (§6.1.1): Taubin's band keeps the low frequencies, and with them the long
+// terraces of a coarse level (the rings of swirl_colorgradient at 3–5 bpv, docs/RESULTS.md §4).
+// Steps of −¼ L²p move each node towards the surface of least bending through its box; along
+// the surface normal only (a move across the surface carries the node's colour away from where
+// its vertices are), with Nesterov's momentum: 200 accelerated steps reach what 2,000 plain
+// ones do. The node-steps are capped so a level of a million nodes stays quick to draw.
+// Divisions truncate towards zero here: flooring biased every step by half a unit towards −∞,
+// and the momentum turned that into a drift of every node by a tenth of its cell.
+constexpr int kThinPlateSteps = 200;
+constexpr int64_t kThinPlateBudget = int64_t{1} << 22;  // steps × moving nodes, at most
+constexpr int kNormalEvery = 8;   // steps between two estimates of the normals
+constexpr int kNormalBits = 8;    // a normal is kept to 8 bits per component
+constexpr int kCrossBits = 20;    // coordinates are shifted below 2^20 for the cross products
+constexpr size_t kMaxNormalTris = size_t{1} << 16;
+constexpr int64_t kThinPlateWindow = 4;  // a node's reach: its range over this, either way
+
+/// Each node's normal from its oriented records (kBoth ones count for neither side), from
+/// positions shifted right by `shift`, scaled down to kNormalBits per component; 0 if unknown.
+std::array<int64_t, 3> node_normal(const Complex& cx, NodeId id, const std::vector<int64_t>& p, int shift) {
+  std::array<int64_t, 3> n{};
+  const auto& tris = cx.node(id).tris;
+  if (tris.size() > kMaxNormalTris) return n;
+  for (TriId t : tris) {
+    const Tri& r = cx.tri(t);
+    if (r.orient != kSame && r.orient != kFlipped) continue;
+    std::array<int64_t, 3> u, v;
+    for (int a = 0; a < 3; ++a) {
+      const int64_t o = p[3 * r.v[0].value + a] >> shift;
+      u[a] = (p[3 * r.v[1].value + a] >> shift) - o;
+      v[a] = (p[3 * r.v[2].value + a] >> shift) - o;
+    }
+    const int64_t sign = r.orient == kSame ? 1 : -1;
+    n[0] += sign * (u[1] * v[2] - u[2] * v[1]);
+    n[1] += sign * (u[2] * v[0] - u[0] * v[2]);
+    n[2] += sign * (u[0] * v[1] - u[1] * v[0]);
+  }
+  const uint64_t top = std::max({std::abs(n[0]), std::abs(n[1]), std::abs(n[2])});
+  const int down = std::max(0, static_cast<int>(std::bit_width(top)) - kNormalBits);
+  for (auto& c : n) c /= int64_t{1} << down;
+  return n;
+}
+
+/// The thin-plate pass over `p` (§6.1.1). `movable`, `first`, `pull` as in place_nodes; nodes on
+/// a boundary keep their Taubin positions (their curve is not a surface to bend).
+void thin_plate(const Complex& cx, int position_bits, const std::vector<uint32_t>& movable,
+                const std::vector<uint32_t>& first, const std::vector<uint32_t>& pull,
+                const std::vector<int64_t>& lowest, const std::vector<int64_t>& highest, std::vector<int64_t>& p) {
+  const size_t n = cx.node_count(), m = movable.size();
+  const int steps = static_cast<int>(std::min<int64_t>(kThinPlateSteps, kThinPlateBudget / static_cast<int64_t>(m)));
+  if (steps == 0) return;
+  // Every node's smoothing neighbours: a moving node's bend reads its neighbours' Laplacians.
+  std::vector<uint32_t> all_first{0}, all_pull, counts;
+  for (size_t i = 0; i < n; ++i) {
+    if (cx.node(NodeId(static_cast<uint32_t>(i))).nbrs.size() <= kMaxDegree)
+      smoothing_neighbours(cx, NodeId(static_cast<uint32_t>(i)), counts, all_pull);
+    all_first.push_back(static_cast<uint32_t>(all_pull.size()));
+  }
+  std::vector<uint32_t> inner;  // the moving nodes off the boundary, by index into movable
+  for (size_t k = 0; k < m; ++k)
+    if (first[k + 1] - first[k] == cx.node(NodeId(movable[k])).nbrs.size()) inner.push_back(static_cast<uint32_t>(k));
+  const int shift = std::max(0, position_bits + 9 - kCrossBits);  // p < 2^(B + 9)
+  std::vector<int64_t> lap(3 * n), prev(p), normal(3 * m);
+  auto laplacian = [&](const std::vector<int64_t>& x, uint32_t i, int a, const std::vector<uint32_t>& f,
+                       const std::vector<uint32_t>& nb, uint32_t row) {
+    const int64_t deg = f[row + 1] - f[row];
+    if (deg == 0) return int64_t{0};
+    int64_t sum = 0;
+    for (uint32_t j = f[row]; j < f[row + 1]; ++j) sum += x[3 * nb[j] + a];
+    return sum / deg - x[3 * i + a];
+  };
+  for (int step = 0; step < steps; ++step) {
+    for (uint32_t k : inner) {  // Nesterov's extrapolation, (q − q_prev) × step / (step + 3)
+      const uint32_t i = movable[k];
+      for (int a = 0; a < 3; ++a) {
+        const int64_t q = p[3 * i + a];
+        p[3 * i + a] = std::clamp(q + (q - prev[3 * i + a]) * step / (step + 3), lowest[3 * k + a],
+                                  highest[3 * k + a]);
+        prev[3 * i + a] = q;
+      }
+    }
+    if (step % kNormalEvery == 0)
+      for (uint32_t k : inner) {
+        const auto v = node_normal(cx, NodeId(movable[k]), p, shift);
+        for (int a = 0; a < 3; ++a) normal[3 * k + a] = v[a];
+      }
+    for (size_t i = 0; i < n; ++i)
+      for (int a = 0; a < 3; ++a) lap[3 * i + a] = laplacian(p, static_cast<uint32_t>(i), a, all_first, all_pull, static_cast<uint32_t>(i));
+    for (uint32_t k : inner) {
+      const uint32_t i = movable[k];
+      std::array<int64_t, 3> d;
+      for (int a = 0; a < 3; ++a) d[a] = -laplacian(lap, i, a, first, pull, k) / 4;
+      const int64_t* nv = &normal[3 * k];
+      const int64_t nn = nv[0] * nv[0] + nv[1] * nv[1] + nv[2] * nv[2];
+      if (nn == 0) continue;
+      const int64_t dn = d[0] * nv[0] + d[1] * nv[1] + d[2] * nv[2];
+      for (int a = 0; a < 3; ++a)
+        p[3 * i + a] = std::clamp(p[3 * i + a] + dn * nv[a] / nn, lowest[3 * k + a], highest[3 * k + a]);
+    }
+  }
+}
+
 }  // namespace
 
-std::vector<int64_t> place_nodes(const Complex& cx) {
+std::vector<int64_t> place_nodes(const Complex& cx, Placement mode, int position_bits) {
   const size_t n = cx.node_count();
   // The movable nodes and, for each, its smoothing neighbours from first[k] to first[k + 1].
   std::vector<uint32_t> movable, first{0}, pull, counts;
@@ -107,6 +211,19 @@ std::vector<int64_t> place_nodes(const Complex& cx) {
       for (size_t k = 0; k < movable.size(); ++k)
         for (int a = 0; a < 3; ++a) p[3 * movable[k] + a] = next[3 * k + a];
     }
+  }
+  if (mode == Placement::kThinPlate && !movable.empty()) {
+    // The bending may move a node a quarter of its range either way from where Taubin's steps
+    // left it: unbounded, it pushed a few coarse nodes of frag_115 to their cells' corners
+    // (Hausdorff ×1.4 at 2 bpv; with the window as before, and nearly all of the SSIM gain).
+    for (size_t k = 0; k < movable.size(); ++k)
+      for (int a = 0; a < 3; ++a) {
+        const int64_t reach = (highest[3 * k + a] - lowest[3 * k + a]) / kThinPlateWindow;
+        const int64_t from = p[3 * movable[k] + a];
+        lowest[3 * k + a] = std::max(lowest[3 * k + a], from - reach);
+        highest[3 * k + a] = std::min(highest[3 * k + a], from + reach);
+      }
+    thin_plate(cx, position_bits, movable, first, pull, lowest, highest, p);
   }
   return p;
 }

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "complex/complex.h"
+#include "salient/params.h"
 
 namespace salient::codec {
 
@@ -22,8 +23,9 @@ inline constexpr int64_t kPlacementScale = 256;
 static_assert(kPlacementScale == complex::kCentroidScale, "centroid intervals are in placement units");
 
 /// Places every node of `cx`: three coordinates per node, in 2x grid units times
-/// kPlacementScale, each within the grid points of the node's box. Empty when every node is a
-/// unit cell (then every node sits at its centre, which is exact).
-std::vector<int64_t> place_nodes(const complex::Complex& cx);
+/// kPlacementScale, each within the grid points of the node's box (Taubin's smoothing, then with
+/// Placement::kThinPlate the thin-plate pass of §6.1.1, for a grid of `position_bits`). Empty
+/// when every node is a unit cell (then every node sits at its centre, which is exact).
+std::vector<int64_t> place_nodes(const complex::Complex& cx, Placement mode, int position_bits);
 
 }  // namespace salient::codec

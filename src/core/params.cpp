@@ -36,6 +36,22 @@ Expected<RefinementOrder> parse_refinement_order(const std::string& name) {
   return Status(StatusCode::kInvalidArgument, "unknown refinement order '" + name + "' (known: largest, data)");
 }
 
+const char* placement_name(Placement placement) {
+  switch (placement) {
+    case Placement::kTaubin: return "taubin";
+    case Placement::kThinPlate: return "thin-plate";
+    case Placement::kAuto: return "auto";
+  }
+  return "unknown";
+}
+
+Expected<Placement> parse_placement(const std::string& name) {
+  if (name == "taubin") return Placement::kTaubin;
+  if (name == "thin-plate") return Placement::kThinPlate;
+  if (name == "auto") return Placement::kAuto;
+  return Status(StatusCode::kInvalidArgument, "unknown placement '" + name + "' (known: auto, taubin, thin-plate)");
+}
+
 const char* color_space_name(ColorSpace space) {
   switch (space) {
     case ColorSpace::kRgb8: return "rgb8";

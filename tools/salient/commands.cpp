@@ -98,6 +98,9 @@ Status run_encode(const EncodeArgs& args) {
   params.data_share = args.data_share;
   params.centroid_threshold = args.centroid_threshold;
   params.centroid_bits = args.centroid_bits;
+  Expected<Placement> placement = parse_placement(args.placement);
+  if (!placement) return placement.status();
+  params.placement = *placement;
   params.order_gain = args.order_gain;
   params.order_step = args.order_step;
   SALIENT_RETURN_IF_ERROR(parse_property_params(args, params.properties));
@@ -384,6 +387,9 @@ Status run_rd(const RdArgs& args) {
   options.params.data_share = args.data_share;
   options.params.centroid_threshold = args.centroid_threshold;
   options.params.centroid_bits = args.centroid_bits;
+  Expected<Placement> placement = parse_placement(args.placement);
+  if (!placement) return placement.status();
+  options.params.placement = *placement;
   options.params.order_gain = args.order_gain;
   options.params.order_step = args.order_step;
   Expected<std::vector<DriveTerm>> drive = parse_drive(args.drive);

@@ -52,6 +52,7 @@ struct EncodeArgs {
   uint32_t data_share = StreamParams{}.data_share;                   // --data-share
   uint32_t centroid_threshold = StreamParams{}.centroid_threshold;   // --centroid-threshold
   int centroid_bits = StreamParams{}.centroid_bits;                  // --centroid-bits
+  std::string placement = "auto";                                    // --placement
   int order_gain = StreamParams{}.order_gain;                        // --order-gain
   int order_step = StreamParams{}.order_step;                        // --order-step
   double threshold = EncoderOptions{}.saliency_threshold;            // --threshold
@@ -124,6 +125,7 @@ struct RdArgs {
   uint32_t data_share = StreamParams{}.data_share;   // --data-share
   uint32_t centroid_threshold = StreamParams{}.centroid_threshold;  // --centroid-threshold
   int centroid_bits = StreamParams{}.centroid_bits;  // --centroid-bits
+  std::string placement = "auto";                    // --placement
   int order_gain = StreamParams{}.order_gain;        // --order-gain
   int order_step = StreamParams{}.order_step;        // --order-step
   double threshold = EncoderOptions{}.saliency_threshold;  // --threshold

@@ -110,6 +110,10 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   encode->add_option("--centroid-bits", enc.centroid_bits, "Bits per axis of a coded centroid, relative to its cell (1..8)")
       ->capture_default_str();
+  encode->add_option("--placement", enc.placement,
+                     "Where coarse levels draw their vertices: auto (the encoder measures both), taubin, thin-plate "
+                     "(FORMAT §6.1)")
+      ->capture_default_str();
   encode->add_option("--order-gain", enc.order_gain,
                      "With the data order: the most size buckets a contrasting cell moves ahead (1..32; FORMAT §3.1)")
       ->capture_default_str();
@@ -246,6 +250,7 @@ int main(int argc, char** argv) {
   rd->add_option("--centroid-threshold", rda.centroid_threshold,
                  "Code the centroid of every cell holding at least this many vertices (0 = off), as for encode")
       ->capture_default_str();
+  rd->add_option("--placement", rda.placement, "As for encode")->capture_default_str();
   rd->add_option("--centroid-bits", rda.centroid_bits, "Bits per axis of a coded centroid (1..8), as for encode")
       ->capture_default_str();
   rd->add_option("--order-gain", rda.order_gain, "As for encode")->capture_default_str();
