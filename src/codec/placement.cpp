@@ -107,8 +107,8 @@ void thin_plate(const Complex& cx, int position_bits, const std::vector<uint32_t
     all_first.push_back(static_cast<uint32_t>(all_pull.size()));
   }
   std::vector<uint32_t> inner;  // the moving nodes off the boundary, by index into movable
-  for (size_t k = 0; k < m; ++k)
-    if (first[k + 1] - first[k] == cx.node(NodeId(movable[k])).nbrs.size()) inner.push_back(static_cast<uint32_t>(k));
+  for (uint32_t k = 0; k < m; ++k)
+    if (first[k + 1] - first[k] == cx.node(NodeId(movable[k])).nbrs.size()) inner.push_back(k);
   const int shift = std::max(0, position_bits + 9 - kCrossBits);  // p < 2^(B + 9)
   std::vector<int64_t> lap(3 * n), prev(p), normal(3 * m);
   auto laplacian = [&](const std::vector<int64_t>& x, uint32_t i, int a, const std::vector<uint32_t>& f,
@@ -134,8 +134,8 @@ void thin_plate(const Complex& cx, int position_bits, const std::vector<uint32_t
         const auto v = node_normal(cx, NodeId(movable[k]), p, shift);
         for (int a = 0; a < 3; ++a) normal[3 * k + a] = v[a];
       }
-    for (size_t i = 0; i < n; ++i)
-      for (int a = 0; a < 3; ++a) lap[3 * i + a] = laplacian(p, static_cast<uint32_t>(i), a, all_first, all_pull, static_cast<uint32_t>(i));
+    for (uint32_t i = 0; i < n; ++i)
+      for (int a = 0; a < 3; ++a) lap[3 * i + a] = laplacian(p, i, a, all_first, all_pull, i);
     for (uint32_t k : inner) {
       const uint32_t i = movable[k];
       std::array<int64_t, 3> d;
