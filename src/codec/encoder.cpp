@@ -84,7 +84,7 @@ Status KdEncoder::prepare(const Mesh& mesh, const StreamParams& params, const En
   header_ = StreamHeader{};
   header_.format_version = bitstream::kFormatVersion;
   header_.params = params;
-  next_placement_check_ = params.placement == Placement::kAuto ? std::max<uint64_t>(n / 16, 16) : UINT64_MAX;
+  next_placement_check_ = params.placement == Placement::kAuto ? first_placement_level(n) : UINT64_MAX;
   placement_error_ = {};
   header_.vertex_count = n;
 

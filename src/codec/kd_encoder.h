@@ -68,6 +68,9 @@ class KdEncoder {
   void measure_placement();
   /// Once the walk has ended, puts the placement that measured nearer into the header.
   void choose_placement();
+  /// The node count of the first level measure_placement draws, for n vertices.
+  static uint64_t first_placement_level(uint64_t n);
+  static constexpr uint64_t kFirstLevel = 4096, kSecondLevel = 16384;
 
   StreamHeader header_;
   std::vector<std::array<uint32_t, 3>> qpos_;  // quantized positions

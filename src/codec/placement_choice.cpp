@@ -13,11 +13,15 @@
 
 namespace salient::codec {
 
+uint64_t KdEncoder::first_placement_level(uint64_t n) { return std::clamp<uint64_t>(n / 16, 16, kFirstLevel); }
+
 void KdEncoder::measure_placement() {
-  // At n / 16 and n / 4 nodes: the levels a viewer shows for long (2–6 bpv).
+  // At n / 16 and n / 4 nodes, the levels a viewer shows for long (2–6 bpv), but at most 4,096
+  // and 16,384: both placements of a level of 250,000 nodes took half again the time of a 1M
+  // sphere's whole encode.
   const uint64_t n = header_.vertex_count;
-  next_placement_check_ = next_placement_check_ < n / 4 ? std::max<uint64_t>(n / 4, next_placement_check_ + 1)
-                                                        : UINT64_MAX;
+  const uint64_t second = std::min<uint64_t>(n / 4, kSecondLevel);
+  next_placement_check_ = next_placement_check_ < second ? second : UINT64_MAX;
   // Each node's centroid in placement units, from its vertices' grid points (2q + 1) × scale.
   const size_t nodes = cx_.node_count();
   std::vector<std::array<double, 3>> sum(nodes, {0, 0, 0});
