@@ -24,11 +24,11 @@ add_library(salient_decoder
 )
 # In the WebAssembly package (issue 11: at most 80 KB gzipped) the parts a decode runs once,
 # or once per level drawn, are compiled for size: the header, statuses, parameters, the
-# models' first state, the mesh model, placement and the properties' dequantization. The event
-# loop keeps -O3.
+# models' first state, the mesh model and the properties' dequantization. The event loop and
+# placement (whose thin-plate pass is most of the time a viewer spends on a level) keep -O3.
 if(SALIENT_WASM)
   set_source_files_properties(core/status.cpp mesh/mesh.cpp bitstream/header.cpp core/params.cpp codec/isolated_tree.cpp
-    codec/placement.cpp codec/split_models.cpp properties/property_types.cpp properties/color.cpp properties/normal.cpp properties/scalar.cpp
+    codec/split_models.cpp properties/property_types.cpp properties/color.cpp properties/normal.cpp properties/scalar.cpp
     PROPERTIES COMPILE_OPTIONS -Oz)
 endif()
 target_include_directories(salient_decoder

@@ -99,19 +99,19 @@ TEST(Properties, DistancesAreInJustNoticeableUnits) {
   const double red[3] = {255, 0, 0}, blue[3] = {0, 0, 255};
   const auto lr = srgb_to_luv({1, 0, 0}), lb = srgb_to_luv({0, 0, 1});
   const double want = std::sqrt(std::pow(lr[0] - lb[0], 2) + std::pow(lr[1] - lb[1], 2) + std::pow(lr[2] - lb[2], 2));
-  EXPECT_NEAR(properties::property_type(PropertyKind::kColor)->distance(colour, red, blue), want, 1e-9);
+  EXPECT_NEAR(properties::property_distance(colour, red, blue), want, 1e-9);
   // Scalar: percent of the range.
   PropertyDescriptor scalar;
   scalar.kind = PropertyKind::kScalar;
   scalar.bits = {10};
   const double a = 0, b = 1023.0 / 4;
-  EXPECT_NEAR(properties::property_type(PropertyKind::kScalar)->distance(scalar, &a, &b), 25.0, 1e-9);
+  EXPECT_NEAR(properties::property_distance(scalar, &a, &b), 25.0, 1e-9);
   // Normal: +z against +x is 90 degrees; the chord of the degree-scaled unit vectors is 90·√2.
   PropertyDescriptor normal;
   normal.kind = PropertyKind::kNormal;
   normal.bits = {10, 10};
   const double up[2] = {511.5, 511.5}, side[2] = {1023, 511.5};
-  EXPECT_NEAR(properties::property_type(PropertyKind::kNormal)->distance(normal, up, side), 180 / M_PI * std::sqrt(2.0), 1e-6);
+  EXPECT_NEAR(properties::property_distance(normal, up, side), 180 / M_PI * std::sqrt(2.0), 1e-6);
 }
 
 TEST(Properties, Rgb8IsExactForEightBitColours) {

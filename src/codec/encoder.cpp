@@ -186,7 +186,7 @@ Status KdEncoder::prepare(const Mesh& mesh, const StreamParams& params, const En
   size_t offset = 0;
   std::vector<uint32_t> q;
   for (PropertyDescriptor& p : header_.properties) {
-    properties::property_type(p.kind)->quantize(mesh, p, q);  // in input order
+    properties::quantize_property(mesh, p, q);  // in input order
     const size_t c = p.components();
     p.root_sum.assign(c, 0);
     if (surface < n) p.isolated_sum.assign(c, 0);
@@ -311,7 +311,7 @@ Status KdEncoder::prepare_drive(const EncoderOptions& options) {
   std::vector<size_t> offset(header_.properties.size(), 0);
   for (size_t p = 1; p < header_.properties.size(); ++p) offset[p] = offset[p - 1] + header_.properties[p - 1].components();
   std::vector<double> mean(4);
-  double out[properties::PropertyType::kMetricDims];
+  double out[properties::kMetricDims];
   for (size_t t = 0; t < chosen.size(); ++t) {
     drive_.weights.push_back(chosen[t].second);
     if (chosen[t].first == kComputed) {
@@ -319,10 +319,9 @@ Status KdEncoder::prepare_drive(const EncoderOptions& options) {
       continue;
     }
     const PropertyDescriptor& d = header_.properties[chosen[t].first];
-    const properties::PropertyType* type = properties::property_type(d.kind);
     for (size_t v = 0; v < n; ++v) {
       for (size_t j = 0; j < d.components(); ++j) mean[j] = pq_[v * stride_ + offset[chosen[t].first] + j];
-      type->metric(d, mean.data(), out);
+      properties::property_metric(d, mean.data(), out);
       for (int k = 0; k < 3; ++k) drive_.metric[(v * chosen.size() + t) * 3 + k] = static_cast<float>(out[k]);
     }
   }

@@ -101,7 +101,7 @@ std::array<double, 3> luv_to_srgb(const std::array<double, 3>& luv) {
 }
 
 Status ColorType::claim(const Mesh& mesh, const PropertyParams& params, std::vector<bool>& claimed,
-                        std::vector<PropertyDescriptor>& out) const {
+                        std::vector<PropertyDescriptor>& out) {
   for (const auto& names : kNames) {
     const int r = find(mesh, claimed, names[0]), g = find(mesh, claimed, names[1]), b = find(mesh, claimed, names[2]);
     if (r < 0 || g < 0 || b < 0) continue;
@@ -126,7 +126,7 @@ Status ColorType::claim(const Mesh& mesh, const PropertyParams& params, std::vec
   return Status::ok();
 }
 
-void ColorType::quantize(const Mesh& mesh, const PropertyDescriptor& d, std::vector<uint32_t>& out) const {
+void ColorType::quantize(const Mesh& mesh, const PropertyDescriptor& d, std::vector<uint32_t>& out) {
   const size_t n = mesh.vertex_count(), c = d.components();
   std::vector<const VertexAttribute*> src;
   for (const auto& s : d.sources) src.push_back(mesh.find_attribute(s.name));
@@ -169,7 +169,7 @@ void ColorType::dequantize(const PropertyDescriptor& d, const std::vector<double
   for (auto& a : attrs) out.push_back(std::move(a));
 }
 
-void ColorType::metric(const PropertyDescriptor& d, const double* mean, double* out) const {
+void ColorType::metric(const PropertyDescriptor& d, const double* mean, double* out) {
   // Euclidean distance in L*u*v* (paper §3.2, after Waschbüsch et al.).
   if (d.color_space == ColorSpace::kLuv) {
     out[0] = ungrid(mean[0], 0, kLMax, d.bits[0]);

@@ -15,12 +15,13 @@ class ColorType final : public PropertyType {
  public:
   PropertyKind kind() const override { return PropertyKind::kColor; }
   const char* name() const override { return "color"; }
-  Status claim(const Mesh& mesh, const PropertyParams& params, std::vector<bool>& claimed,
-               std::vector<PropertyDescriptor>& out) const override;
-  void quantize(const Mesh& mesh, const PropertyDescriptor& d, std::vector<uint32_t>& out) const override;
   void dequantize(const PropertyDescriptor& d, const std::vector<double>& means,
                   std::vector<VertexAttribute>& out) const override;
-  void metric(const PropertyDescriptor& d, const double* mean, double* out) const override;
+  // Encoder side, out of the vtable (property.h).
+  static Status claim(const Mesh& mesh, const PropertyParams& params, std::vector<bool>& claimed,
+                      std::vector<PropertyDescriptor>& out);
+  static void quantize(const Mesh& mesh, const PropertyDescriptor& d, std::vector<uint32_t>& out);
+  static void metric(const PropertyDescriptor& d, const double* mean, double* out);
 };
 
 }  // namespace salient::properties

@@ -53,7 +53,7 @@ V3 decode(const PropertyDescriptor& d, const double* m) {
 }  // namespace
 
 Status NormalType::claim(const Mesh& mesh, const PropertyParams& params, std::vector<bool>& claimed,
-                         std::vector<PropertyDescriptor>& out) const {
+                         std::vector<PropertyDescriptor>& out) {
   for (const auto& names : kNames) {
     const int x = find(mesh, claimed, names[0]), y = find(mesh, claimed, names[1]), z = find(mesh, claimed, names[2]);
     if (x < 0 || y < 0 || z < 0) continue;
@@ -78,7 +78,7 @@ Status NormalType::claim(const Mesh& mesh, const PropertyParams& params, std::ve
   return Status::ok();
 }
 
-void NormalType::quantize(const Mesh& mesh, const PropertyDescriptor& d, std::vector<uint32_t>& out) const {
+void NormalType::quantize(const Mesh& mesh, const PropertyDescriptor& d, std::vector<uint32_t>& out) {
   const size_t n = mesh.vertex_count();
   const VertexAttribute* a[3] = {mesh.find_attribute(d.sources[0].name), mesh.find_attribute(d.sources[1].name),
                                  mesh.find_attribute(d.sources[2].name)};
@@ -107,7 +107,7 @@ void NormalType::dequantize(const PropertyDescriptor& d, const std::vector<doubl
   for (auto& a : attrs) out.push_back(std::move(a));
 }
 
-void NormalType::metric(const PropertyDescriptor& d, const double* mean, double* out) const {
+void NormalType::metric(const PropertyDescriptor& d, const double* mean, double* out) {
   // The unit vector scaled to degrees: the chord between two such points is the angle in
   // degrees to within 1% up to 25 degrees.
   const V3 n = decode(d, mean);

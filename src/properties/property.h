@@ -6,7 +6,11 @@
 // exactly from the first (sum2 = sum - sum1), and a single-vertex cell holds the exact value.
 // Each type supplies the rest: which input attributes it takes, quantization, the attribute
 // values for a cell's mean (dequantization), and a distance (for the data-driven cut).
-// Adding a type: one file with a PropertyType, plus a line in property_types.cpp.
+// Adding a type: one file with a PropertyType, plus its lines in property_types.cpp.
+// Only dequantize() is virtual: what the encoder alone runs (claim, quantize, metric) is
+// dispatched by kind (describe_properties, quantize_property, property_metric), so that a
+// decoder, which never calls it, does not carry it: through the vtable it was 2 KB of the
+// WebAssembly package (issue 11's limit of 80 KB).
 #pragma once
 
 #include <cstdint>
@@ -28,26 +32,32 @@ class PropertyType {
   virtual PropertyKind kind() const = 0;
   virtual const char* name() const = 0;
 
-  /// Encoder: takes the attributes this type codes among those not yet `claimed`, and
-  /// appends their descriptors (root sums are filled in later).
-  virtual Status claim(const Mesh& mesh, const PropertyParams& params, std::vector<bool>& claimed,
-                       std::vector<PropertyDescriptor>& out) const = 0;
-  /// Encoder: the quantized components of every vertex, row-major n x C.
-  virtual void quantize(const Mesh& mesh, const PropertyDescriptor& d, std::vector<uint32_t>& out) const = 0;
   /// Decoder: attribute values (one vector per source, n entries) for per-vertex mean
   /// components (n x C, row-major).
   virtual void dequantize(const PropertyDescriptor& d, const std::vector<double>& means,
                           std::vector<VertexAttribute>& out) const = 0;
-  /// The distance of paper §3.2 as a Euclidean embedding: mean components to kMetricDims
-  /// coordinates whose differences are just-noticeable units (colour: L*u*v*, so 1 = ΔE 1;
-  /// normal: the unit vector in degrees, chord ≈ angle; scalar: percent of its range).
-  /// Voxel averages for the data-driven cut are taken in this space (the paper averages
-  /// colours in L*u*v*).
-  static constexpr int kMetricDims = 3;
-  virtual void metric(const PropertyDescriptor& d, const double* mean, double* out) const = 0;
-  /// |metric(a) - metric(b)|.
-  double distance(const PropertyDescriptor& d, const double* a, const double* b) const;
+  // Each type also has, as static members (see above):
+  //   Status claim(const Mesh&, const PropertyParams&, std::vector<bool>& claimed,
+  //                std::vector<PropertyDescriptor>& out)
+  //     encoder: takes the attributes it codes among those not yet `claimed`, and appends
+  //     their descriptors (root sums are filled in later);
+  //   void quantize(const Mesh&, const PropertyDescriptor&, std::vector<uint32_t>& out)
+  //     encoder: the quantized components of every vertex, row-major n x C;
+  //   void metric(const PropertyDescriptor&, const double* mean, double* out)
+  //     the distance of paper §3.2 as a Euclidean embedding (property_metric below).
 };
+
+/// The distance of paper §3.2 as a Euclidean embedding: mean components to kMetricDims
+/// coordinates whose differences are just-noticeable units (colour: L*u*v*, so 1 = ΔE 1;
+/// normal: the unit vector in degrees, chord ≈ angle; scalar: percent of its range). Voxel
+/// averages for the data-driven cut are taken in this space (the paper averages colours in
+/// L*u*v*).
+inline constexpr int kMetricDims = 3;
+void property_metric(const PropertyDescriptor& d, const double* mean, double* out);
+/// |metric(a) - metric(b)|.
+double property_distance(const PropertyDescriptor& d, const double* a, const double* b);
+/// Encoder: the quantized components of every vertex for descriptor `d`, row-major n x C.
+void quantize_property(const Mesh& mesh, const PropertyDescriptor& d, std::vector<uint32_t>& out);
 
 /// The registered types, in claiming order (colour, normal, then scalar takes the rest).
 const std::vector<const PropertyType*>& property_types();

@@ -44,7 +44,10 @@ Expected<std::vector<PropertyDescriptor>> describe_properties(const Mesh& mesh, 
   SALIENT_RETURN_IF_ERROR(params.validate());
   std::vector<bool> claimed(mesh.attributes.size(), false);
   std::vector<PropertyDescriptor> out;
-  for (const PropertyType* t : property_types()) SALIENT_RETURN_IF_ERROR(t->claim(mesh, params, claimed, out));
+  // In claiming order: colour, normal, then scalar takes the rest.
+  SALIENT_RETURN_IF_ERROR(ColorType::claim(mesh, params, claimed, out));
+  SALIENT_RETURN_IF_ERROR(NormalType::claim(mesh, params, claimed, out));
+  SALIENT_RETURN_IF_ERROR(ScalarPropertyType::claim(mesh, params, claimed, out));
   for (size_t i = 0; i < claimed.size(); ++i)
     if (!claimed[i])
       return Status(StatusCode::kInvalidArgument, "attribute '" + mesh.attributes[i].name + "' cannot be coded");
@@ -52,10 +55,26 @@ Expected<std::vector<PropertyDescriptor>> describe_properties(const Mesh& mesh, 
   return out;
 }
 
-double PropertyType::distance(const PropertyDescriptor& d, const double* a, const double* b) const {
+void property_metric(const PropertyDescriptor& d, const double* mean, double* out) {
+  switch (d.kind) {
+    case PropertyKind::kColor: return ColorType::metric(d, mean, out);
+    case PropertyKind::kNormal: return NormalType::metric(d, mean, out);
+    case PropertyKind::kScalar: return ScalarPropertyType::metric(d, mean, out);
+  }
+}
+
+void quantize_property(const Mesh& mesh, const PropertyDescriptor& d, std::vector<uint32_t>& out) {
+  switch (d.kind) {
+    case PropertyKind::kColor: return ColorType::quantize(mesh, d, out);
+    case PropertyKind::kNormal: return NormalType::quantize(mesh, d, out);
+    case PropertyKind::kScalar: return ScalarPropertyType::quantize(mesh, d, out);
+  }
+}
+
+double property_distance(const PropertyDescriptor& d, const double* a, const double* b) {
   double ma[kMetricDims] = {}, mb[kMetricDims] = {};
-  metric(d, a, ma);
-  metric(d, b, mb);
+  property_metric(d, a, ma);
+  property_metric(d, b, mb);
   double s = 0;
   for (int i = 0; i < kMetricDims; ++i) s += (ma[i] - mb[i]) * (ma[i] - mb[i]);
   return std::sqrt(s);

@@ -7,7 +7,7 @@
 namespace salient::properties {
 
 Status ScalarPropertyType::claim(const Mesh& mesh, const PropertyParams& params, std::vector<bool>& claimed,
-                                 std::vector<PropertyDescriptor>& out) const {
+                                 std::vector<PropertyDescriptor>& out) {
   for (size_t i = 0; i < mesh.attributes.size(); ++i) {
     if (claimed[i]) continue;
     const VertexAttribute& a = mesh.attributes[i];
@@ -46,7 +46,7 @@ Status ScalarPropertyType::claim(const Mesh& mesh, const PropertyParams& params,
   return Status::ok();
 }
 
-void ScalarPropertyType::quantize(const Mesh& mesh, const PropertyDescriptor& d, std::vector<uint32_t>& out) const {
+void ScalarPropertyType::quantize(const Mesh& mesh, const PropertyDescriptor& d, std::vector<uint32_t>& out) {
   const VertexAttribute& a = *mesh.find_attribute(d.sources[0].name);
   const double cells = static_cast<double>((1u << d.bits[0]) - 1);
   out.resize(a.values.size());
@@ -67,7 +67,7 @@ void ScalarPropertyType::dequantize(const PropertyDescriptor& d, const std::vect
   out.push_back(std::move(a));
 }
 
-void ScalarPropertyType::metric(const PropertyDescriptor& d, const double* mean, double* out) const {
+void ScalarPropertyType::metric(const PropertyDescriptor& d, const double* mean, double* out) {
   // Absolute difference (paper §3.2) in percent of the range.
   const double range = std::max(1.0, static_cast<double>((1u << d.bits[0]) - 1));
   out[0] = 100.0 * mean[0] / range;
