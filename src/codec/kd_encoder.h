@@ -70,7 +70,7 @@ class KdEncoder {
   void choose_placement();
   /// The node count of the first level measure_placement draws, for n vertices.
   static uint64_t first_placement_level(uint64_t n);
-  static constexpr uint64_t kFirstLevel = 4096, kSecondLevel = 16384;
+  static constexpr uint64_t kFirstLevel = 2048, kSecondLevel = 8192;
 
   StreamHeader header_;
   std::vector<std::array<uint32_t, 3>> qpos_;  // quantized positions

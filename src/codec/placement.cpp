@@ -152,7 +152,7 @@ void thin_plate(const Complex& cx, int position_bits, const std::vector<uint32_t
 
 }  // namespace
 
-std::vector<int64_t> place_nodes(const Complex& cx, Placement mode, int position_bits) {
+std::vector<int64_t> place_nodes(const Complex& cx, Placement mode, int position_bits, std::vector<int64_t>* taubin) {
   const size_t n = cx.node_count();
   // The movable nodes and, for each, its smoothing neighbours from first[k] to first[k + 1].
   std::vector<uint32_t> movable, first{0}, pull, counts;
@@ -212,6 +212,7 @@ std::vector<int64_t> place_nodes(const Complex& cx, Placement mode, int position
         for (int a = 0; a < 3; ++a) p[3 * movable[k] + a] = next[3 * k + a];
     }
   }
+  if (taubin) *taubin = p;
   if (mode == Placement::kThinPlate && !movable.empty()) {
     // The bending may move a node a quarter of its range either way from where Taubin's steps
     // left it: unbounded, it pushed a few coarse nodes of frag_115 to their cells' corners

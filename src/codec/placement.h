@@ -26,6 +26,9 @@ static_assert(kPlacementScale == complex::kCentroidScale, "centroid intervals ar
 /// kPlacementScale, each within the grid points of the node's box (Taubin's smoothing, then with
 /// Placement::kThinPlate the thin-plate pass of §6.1.1, for a grid of `position_bits`). Empty
 /// when every node is a unit cell (then every node sits at its centre, which is exact).
-std::vector<int64_t> place_nodes(const complex::Complex& cx, Placement mode, int position_bits);
+/// `taubin`, if given, receives the placement after Taubin's smoothing alone (the encoder's
+/// choice compares both without smoothing twice).
+std::vector<int64_t> place_nodes(const complex::Complex& cx, Placement mode, int position_bits,
+                                 std::vector<int64_t>* taubin = nullptr);
 
 }  // namespace salient::codec
