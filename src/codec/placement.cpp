@@ -54,11 +54,13 @@ void smoothing_neighbours(const Complex& cx, NodeId i, std::vector<uint32_t>& co
 // Steps of −¼ L²p move each node towards the surface of least bending through its box; along
 // the surface normal only (a move across the surface carries the node's colour away from where
 // its vertices are), with Nesterov's momentum: 200 accelerated steps reach what 2,000 plain
-// ones do. The node-steps are capped so a level of a million nodes stays quick to draw.
+// ones do. The node-steps are capped (2^21: a 4 bpv prefix of the 100k painted sample decodes
+// in 1.8× the time, 2.4× at 2^22, with the same levels on the shared meshes) so that a large
+// level stays quick to draw.
 // Divisions truncate towards zero here: flooring biased every step by half a unit towards −∞,
 // and the momentum turned that into a drift of every node by a tenth of its cell.
 constexpr int kThinPlateSteps = 200;
-constexpr int64_t kThinPlateBudget = int64_t{1} << 22;  // steps × moving nodes, at most
+constexpr int64_t kThinPlateBudget = int64_t{1} << 21;  // steps × moving nodes, at most
 constexpr int kNormalEvery = 8;   // steps between two estimates of the normals
 constexpr int kNormalBits = 8;    // a normal is kept to 8 bits per component
 constexpr int kCrossBits = 20;    // coordinates are shifted below 2^20 for the cross products
@@ -99,16 +101,24 @@ void thin_plate(const Complex& cx, int position_bits, const std::vector<uint32_t
   const size_t n = cx.node_count(), m = movable.size();
   const int steps = static_cast<int>(std::min<int64_t>(kThinPlateSteps, kThinPlateBudget / static_cast<int64_t>(m)));
   if (steps == 0) return;
-  // Every node's smoothing neighbours: a moving node's bend reads its neighbours' Laplacians.
-  std::vector<uint32_t> all_first{0}, all_pull, counts;
-  for (size_t i = 0; i < n; ++i) {
-    if (cx.node(NodeId(static_cast<uint32_t>(i))).nbrs.size() <= kMaxDegree)
-      smoothing_neighbours(cx, NodeId(static_cast<uint32_t>(i)), counts, all_pull);
-    all_first.push_back(static_cast<uint32_t>(all_pull.size()));
-  }
   std::vector<uint32_t> inner;  // the moving nodes off the boundary, by index into movable
   for (uint32_t k = 0; k < m; ++k)
     if (first[k + 1] - first[k] == cx.node(NodeId(movable[k])).nbrs.size()) inner.push_back(k);
+  // The nodes whose Laplacians a bend reads (the inner nodes and their smoothing neighbours),
+  // with their own smoothing neighbours: late in a stream the moving nodes are fewer than the
+  // unit cells, whose other Laplacians no step needs (−6% of the decode of a prefix at 98%).
+  std::vector<uint8_t> read(n, 0);
+  for (uint32_t k : inner) {
+    read[movable[k]] = 1;
+    for (uint32_t j = first[k]; j < first[k + 1]; ++j) read[pull[j]] = 1;
+  }
+  std::vector<uint32_t> reads, read_first{0}, read_pull, counts;
+  for (uint32_t i = 0; i < n; ++i) {
+    if (!read[i]) continue;
+    reads.push_back(i);
+    if (cx.node(NodeId(i)).nbrs.size() <= kMaxDegree) smoothing_neighbours(cx, NodeId(i), counts, read_pull);
+    read_first.push_back(static_cast<uint32_t>(read_pull.size()));
+  }
   const int shift = std::max(0, position_bits + 9 - kCrossBits);  // p < 2^(B + 9)
   std::vector<int64_t> lap(3 * n), prev(p), normal(3 * m);
   auto laplacian = [&](const std::vector<int64_t>& x, uint32_t i, int a, const std::vector<uint32_t>& f,
@@ -134,8 +144,8 @@ void thin_plate(const Complex& cx, int position_bits, const std::vector<uint32_t
         const auto v = node_normal(cx, NodeId(movable[k]), p, shift);
         for (int a = 0; a < 3; ++a) normal[3 * k + a] = v[a];
       }
-    for (uint32_t i = 0; i < n; ++i)
-      for (int a = 0; a < 3; ++a) lap[3 * i + a] = laplacian(p, i, a, all_first, all_pull, i);
+    for (uint32_t r = 0; r < reads.size(); ++r)
+      for (int a = 0; a < 3; ++a) lap[3 * reads[r] + a] = laplacian(p, reads[r], a, read_first, read_pull, r);
     for (uint32_t k : inner) {
       const uint32_t i = movable[k];
       std::array<int64_t, 3> d;
