@@ -33,6 +33,7 @@ const char* refinement_order_name(RefinementOrder order);
 enum class Placement : uint8_t { kTaubin = 0, kThinPlate = 1, kAuto = 255 };
 Expected<Placement> parse_placement(const std::string& name);
 const char* placement_name(Placement placement);
+
 /// The order a split mode takes unless told otherwise: data-driven with data-driven cuts.
 inline RefinementOrder default_order(SplitMode split) {
   return split == SplitMode::kData ? RefinementOrder::kData : RefinementOrder::kLargest;

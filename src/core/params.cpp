@@ -94,6 +94,8 @@ Status StreamParams::validate() const {
     return {StatusCode::kInvalidArgument, "order bend weight must be in [0, 255], got " + std::to_string(order_bend)};
   if (order_step < 1 || order_step > 255)
     return {StatusCode::kInvalidArgument, "order step must be in [1, 255], got " + std::to_string(order_step)};
+  if (placement != Placement::kTaubin && placement != Placement::kThinPlate && placement != Placement::kAuto)
+    return {StatusCode::kInvalidArgument, "unknown placement " + std::to_string(static_cast<int>(placement))};
   if (centroid_threshold == 1 || centroid_threshold > (uint32_t{1} << 28))
     return {StatusCode::kInvalidArgument,
             "centroid threshold must be 0 (off) or in [2, 2^28], got " + std::to_string(centroid_threshold)};
