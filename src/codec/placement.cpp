@@ -112,22 +112,33 @@ void thin_plate(const Complex& cx, int position_bits, const std::vector<uint32_t
     read[movable[k]] = 1;
     for (uint32_t j = first[k]; j < first[k + 1]; ++j) read[pull[j]] = 1;
   }
+  // A movable node's smoothing neighbours are place_nodes' (`pull`); only the others are found
+  // again (smoothing_neighbours took 5% of a prefix's decode when every read node was).
+  std::vector<uint32_t> slot(n, ~uint32_t{0});
+  for (uint32_t k = 0; k < m; ++k) slot[movable[k]] = k;
   std::vector<uint32_t> reads, read_first{0}, read_pull, counts;
   for (uint32_t i = 0; i < n; ++i) {
     if (!read[i]) continue;
     reads.push_back(i);
-    if (cx.node(NodeId(i)).nbrs.size() <= kMaxDegree) smoothing_neighbours(cx, NodeId(i), counts, read_pull);
+    if (const uint32_t k = slot[i]; k != ~uint32_t{0})
+      read_pull.insert(read_pull.end(), pull.begin() + first[k], pull.begin() + first[k + 1]);
+    else if (cx.node(NodeId(i)).nbrs.size() <= kMaxDegree)
+      smoothing_neighbours(cx, NodeId(i), counts, read_pull);
     read_first.push_back(static_cast<uint32_t>(read_pull.size()));
   }
   const int shift = std::max(0, position_bits + 9 - kCrossBits);  // p < 2^(B + 9)
   std::vector<int64_t> lap(3 * n), prev(p), normal(3 * m);
-  auto laplacian = [&](const std::vector<int64_t>& x, uint32_t i, int a, const std::vector<uint32_t>& f,
+  // The umbrella Laplacian of node i on the three axes, in one pass over its neighbours (a pass
+  // per axis read every neighbour list three times).
+  auto laplacian = [&](const std::vector<int64_t>& x, uint32_t i, const std::vector<uint32_t>& f,
                        const std::vector<uint32_t>& nb, uint32_t row) {
+    std::array<int64_t, 3> sum{};
     const int64_t deg = f[row + 1] - f[row];
-    if (deg == 0) return int64_t{0};
-    int64_t sum = 0;
-    for (uint32_t j = f[row]; j < f[row + 1]; ++j) sum += x[3 * nb[j] + a];
-    return sum / deg - x[3 * i + a];
+    if (deg == 0) return sum;
+    for (uint32_t j = f[row]; j < f[row + 1]; ++j)
+      for (int a = 0; a < 3; ++a) sum[a] += x[3 * nb[j] + a];
+    for (int a = 0; a < 3; ++a) sum[a] = sum[a] / deg - x[3 * i + a];
+    return sum;
   };
   for (int step = 0; step < steps; ++step) {
     for (uint32_t k : inner) {  // Nesterov's extrapolation, (q − q_prev) × step / (step + 3)
@@ -144,12 +155,14 @@ void thin_plate(const Complex& cx, int position_bits, const std::vector<uint32_t
         const auto v = node_normal(cx, NodeId(movable[k]), p, shift);
         for (int a = 0; a < 3; ++a) normal[3 * k + a] = v[a];
       }
-    for (uint32_t r = 0; r < reads.size(); ++r)
-      for (int a = 0; a < 3; ++a) lap[3 * reads[r] + a] = laplacian(p, reads[r], a, read_first, read_pull, r);
+    for (uint32_t r = 0; r < reads.size(); ++r) {
+      const auto l = laplacian(p, reads[r], read_first, read_pull, r);
+      for (int a = 0; a < 3; ++a) lap[3 * reads[r] + a] = l[a];
+    }
     for (uint32_t k : inner) {
       const uint32_t i = movable[k];
-      std::array<int64_t, 3> d;
-      for (int a = 0; a < 3; ++a) d[a] = -laplacian(lap, i, a, first, pull, k) / 4;
+      std::array<int64_t, 3> d = laplacian(lap, i, first, pull, k);
+      for (int a = 0; a < 3; ++a) d[a] = -d[a] / 4;
       const int64_t* nv = &normal[3 * k];
       const int64_t nn = nv[0] * nv[0] + nv[1] * nv[1] + nv[2] * nv[2];
       if (nn == 0) continue;
