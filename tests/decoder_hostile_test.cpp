@@ -22,7 +22,7 @@ TEST(DecoderHostile, HeaderErrorsAreDistinct) {
   bad[0] = 'X';
   EXPECT_EQ(decode(bad).status().code(), StatusCode::kCorruptData);
   bad = good;
-  bad[4] = 9;  // format_version 9
+  bad[4] = 10;  // format_version 10
   EXPECT_EQ(decode(bad).status().code(), StatusCode::kUnsupportedVersion);
   EXPECT_EQ(decode(std::span(good).first(5)).status().code(), StatusCode::kTruncated);
   bad = good;

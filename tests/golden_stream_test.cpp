@@ -40,6 +40,8 @@ constexpr Golden kGolden[] = {
     {"painted300_v7_data.spm", 7, SplitMode::kData},
     {"painted300_v8_middle.spm", 8, SplitMode::kMiddle},
     {"painted300_v8_data.spm", 8, SplitMode::kData},
+    {"painted300_v9_middle.spm", 9, SplitMode::kMiddle},
+    {"painted300_v9_data.spm", 9, SplitMode::kData},
 };
 
 void PrintTo(const Golden& g, std::ostream* os) { *os << g.file; }

@@ -132,6 +132,19 @@ TEST(Placement, ThinPlateBendsTheTerracesOfALowDomeAway) {
   }
 }
 
+TEST(Placement, EveryLevelTakesAtLeast32ThinPlateSteps) {
+  // Small levels take all 200 steps, larger ones share 2^21 node-steps, and none takes fewer
+  // than 32: under the share alone a level of a million moving nodes took 2, and kept Taubin's
+  // terraces (docs/RESULTS.md §4, format version 9).
+  EXPECT_EQ(codec::thin_plate_steps(0), 0);
+  EXPECT_EQ(codec::thin_plate_steps(1), 200);
+  EXPECT_EQ(codec::thin_plate_steps(10485), 200);
+  EXPECT_EQ(codec::thin_plate_steps(10486), 199);
+  EXPECT_EQ(codec::thin_plate_steps(65536), 32);
+  EXPECT_EQ(codec::thin_plate_steps(100000), 32);
+  EXPECT_EQ(codec::thin_plate_steps(1000000), 32);
+}
+
 TEST(Placement, TheEncoderWritesItsChoiceInTheHeader) {
   const Mesh smooth = dome_field(64);
   StreamParams params = testing::bits_params(10);

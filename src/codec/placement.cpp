@@ -56,11 +56,15 @@ void smoothing_neighbours(const Complex& cx, NodeId i, std::vector<uint32_t>& co
 // its vertices are), with Nesterov's momentum: 200 accelerated steps reach what 2,000 plain
 // ones do. The node-steps are capped (2^21: a 4 bpv prefix of the 100k painted sample decodes
 // in 1.8× the time, 2.4× at 2^22, with the same levels on the shared meshes) so that a large
-// level stays quick to draw.
+// level stays quick to draw, but no level takes fewer than 32 steps (format 9): under the cap
+// alone a level of 600k nodes got 3, and the 1M sphere's levels at 2–4 bpv kept Taubin's
+// terraces (SSIM 0.984 / 0.970 / 0.979, with 32 steps 0.995 / 0.992 / 0.994, for +32% of the
+// prefix's decode; docs/RESULTS.md §4).
 // Divisions truncate towards zero here: flooring biased every step by half a unit towards −∞,
 // and the momentum turned that into a drift of every node by a tenth of its cell.
 constexpr int kThinPlateSteps = 200;
-constexpr int64_t kThinPlateBudget = int64_t{1} << 21;  // steps × moving nodes, at most
+constexpr int64_t kThinPlateMinSteps = 32;
+constexpr int64_t kThinPlateBudget = int64_t{1} << 21;  // steps × moving nodes, at most, above the minimum
 constexpr int kNormalEvery = 8;   // steps between two estimates of the normals
 constexpr int kNormalBits = 8;    // a normal is kept to 8 bits per component
 constexpr int kCrossBits = 20;    // coordinates are shifted below 2^20 for the cross products
@@ -99,8 +103,7 @@ void thin_plate(const Complex& cx, int position_bits, const std::vector<uint32_t
                 const std::vector<uint32_t>& first, const std::vector<uint32_t>& pull,
                 const std::vector<int64_t>& lowest, const std::vector<int64_t>& highest, std::vector<int64_t>& p) {
   const size_t n = cx.node_count(), m = movable.size();
-  const int steps = static_cast<int>(std::min<int64_t>(kThinPlateSteps, kThinPlateBudget / static_cast<int64_t>(m)));
-  if (steps == 0) return;
+  const int steps = thin_plate_steps(m);
   std::vector<uint32_t> inner;  // the moving nodes off the boundary, by index into movable
   for (uint32_t k = 0; k < m; ++k)
     if (first[k + 1] - first[k] == cx.node(NodeId(movable[k])).nbrs.size()) inner.push_back(k);
@@ -174,6 +177,12 @@ void thin_plate(const Complex& cx, int position_bits, const std::vector<uint32_t
 }
 
 }  // namespace
+
+int thin_plate_steps(size_t moving) {
+  if (moving == 0) return 0;
+  return static_cast<int>(
+      std::min<int64_t>(kThinPlateSteps, std::max(kThinPlateMinSteps, kThinPlateBudget / static_cast<int64_t>(moving))));
+}
 
 std::vector<int64_t> place_nodes(const Complex& cx, Placement mode, int position_bits, std::vector<int64_t>* taubin) {
   const size_t n = cx.node_count();

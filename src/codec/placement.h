@@ -9,6 +9,7 @@
 // and never moves, so the full decode stays exact.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -30,5 +31,9 @@ static_assert(kPlacementScale == complex::kCentroidScale, "centroid intervals ar
 /// choice compares both without smoothing twice).
 std::vector<int64_t> place_nodes(const complex::Complex& cx, Placement mode, int position_bits,
                                  std::vector<int64_t>* taubin = nullptr);
+
+/// The thin-plate pass's step count for a level of `moving` moving nodes (§6.1.1):
+/// min(200, max(32, 2^21 / moving)), 0 without moving nodes.
+int thin_plate_steps(size_t moving);
 
 }  // namespace salient::codec
