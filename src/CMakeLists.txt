@@ -47,6 +47,10 @@ add_library(salient::decoder ALIAS salient_decoder)
 if(SALIENT_WASM)
   return()
 endif()
+# Natively, placement's passes over a large level run on the cores (codec/placement.cpp); the
+# WebAssembly decoder has no threads and runs them in order, with the same result.
+target_link_libraries(salient_decoder PRIVATE TBB::tbb)
+target_compile_definitions(salient_decoder PRIVATE SALIENT_PARALLEL_PLACEMENT=1)
 
 # --- salient::encoder: everything the encoder adds.
 add_library(salient_encoder

@@ -11,6 +11,11 @@
 #include <bit>
 #include <cstdlib>
 
+#if SALIENT_PARALLEL_PLACEMENT
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#endif
+
 namespace salient::codec {
 
 using namespace complex;
@@ -27,6 +32,24 @@ constexpr std::array<std::array<int64_t, 2>, 2> kSteps = {{{63, 100}, {-67, 100}
 // A node of more neighbours than this keeps its centre: the sum of their coordinates
 // (below 2^39 each) must stay within 64 bits.
 constexpr size_t kMaxDegree = size_t{1} << 20;
+
+// Every pass below is a loop over nodes in which each node writes only its own entries, from
+// values no other node of the loop writes: run on the cores, it gives what it gives in order.
+// Natively (TBB) a loop of at least kParallelNodes nodes is shared out; the WebAssembly decoder
+// has no threads. A level of 594k nodes took a second to draw on one core (docs/RESULTS.md §4).
+constexpr size_t kParallelNodes = size_t{1} << 14;
+template <typename Body>
+void for_each_node(size_t count, const Body& body) {
+#if SALIENT_PARALLEL_PLACEMENT
+  if (count >= kParallelNodes) {
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, count, 4096), [&](const tbb::blocked_range<size_t>& r) {
+      for (size_t k = r.begin(); k < r.end(); ++k) body(k);
+    });
+    return;
+  }
+#endif
+  for (size_t k = 0; k < count; ++k) body(k);
+}
 
 int64_t floor_div(int64_t a, int64_t b) {  // b > 0
   const int64_t q = a / b;
@@ -144,35 +167,36 @@ void thin_plate(const Complex& cx, int position_bits, const std::vector<uint32_t
     return sum;
   };
   for (int step = 0; step < steps; ++step) {
-    for (uint32_t k : inner) {  // Nesterov's extrapolation, (q − q_prev) × step / (step + 3)
-      const uint32_t i = movable[k];
+    for_each_node(inner.size(), [&](size_t x) {  // Nesterov's extrapolation, (q − q_prev) × step / (step + 3)
+      const uint32_t k = inner[x], i = movable[k];
       for (int a = 0; a < 3; ++a) {
         const int64_t q = p[3 * i + a];
         p[3 * i + a] = std::clamp(q + (q - prev[3 * i + a]) * step / (step + 3), lowest[3 * k + a],
                                   highest[3 * k + a]);
         prev[3 * i + a] = q;
       }
-    }
+    });
     if (step % kNormalEvery == 0)
-      for (uint32_t k : inner) {
+      for_each_node(inner.size(), [&](size_t x) {
+        const uint32_t k = inner[x];
         const auto v = node_normal(cx, NodeId(movable[k]), p, shift);
         for (int a = 0; a < 3; ++a) normal[3 * k + a] = v[a];
-      }
-    for (uint32_t r = 0; r < reads.size(); ++r) {
-      const auto l = laplacian(p, reads[r], read_first, read_pull, r);
+      });
+    for_each_node(reads.size(), [&](size_t r) {
+      const auto l = laplacian(p, reads[r], read_first, read_pull, static_cast<uint32_t>(r));
       for (int a = 0; a < 3; ++a) lap[3 * reads[r] + a] = l[a];
-    }
-    for (uint32_t k : inner) {
-      const uint32_t i = movable[k];
+    });
+    for_each_node(inner.size(), [&](size_t x) {
+      const uint32_t k = inner[x], i = movable[k];
       std::array<int64_t, 3> d = laplacian(lap, i, first, pull, k);
       for (int a = 0; a < 3; ++a) d[a] = -d[a] / 4;
       const int64_t* nv = &normal[3 * k];
       const int64_t nn = nv[0] * nv[0] + nv[1] * nv[1] + nv[2] * nv[2];
-      if (nn == 0) continue;
+      if (nn == 0) return;
       const int64_t dn = d[0] * nv[0] + d[1] * nv[1] + d[2] * nv[2];
       for (int a = 0; a < 3; ++a)
         p[3 * i + a] = std::clamp(p[3 * i + a] + dn * nv[a] / nn, lowest[3 * k + a], highest[3 * k + a]);
-    }
+    });
   }
 }
 
@@ -228,7 +252,7 @@ std::vector<int64_t> place_nodes(const Complex& cx, Placement mode, int position
   for (int round = 0; round < kRounds; ++round) {
     for (const auto& [num, den] : kSteps) {
       // Jacobi steps: every node moves from the positions of the step before.
-      for (size_t k = 0; k < movable.size(); ++k) {
+      for_each_node(movable.size(), [&](size_t k) {
         const uint32_t i = movable[k];
         std::array<int64_t, 3> sum{};
         for (uint32_t m = first[k]; m < first[k + 1]; ++m)
@@ -239,9 +263,10 @@ std::vector<int64_t> place_nodes(const Complex& cx, Placement mode, int position
           const int64_t moved = here + floor_div((floor_div(sum[a], deg) - here) * num, den);
           next[3 * k + a] = std::clamp(moved, lowest[3 * k + a], highest[3 * k + a]);
         }
-      }
-      for (size_t k = 0; k < movable.size(); ++k)
+      });
+      for_each_node(movable.size(), [&](size_t k) {
         for (int a = 0; a < 3; ++a) p[3 * movable[k] + a] = next[3 * k + a];
+      });
     }
   }
   if (taubin) *taubin = p;
