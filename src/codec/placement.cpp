@@ -250,7 +250,9 @@ std::vector<int64_t> place_nodes(const Complex& cx, Placement mode, int position
 
   std::vector<int64_t> next(3 * movable.size());
   for (int round = 0; round < kRounds; ++round) {
-    for (const auto& [num, den] : kSteps) {
+    for (const auto& fraction : kSteps) {
+      // Plain copies: clang before 16 cannot capture a structured binding in a lambda.
+      const int64_t num = fraction[0], den = fraction[1];
       // Jacobi steps: every node moves from the positions of the step before.
       for_each_node(movable.size(), [&](size_t k) {
         const uint32_t i = movable[k];
