@@ -87,7 +87,7 @@ void smoothing_neighbours(const Complex& cx, NodeId i, std::vector<uint32_t>& co
 // and the momentum turned that into a drift of every node by a tenth of its cell.
 constexpr int kThinPlateSteps = 200;
 constexpr int64_t kThinPlateMinSteps = 32;
-constexpr int64_t kThinPlateBudget = int64_t{1} << 21;  // steps × moving nodes, at most, above the minimum
+constexpr int64_t kThinPlateBudget = int64_t{1} << 21;  // a level's steps × moving nodes, unless below the minimum
 constexpr int kNormalEvery = 8;   // steps between two estimates of the normals
 constexpr int kNormalBits = 8;    // a normal is kept to 8 bits per component
 constexpr int kCrossBits = 20;    // coordinates are shifted below 2^20 for the cross products
