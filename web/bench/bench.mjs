@@ -5,7 +5,8 @@
 //     run, alternating, best of RUNS; viewer/bench.html);
 //   - the same two in Node 20 (wall clock and CPU time);
 //   - the native CLIs' whole-process decode (salient decode, draco_decoder: read, decode, write
-//     the PLY), best of RUNS, wall clock and CPU time.
+//     the PLY), best of RUNS, wall clock and CPU time;
+//   - the viewer streaming the sphere and a 150k painted sample at 10 Mbit/s (once each).
 // Prints a table and the ratios. `npm run bench` (after npm run build and a native build).
 // Environment: VERTICES (1000000), RUNS (3), QP (14), DRACO_CL (7), SALIENT (the CLI).
 import { execFileSync, spawnSync } from 'node:child_process';
@@ -83,9 +84,37 @@ const page = await browser.context.newPage();
 await page.goto(`${server.url}bench.html?spm=samples/sphere.spm&drc=samples/sphere.drc&runs=${RUNS}`);
 await page.waitForFunction(() => window.benchResult, null, { timeout: 600000 });
 const web = await page.evaluate(() => window.benchResult);
+if (web.error) throw new Error(`bench page: ${web.error}`);
+
+// Issue 11's streaming targets: the viewer on a network throttled to 10 Mbit/s (DevTools
+// protocol), the sphere and a painted sample. The page's own scripts come from the HTTP cache
+// (one unthrottled load first), so the throttled load measures the stream. From the viewer's
+// window.salientEvents: the first displayed level after the first chunk arrived, and the
+// longest wait between two displayed levels.
+const painted = join(SAMPLES, 'painted.spm');
+run(SALIENT, 'sample', '--kind', 'painted', '--vertices', '150000', '-o', join(SAMPLES, 'painted.ply'), '--quiet');
+run(SALIENT, 'encode', join(SAMPLES, 'painted.ply'), '-o', painted, '--split', 'data', '--quiet');
+const streamed = async (name) => {
+  const warm = await browser.context.newPage();
+  await warm.goto(`${server.url}?src=samples/${name}`);
+  await warm.waitForFunction(() => window.salientDone === true, null, { timeout: 600000 });
+  await warm.close();
+  const page = await browser.context.newPage();
+  const cdp = await page.context().newCDPSession(page);
+  await cdp.send('Network.enable');
+  await cdp.send('Network.emulateNetworkConditions', { offline: false, latency: 20,
+    downloadThroughput: 10e6 / 8, uploadThroughput: 10e6 / 8 });
+  await page.goto(`${server.url}?src=${encodeURIComponent(`samples/${name}?run=throttled`)}`);
+  await page.waitForFunction(() => window.salientDone === true, null, { timeout: 600000 });
+  const list = await page.evaluate(() => window.salientEvents.filter((e) => e.pane === 0));
+  await page.close();
+  const gaps = list.slice(1).map((e, i) => e.ms - list[i].ms);
+  return { updates: list.length, first: list[0].ms - list[0].firstChunkMs, firstBytes: list[0].bytes,
+    gap: Math.max(0, ...gaps), done: list.at(-1).ms };
+};
+const streams = { sphere: await streamed('sphere.spm'), painted: await streamed('painted.spm') };
 await browser.close();
 await server.close();
-if (web.error) throw new Error(`bench page: ${web.error}`);
 
 const f = (ms) => `${(ms / 1000).toFixed(3)} s`;
 const r = (a, b) => (a / b).toFixed(2);
@@ -104,4 +133,8 @@ chromium WASM salient / draco3d (same page):   ${r(web.salientMs, web.dracoMs)} 
 node draco3d / native draco CLI (CPU):         ${r(nodeDraco.cpu, nativeDraco.cpu)} (the CLI is no yardstick for draco3d)
 package: ${gzipped} bytes gzipped, WASM + JS (target <= 81920)
 streams: salient ${web.spmBytes} bytes, draco ${web.drcBytes} bytes; vertices decoded: salient ${web.salientVertices}, draco ${web.dracoVertices}
+
+streamed at 10 Mbit/s in the viewer (chromium):
+${Object.entries(streams).map(([k, v]) => `  ${k}: first level ${Math.round(v.first)} ms after the first chunk (${v.firstBytes} bytes; target <= 100), ` +
+  `${v.updates} updates, longest wait ${Math.round(v.gap)} ms (target <= 500), done at ${Math.round(v.done)} ms`).join('\n')}
 load average while measuring: ${(await import('node:os')).loadavg().map((x) => x.toFixed(1)).join(' ')} on ${(await import('node:os')).cpus().length} cores`);

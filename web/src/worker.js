@@ -1,6 +1,11 @@
 // The decoding thread of SPMLoader (src/SPMLoader.js): feeds the chunks it is sent to a
 // Decoder and posts the current level back, its arrays transferred, at most once per
-// `interval` ms (and always at the end), so the page's thread never decodes.
+// `interval` ms (and always at the end), so the page's thread never decodes. A level costs
+// more to draw the larger it is (placement, docs/FORMAT.md §6.1: 7–9 s in WASM for the 1M sphere
+// past half its stream), so after each level the worker decodes for at least DRAW_SHARE times
+// what drawing it took. Drawing every `interval` kept the viewer of the 1M sphere busy for 104 s
+// on a stream that arrived at 10 Mbit/s in under a second; now it is done in 8.5 s. On a slow
+// network, where the worker waits for bytes anyway, levels come less often (docs/RESULTS.md §5).
 //
 // Messages in: {type: 'start', interval, limits}, {type: 'chunk', bytes}, {type: 'end'}.
 // Messages out: {type: 'header', header}, {type: 'level', level}, {type: 'done', level},
@@ -12,11 +17,12 @@ import { vertexNormals } from './normals.js';
 // large chunk (a cached file arrives in a few big ones), and the first level follows the first
 // few kilobytes.
 const SLICE = 4096;
+const DRAW_SHARE = 3;
 
 let decoder = null;
 let ready = null;
 let interval = 250;
-let lastPost = -Infinity;
+let nextPost = -Infinity;  // when the next level may be posted
 let received = 0;
 let headerSent = false;
 let failed = false;
@@ -41,7 +47,8 @@ function post(type) {
   // `properties` holds the same arrays as `attributes`: sent once, rebuilt by the receiver.
   delete level.properties;
   self.postMessage({ type, level }, transfer);
-  lastPost = performance.now();
+  const now = performance.now();
+  nextPost = now + Math.max(interval, DRAW_SHARE * (now - started));
 }
 
 function fail(e) {
@@ -65,7 +72,7 @@ function feed(bytes) {
       headerSent = true;
       self.postMessage({ type: 'header', header: decoder.header });
     }
-    if (performance.now() - lastPost >= interval && !decoder.complete) post('level');
+    if (performance.now() >= nextPost && !decoder.complete) post('level');
   }
 }
 
