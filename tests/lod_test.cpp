@@ -69,6 +69,18 @@ TEST(Placement, KeepsEveryNodeOnTheGridPointsOfItsCell) {
   EXPECT_GT(moved, cx.node_count() / 4);  // a coarse level of a sloped surface: most move
 }
 
+// Up to 22 bits placement keeps its coordinates in 32 bits (placement.cpp), above in 64: Taubin's
+// steps read the bits only to choose, so a level at 22 bits, whose coordinates come near 2^31,
+// must be drawn the same both ways.
+TEST(Placement, ThirtyTwoBitCoordinatesDrawTheSameLevelAsSixtyFourBitOnes) {
+  Level level(height_field(40), testing::bits_params(22));
+  const complex::Complex& cx = level.kd.complex();
+  const std::vector<int64_t> narrow = codec::place_nodes(cx, Placement::kTaubin, 22);
+  ASSERT_EQ(narrow.size(), 3 * cx.node_count());
+  EXPECT_EQ(narrow, codec::place_nodes(cx, Placement::kTaubin, 23));
+  EXPECT_GT(*std::max_element(narrow.begin(), narrow.end()), int64_t{1} << 30);
+}
+
 TEST(Placement, BringsACoarseLevelCloserToTheSurfaceThanTheCellCentres) {
   Level level(height_field(48));
   const complex::Complex& cx = level.kd.complex();

@@ -72,6 +72,69 @@ void smoothing_neighbours(const Complex& cx, NodeId i, std::vector<uint32_t>& co
     if (border < 2 || counts[k] == 1) out.push_back(nbrs[k].value);
 }
 
+/// Nodes with their smoothing neighbours: node `nodes[k]` is pulled by `pull[first[k]]` to
+/// `pull[first[k + 1] − 1]`.
+struct SmoothingLists {
+  std::vector<uint32_t> nodes, first{0}, pull;
+};
+
+/// The nodes that move (not a unit cell, 1 to kMaxDegree neighbours), with their smoothing
+/// neighbours; `coarse` tells whether any node is not a single grid point.
+SmoothingLists movable_nodes(const Complex& cx, bool& coarse) {
+  SmoothingLists m;
+  std::vector<uint32_t> counts;
+  coarse = false;
+  for (size_t i = 0; i < cx.node_count(); ++i) {
+    const auto id = NodeId(static_cast<uint32_t>(i));
+    const Node& node = cx.node(id);
+    if (cx.cells()[i].box.is_unit()) continue;
+    coarse = true;
+    if (node.nbrs.empty() || node.nbrs.size() > kMaxDegree) continue;
+    m.nodes.push_back(id.value);
+    smoothing_neighbours(cx, id, counts, m.pull);
+    m.first.push_back(static_cast<uint32_t>(m.pull.size()));
+  }
+  return m;
+}
+
+/// What the thin plate bends: `inner`, the moving nodes off the boundary (by index into the
+/// movable nodes), and `reads`, the nodes whose Laplacians a bend reads (the inner nodes and
+/// their smoothing neighbours) with their own smoothing neighbours: late in a stream the moving
+/// nodes are fewer than the unit cells, whose other Laplacians no step needs (−6% of the decode
+/// of a prefix at 98%).
+struct BendLists {
+  std::vector<uint32_t> inner;
+  SmoothingLists reads;
+};
+
+BendLists bend_lists(const Complex& cx, const SmoothingLists& movable) {
+  const size_t n = cx.node_count(), m = movable.nodes.size();
+  BendLists b;
+  for (uint32_t k = 0; k < m; ++k)
+    if (movable.first[k + 1] - movable.first[k] == cx.node(NodeId(movable.nodes[k])).nbrs.size()) b.inner.push_back(k);
+  std::vector<uint8_t> read(n, 0);
+  for (uint32_t k : b.inner) {
+    read[movable.nodes[k]] = 1;
+    for (uint32_t j = movable.first[k]; j < movable.first[k + 1]; ++j) read[movable.pull[j]] = 1;
+  }
+  // A movable node's smoothing neighbours are already listed; only the others are found again
+  // (smoothing_neighbours took 5% of a prefix's decode when every read node was).
+  std::vector<uint32_t> slot(n, ~uint32_t{0});
+  for (uint32_t k = 0; k < m; ++k) slot[movable.nodes[k]] = k;
+  std::vector<uint32_t> counts;
+  for (uint32_t i = 0; i < n; ++i) {
+    if (!read[i]) continue;
+    b.reads.nodes.push_back(i);
+    if (const uint32_t k = slot[i]; k != ~uint32_t{0})
+      b.reads.pull.insert(b.reads.pull.end(), movable.pull.begin() + movable.first[k],
+                          movable.pull.begin() + movable.first[k + 1]);
+    else if (cx.node(NodeId(i)).nbrs.size() <= kMaxDegree)
+      smoothing_neighbours(cx, NodeId(i), counts, b.reads.pull);
+    b.reads.first.push_back(static_cast<uint32_t>(b.reads.pull.size()));
+  }
+  return b;
+}
+
 // Thin-plate pass (§6.1.1): Taubin's band keeps the low frequencies, and with them the long
 // terraces of a coarse level (the rings of swirl_colorgradient at 3–5 bpv, docs/RESULTS.md §4).
 // Steps of −¼ L²p move each node towards the surface of least bending through its box; along
@@ -96,7 +159,8 @@ constexpr int64_t kThinPlateWindow = 4;  // a node's reach: its range over this,
 
 /// Each node's normal from its oriented records (kBoth ones count for neither side), from
 /// positions shifted right by `shift`, scaled down to kNormalBits per component; 0 if unknown.
-std::array<int64_t, 3> node_normal(const Complex& cx, NodeId id, const std::vector<int64_t>& p, int shift) {
+template <typename Coord>
+std::array<int64_t, 3> node_normal(const Complex& cx, NodeId id, const std::vector<Coord>& p, int shift) {
   std::array<int64_t, 3> n{};
   const auto& tris = cx.node(id).tris;
   if (tris.size() > kMaxNormalTris) return n;
@@ -120,82 +184,58 @@ std::array<int64_t, 3> node_normal(const Complex& cx, NodeId id, const std::vect
   return n;
 }
 
-/// The thin-plate pass over `p` (§6.1.1). `movable`, `first`, `pull` as in place_nodes; nodes on
-/// a boundary keep their Taubin positions (their curve is not a surface to bend).
-void thin_plate(const Complex& cx, int position_bits, const std::vector<uint32_t>& movable,
-                const std::vector<uint32_t>& first, const std::vector<uint32_t>& pull,
-                const std::vector<int64_t>& lowest, const std::vector<int64_t>& highest, std::vector<int64_t>& p) {
-  const size_t n = cx.node_count(), m = movable.size();
+/// The thin-plate pass over `p` (§6.1.1), in the movable nodes' bounds; nodes on a boundary
+/// keep their Taubin positions (their curve is not a surface to bend).
+template <typename Coord>
+void thin_plate(const Complex& cx, int position_bits, const SmoothingLists& movable, const BendLists& bend,
+                const std::vector<Coord>& lowest, const std::vector<Coord>& highest, std::vector<Coord>& p) {
+  const size_t n = cx.node_count(), m = movable.nodes.size();
   const int steps = thin_plate_steps(m);
-  std::vector<uint32_t> inner;  // the moving nodes off the boundary, by index into movable
-  for (uint32_t k = 0; k < m; ++k)
-    if (first[k + 1] - first[k] == cx.node(NodeId(movable[k])).nbrs.size()) inner.push_back(k);
-  // The nodes whose Laplacians a bend reads (the inner nodes and their smoothing neighbours),
-  // with their own smoothing neighbours: late in a stream the moving nodes are fewer than the
-  // unit cells, whose other Laplacians no step needs (−6% of the decode of a prefix at 98%).
-  std::vector<uint8_t> read(n, 0);
-  for (uint32_t k : inner) {
-    read[movable[k]] = 1;
-    for (uint32_t j = first[k]; j < first[k + 1]; ++j) read[pull[j]] = 1;
-  }
-  // A movable node's smoothing neighbours are place_nodes' (`pull`); only the others are found
-  // again (smoothing_neighbours took 5% of a prefix's decode when every read node was).
-  std::vector<uint32_t> slot(n, ~uint32_t{0});
-  for (uint32_t k = 0; k < m; ++k) slot[movable[k]] = k;
-  std::vector<uint32_t> reads, read_first{0}, read_pull, counts;
-  for (uint32_t i = 0; i < n; ++i) {
-    if (!read[i]) continue;
-    reads.push_back(i);
-    if (const uint32_t k = slot[i]; k != ~uint32_t{0})
-      read_pull.insert(read_pull.end(), pull.begin() + first[k], pull.begin() + first[k + 1]);
-    else if (cx.node(NodeId(i)).nbrs.size() <= kMaxDegree)
-      smoothing_neighbours(cx, NodeId(i), counts, read_pull);
-    read_first.push_back(static_cast<uint32_t>(read_pull.size()));
-  }
+  const std::vector<uint32_t>& inner = bend.inner;
   const int shift = std::max(0, position_bits + 9 - kCrossBits);  // p < 2^(B + 9)
-  std::vector<int64_t> lap(3 * n), prev(p), normal(3 * m);
+  std::vector<Coord> lap(3 * n), prev(p), normal(3 * m);
   // The umbrella Laplacian of node i on the three axes, in one pass over its neighbours (a pass
   // per axis read every neighbour list three times).
-  auto laplacian = [&](const std::vector<int64_t>& x, uint32_t i, const std::vector<uint32_t>& f,
-                       const std::vector<uint32_t>& nb, uint32_t row) {
+  auto laplacian = [&](const std::vector<Coord>& x, uint32_t i, const SmoothingLists& lists, uint32_t row) {
     std::array<int64_t, 3> sum{};
-    const int64_t deg = f[row + 1] - f[row];
+    const int64_t deg = lists.first[row + 1] - lists.first[row];
     if (deg == 0) return sum;
-    for (uint32_t j = f[row]; j < f[row + 1]; ++j)
-      for (int a = 0; a < 3; ++a) sum[a] += x[3 * nb[j] + a];
+    for (uint32_t j = lists.first[row]; j < lists.first[row + 1]; ++j)
+      for (int a = 0; a < 3; ++a) sum[a] += x[3 * lists.pull[j] + a];
     for (int a = 0; a < 3; ++a) sum[a] = sum[a] / deg - x[3 * i + a];
     return sum;
   };
   for (int step = 0; step < steps; ++step) {
     for_each_node(inner.size(), [&](size_t x) {  // Nesterov's extrapolation, (q − q_prev) × step / (step + 3)
-      const uint32_t k = inner[x], i = movable[k];
+      const uint32_t k = inner[x], i = movable.nodes[k];
       for (int a = 0; a < 3; ++a) {
         const int64_t q = p[3 * i + a];
-        p[3 * i + a] = std::clamp(q + (q - prev[3 * i + a]) * step / (step + 3), lowest[3 * k + a],
-                                  highest[3 * k + a]);
+        p[3 * i + a] =
+            std::clamp<int64_t>(q + (q - prev[3 * i + a]) * step / (step + 3), lowest[3 * k + a], highest[3 * k + a]);
         prev[3 * i + a] = q;
       }
     });
     if (step % kNormalEvery == 0)
       for_each_node(inner.size(), [&](size_t x) {
         const uint32_t k = inner[x];
-        const auto v = node_normal(cx, NodeId(movable[k]), p, shift);
+        const auto v = node_normal(cx, NodeId(movable.nodes[k]), p, shift);
         for (int a = 0; a < 3; ++a) normal[3 * k + a] = v[a];
       });
-    for_each_node(reads.size(), [&](size_t r) {
-      const auto l = laplacian(p, reads[r], read_first, read_pull, static_cast<uint32_t>(r));
-      for (int a = 0; a < 3; ++a) lap[3 * reads[r] + a] = l[a];
+    for_each_node(bend.reads.nodes.size(), [&](size_t r) {
+      const uint32_t i = bend.reads.nodes[r];
+      const auto l = laplacian(p, i, bend.reads, static_cast<uint32_t>(r));
+      for (int a = 0; a < 3; ++a) lap[3 * i + a] = l[a];
     });
     for_each_node(inner.size(), [&](size_t x) {
-      const uint32_t k = inner[x], i = movable[k];
-      std::array<int64_t, 3> d = laplacian(lap, i, first, pull, k);
+      const uint32_t k = inner[x], i = movable.nodes[k];
+      std::array<int64_t, 3> d = laplacian(lap, i, movable, k);
       for (int a = 0; a < 3; ++a) d[a] = -d[a] / 4;
-      const int64_t* nv = &normal[3 * k];
+      const Coord* nv = &normal[3 * k];
       const int64_t nn = nv[0] * nv[0] + nv[1] * nv[1] + nv[2] * nv[2];
       if (nn == 0) return;
       const int64_t dn = d[0] * nv[0] + d[1] * nv[1] + d[2] * nv[2];
       for (int a = 0; a < 3; ++a)
-        p[3 * i + a] = std::clamp(p[3 * i + a] + dn * nv[a] / nn, lowest[3 * k + a], highest[3 * k + a]);
+        p[3 * i + a] = std::clamp<int64_t>(p[3 * i + a] + dn * nv[a] / nn, lowest[3 * k + a], highest[3 * k + a]);
     });
   }
 }
@@ -208,28 +248,21 @@ int thin_plate_steps(size_t moving) {
       std::min<int64_t>(kThinPlateSteps, std::max(kThinPlateMinSteps, kThinPlateBudget / static_cast<int64_t>(moving))));
 }
 
-std::vector<int64_t> place_nodes(const Complex& cx, Placement mode, int position_bits, std::vector<int64_t>* taubin) {
+namespace {
+
+/// place_nodes() with the positions, bounds and Laplacians kept as `Coord`; every sum, product
+/// and step is computed in int64_t, so the result does not depend on it.
+template <typename Coord>
+std::vector<int64_t> place(const Complex& cx, Placement mode, int position_bits, const SmoothingLists& lists,
+                           std::vector<int64_t>* taubin) {
   const size_t n = cx.node_count();
-  // The movable nodes and, for each, its smoothing neighbours from first[k] to first[k + 1].
-  std::vector<uint32_t> movable, first{0}, pull, counts;
-  bool coarse = false;  // a node that is not a single grid point
-  for (size_t i = 0; i < n; ++i) {
-    const auto id = NodeId(static_cast<uint32_t>(i));
-    const Node& node = cx.node(id);
-    if (cx.cells()[i].box.is_unit()) continue;
-    coarse = true;
-    if (node.nbrs.empty() || node.nbrs.size() > kMaxDegree) continue;
-    movable.push_back(id.value);
-    smoothing_neighbours(cx, id, counts, pull);
-    first.push_back(static_cast<uint32_t>(pull.size()));
-  }
-  // With coded centroids (§5.7) a node starts at the middle of its centroid's interval and stays
-  // in it, even without neighbours to pull it.
+  const std::vector<uint32_t>& movable = lists.nodes;
+  const std::vector<uint32_t>& first = lists.first;
+  const std::vector<uint32_t>& pull = lists.pull;
   const bool centroids = cx.has_centroids();
-  if (movable.empty() && !(centroids && coarse)) return {};
   // Where each movable node may go: its centroid's interval, or the grid points of its cell
   // (grid point g is at 2g + 1 in 2x units: a cell [lo, hi) holds 2 lo + 1 .. 2 hi − 1).
-  std::vector<int64_t> p(3 * n), lowest(3 * movable.size()), highest(3 * movable.size());
+  std::vector<Coord> p(3 * n), lowest(3 * movable.size()), highest(3 * movable.size());
   for (size_t i = 0; i < n; ++i) {
     if (!centroids) {
       for (int a = 0; a < 3; ++a) p[3 * i + a] = cx.cells()[i].box.center2(a) * kPlacementScale;
@@ -248,7 +281,7 @@ std::vector<int64_t> place_nodes(const Complex& cx, Placement mode, int position
     }
   }
 
-  std::vector<int64_t> next(3 * movable.size());
+  std::vector<Coord> next(3 * movable.size());
   for (int round = 0; round < kRounds; ++round) {
     for (const auto& fraction : kSteps) {
       // Plain copies: clang before 16 cannot capture a structured binding in a lambda.
@@ -263,7 +296,7 @@ std::vector<int64_t> place_nodes(const Complex& cx, Placement mode, int position
         for (int a = 0; a < 3; ++a) {
           const int64_t here = p[3 * i + a];
           const int64_t moved = here + floor_div((floor_div(sum[a], deg) - here) * num, den);
-          next[3 * k + a] = std::clamp(moved, lowest[3 * k + a], highest[3 * k + a]);
+          next[3 * k + a] = std::clamp<int64_t>(moved, lowest[3 * k + a], highest[3 * k + a]);
         }
       });
       for_each_node(movable.size(), [&](size_t k) {
@@ -271,7 +304,7 @@ std::vector<int64_t> place_nodes(const Complex& cx, Placement mode, int position
       });
     }
   }
-  if (taubin) *taubin = p;
+  if (taubin) taubin->assign(p.begin(), p.end());
   if (mode == Placement::kThinPlate && !movable.empty()) {
     // The bending may move a node a quarter of its range either way from where Taubin's steps
     // left it: unbounded, it pushed a few coarse nodes of frag_115 to their cells' corners
@@ -280,12 +313,30 @@ std::vector<int64_t> place_nodes(const Complex& cx, Placement mode, int position
       for (int a = 0; a < 3; ++a) {
         const int64_t reach = (highest[3 * k + a] - lowest[3 * k + a]) / kThinPlateWindow;
         const int64_t from = p[3 * movable[k] + a];
-        lowest[3 * k + a] = std::max(lowest[3 * k + a], from - reach);
-        highest[3 * k + a] = std::min(highest[3 * k + a], from + reach);
+        lowest[3 * k + a] = std::max<int64_t>(lowest[3 * k + a], from - reach);
+        highest[3 * k + a] = std::min<int64_t>(highest[3 * k + a], from + reach);
       }
-    thin_plate(cx, position_bits, movable, first, pull, lowest, highest, p);
+    thin_plate(cx, position_bits, lists, bend_lists(cx, lists), lowest, highest, p);
   }
-  return p;
+  return std::vector<int64_t>(p.begin(), p.end());
+}
+
+// Coordinates in these units are below 2^(B + 9) (§6.1), and so are the Laplacians and bounds:
+// at B ≤ 22 they fit an int32_t, and every pass streams half the bytes. Drawing a level of the
+// 1M sphere past half its stream takes 0.60–0.69× the time in WASM, and a native decode of half
+// its stream 0.79–0.86× the CPU time, with the same levels (docs/RESULTS.md §4).
+constexpr int kInt32PositionBits = 22;
+
+}  // namespace
+
+std::vector<int64_t> place_nodes(const Complex& cx, Placement mode, int position_bits, std::vector<int64_t>* taubin) {
+  bool coarse = false;
+  const SmoothingLists movable = movable_nodes(cx, coarse);
+  // With coded centroids (§5.7) a node starts at the middle of its centroid's interval and stays
+  // in it, even without neighbours to pull it.
+  if (movable.nodes.empty() && !(cx.has_centroids() && coarse)) return {};
+  return position_bits <= kInt32PositionBits ? place<int32_t>(cx, mode, position_bits, movable, taubin)
+                                             : place<int64_t>(cx, mode, position_bits, movable, taubin);
 }
 
 }  // namespace salient::codec

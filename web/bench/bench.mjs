@@ -15,7 +15,7 @@ import { join } from 'node:path';
 import { gzipSync } from 'node:zlib';
 import draco3d from 'draco3d';
 import { decode } from '../src/index.js';
-import { buildViewer, launch, SAMPLES, serve } from '../browser/harness.mjs';
+import { buildViewer, launch, SAMPLES, serve, throttle } from '../browser/harness.mjs';
 import { dracoDecode } from '../viewer/draco_decode.js';
 import { SALIENT, WEB } from '../test/fixtures.mjs';
 
@@ -100,10 +100,7 @@ const streamed = async (name) => {
   await warm.waitForFunction(() => window.salientDone === true, null, { timeout: 600000 });
   await warm.close();
   const page = await browser.context.newPage();
-  const cdp = await page.context().newCDPSession(page);
-  await cdp.send('Network.enable');
-  await cdp.send('Network.emulateNetworkConditions', { offline: false, latency: 20,
-    downloadThroughput: 10e6 / 8, uploadThroughput: 10e6 / 8 });
+  await throttle(page, 10e6 / 8);
   await page.goto(`${server.url}?src=${encodeURIComponent(`samples/${name}?run=throttled`)}`);
   await page.waitForFunction(() => window.salientDone === true, null, { timeout: 600000 });
   const list = await page.evaluate(() => window.salientEvents.filter((e) => e.pane === 0));

@@ -37,3 +37,11 @@ export async function launch() {
   });
   return { context, close: async () => { await context.close(); rmSync(profile, { recursive: true, force: true }); } };
 }
+
+/** Throttles `page`'s network to `bytesPerSecond` each way, 20 ms latency (DevTools protocol). */
+export async function throttle(page, bytesPerSecond) {
+  const cdp = await page.context().newCDPSession(page);
+  await cdp.send('Network.enable');
+  await cdp.send('Network.emulateNetworkConditions', { offline: false, latency: 20,
+    downloadThroughput: bytesPerSecond, uploadThroughput: bytesPerSecond });
+}

@@ -8,7 +8,7 @@ import { mkdirSync, statSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { after, before, describe, test } from 'node:test';
 import { bytesOf, haveSalient, OUT, salient } from '../test/fixtures.mjs';
-import { buildViewer, launch, SAMPLES, serve } from './harness.mjs';
+import { buildViewer, launch, SAMPLES, serve, throttle } from './harness.mjs';
 
 const SHOTS = join(OUT, 'screenshots');
 // Slow enough that the 150k-vertex sample (about 180 KB) takes some 12 s to arrive, for three
@@ -50,12 +50,7 @@ async function openPage(query, throughput) {
       for (const e of list.getEntries()) window.salientLongTasks.push(e.duration);
     }).observe({ type: 'longtask', buffered: true });
   });
-  if (throughput) {
-    const cdp = await page.context().newCDPSession(page);
-    await cdp.send('Network.enable');
-    await cdp.send('Network.emulateNetworkConditions', { offline: false, latency: 20,
-      downloadThroughput: throughput, uploadThroughput: throughput });
-  }
+  if (throughput) await throttle(page, throughput);
   await page.goto(`${server.url}${query}`);
   return { page, errors, responses };
 }

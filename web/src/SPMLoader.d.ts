@@ -51,6 +51,8 @@ export declare class SPMLoader extends Loader<BufferGeometry> {
   setTargetBpv(bpv: number): this;
   setUpdateInterval(ms: number): this;
   setDecoderLimits(limits: DecoderLimits): this;
+  /** Starts a worker and its WebAssembly instance now, for the next load() or parse(). */
+  preload(): this;
   load(url: string, onLoad?: (geometry: BufferGeometry) => void, onProgress?: (event: { loaded: number; total: number }) => void,
     onError?: (error: unknown) => void): Promise<BufferGeometry>;
   /** The whole buffer, up to the byte budget (a target bpv applies to load() only). */

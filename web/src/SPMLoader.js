@@ -57,6 +57,23 @@ export class SPMLoader extends Loader {
     /** Called with (geometry, info) for every level shown, the last one included. */
     this.onUpdate = null;
     this._workers = new Set();
+    this._spare = null;  // a worker started by preload(), for the next load or parse
+  }
+
+  /**
+   * Starts a worker and its WebAssembly instance now, for the next load() or parse(), as
+   * DRACOLoader's preload() does: created before the stream is requested, it is ready when the
+   * first bytes arrive (docs/RESULTS.md §5).
+   */
+  preload() {
+    this._spare ??= this._startWorker();
+    return this;
+  }
+
+  _startWorker() {
+    const worker = new Worker(new URL('./worker.js', import.meta.url), { type: 'module' });
+    this._workers.add(worker);
+    return worker;
   }
 
   /** Stop after this many bytes of the stream (a Range request for them). */
@@ -99,6 +116,7 @@ export class SPMLoader extends Loader {
   dispose() {
     for (const w of this._workers) w.terminate();
     this._workers.clear();
+    this._spare = null;
   }
 
   _stream(url, onProgress) {
@@ -151,8 +169,8 @@ export class SPMLoader extends Loader {
 
   // One decoding: a worker, a geometry, and `feedAll(session)` sending it the bytes.
   _decode(feedAll) {
-    const worker = new Worker(new URL('./worker.js', import.meta.url), { type: 'module' });
-    this._workers.add(worker);
+    const worker = this._spare ?? this._startWorker();
+    this._spare = null;
     const geometry = new BufferGeometry();
     const started = performance.now();
     let header = null;

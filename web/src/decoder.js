@@ -52,10 +52,13 @@ export class Decoder {
     this._error = null;
   }
 
-  /** A decoder in its own WebAssembly instance (its memory goes away with dispose()). */
-  static async create(options = {}) {
+  /**
+   * A decoder in its own WebAssembly instance (its memory goes away with dispose()).
+   * `instance`: the promise of one made ahead of time (src/worker.js), used by this decoder only.
+   */
+  static async create(options = {}, instance = createSalientModule()) {
     const limits = { ...DEFAULT_LIMITS, ...options };
-    return new Decoder(await createSalientModule(), limits);
+    return new Decoder(await instance, limits);
   }
 
   _live() {

@@ -10,6 +10,7 @@
 // Messages in: {type: 'start', interval, limits}, {type: 'chunk', bytes}, {type: 'end'}.
 // Messages out: {type: 'header', header}, {type: 'level', level}, {type: 'done', level},
 // {type: 'error', code, message}.
+import createSalientModule from '../dist/salient_wasm.js';
 import { Decoder, SalientError } from './decoder.js';
 import { vertexNormals } from './normals.js';
 
@@ -19,6 +20,9 @@ import { vertexNormals } from './normals.js';
 const SLICE = 4096;
 const DRAW_SHARE = 3;
 
+// The WebAssembly instance is made as soon as the worker runs, before it is told to start:
+// a worker from SPMLoader.preload() has it ready when the stream's first bytes come.
+const instance = createSalientModule();
 let decoder = null;
 let ready = null;
 let interval = 250;
@@ -79,7 +83,7 @@ function feed(bytes) {
 self.onmessage = async ({ data }) => {
   if (data.type === 'start') {
     interval = data.interval ?? interval;
-    ready = Decoder.create(data.limits ?? {}).then((d) => { decoder = d; }, fail);
+    ready = Decoder.create(data.limits ?? {}, instance).then((d) => { decoder = d; }, fail);
     return;
   }
   await ready;

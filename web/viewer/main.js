@@ -13,6 +13,10 @@ import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 import { SPMLoader, setLevel } from '../src/SPMLoader.js';
 import { toPLY } from '../src/ply.js';
 
+// The first stream's worker starts before anything else on the page (its WebAssembly is ready
+// when the first bytes come: docs/RESULTS.md §5).
+let preloaded = new SPMLoader().preload();
+
 const params = new URLSearchParams(location.search);
 window.salientEvents = [];
 window.salientDone = false;
@@ -139,7 +143,8 @@ function finished(pane) {
 
 function openSpm(pane, url, name) {
   pane.name = name;
-  const loader = new SPMLoader();
+  const loader = preloaded ?? new SPMLoader();
+  preloaded = null;
   if (params.has('budget')) loader.setByteBudget(Number(params.get('budget')));
   if (params.has('bpv')) loader.setTargetBpv(Number(params.get('bpv')));
   loader.onUpdate = (geometry, info) => {
