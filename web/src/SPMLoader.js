@@ -2,9 +2,11 @@
 // with the conventions of three.js's DRACOLoader (load / parse / loadAsync from THREE.Loader),
 // plus onUpdate(geometry, info) for each refinement.
 //
-// The bytes come from fetch() and its body reader, chunk by chunk, and go to a Web Worker
-// (src/worker.js) that decodes them and sends levels back with their arrays transferred: the
-// page's thread only swaps BufferAttributes. A byte budget, or a target bpv (8 × bytes /
+// The bytes come from fetch() and its body reader, chunk by chunk, and go to two Web Workers
+// (src/worker.js): a drawer that sends levels back with their arrays transferred, and a
+// finisher that decodes every byte as it comes and sends the last level, so that drawing a
+// large level never holds up the end of the stream. The page's thread only swaps
+// BufferAttributes. A byte budget, or a target bpv (8 × bytes /
 // vertices of the full mesh), asks the server for that prefix alone with an HTTP Range request.
 import { BufferAttribute, BufferGeometry, Loader } from 'three';
 
@@ -57,23 +59,26 @@ export class SPMLoader extends Loader {
     /** Called with (geometry, info) for every level shown, the last one included. */
     this.onUpdate = null;
     this._workers = new Set();
-    this._spare = null;  // a worker started by preload(), for the next load or parse
+    this._spare = null;  // the workers started by preload(), for the next load or parse
   }
 
   /**
-   * Starts a worker and its WebAssembly instance now, for the next load() or parse(), as
-   * DRACOLoader's preload() does: created before the stream is requested, it is ready when the
-   * first bytes arrive (docs/RESULTS.md §5).
+   * Starts the workers and their WebAssembly instances now, for the next load() or parse(), as
+   * DRACOLoader's preload() does: created before the stream is requested, they are ready when
+   * the first bytes arrive (docs/RESULTS.md §5).
    */
   preload() {
-    this._spare ??= this._startWorker();
+    this._spare ??= this._startWorkers();
     return this;
   }
 
-  _startWorker() {
-    const worker = new Worker(new URL('./worker.js', import.meta.url), { type: 'module' });
-    this._workers.add(worker);
-    return worker;
+  _startWorkers() {
+    const start = () => {
+      const worker = new Worker(new URL('./worker.js', import.meta.url), { type: 'module' });
+      this._workers.add(worker);
+      return worker;
+    };
+    return { drawer: start(), finisher: start() };
   }
 
   /** Stop after this many bytes of the stream (a Range request for them). */
@@ -167,9 +172,9 @@ export class SPMLoader extends Loader {
     });
   }
 
-  // One decoding: a worker, a geometry, and `feedAll(session)` sending it the bytes.
+  // One decoding: two workers, a geometry, and `feedAll(session)` sending them the bytes.
   _decode(feedAll) {
-    const worker = this._spare ?? this._startWorker();
+    const { drawer, finisher } = this._spare ?? this._startWorkers();
     this._spare = null;
     const geometry = new BufferGeometry();
     const started = performance.now();
@@ -181,30 +186,55 @@ export class SPMLoader extends Loader {
       return b;
     };
     let firstChunkMs = null;
+    // The drawer is sent what arrived since it last asked (`ready`), in one message: sent as
+    // they come, the chunks would queue up behind a long draw and be fed one level late.
+    let forDrawer = [];
+    let drawerReady = true;
+    const toDrawer = () => {
+      if (!drawerReady || forDrawer.length === 0) return;
+      drawer.postMessage({ type: 'chunks', list: forDrawer }, forDrawer.map((c) => c.buffer));
+      forDrawer = [];
+      drawerReady = false;
+    };
     const session = {
       budget,
       send: (chunk) => {
         firstChunkMs ??= performance.now() - started;
         const copy = chunk.slice();
-        worker.postMessage({ type: 'chunk', bytes: copy }, [copy.buffer]);
+        forDrawer.push(chunk.slice());
+        finisher.postMessage({ type: 'chunks', list: [copy] }, [copy.buffer]);
+        toDrawer();
       },
       headerKnown: () => (header ? Promise.resolve() : new Promise((r) => headerWaiters.push(r))),
     };
+    let shownBytes = -1;
+    let finished = false;
     return new Promise((resolve, reject) => {
       const finish = (error) => {
-        worker.terminate();
-        this._workers.delete(worker);
+        finished = true;
+        for (const w of [drawer, finisher]) {
+          w.terminate();
+          this._workers.delete(w);
+        }
         headerWaiters.forEach((r) => r());
         if (error) reject(error); else resolve(geometry);
       };
-      worker.onmessage = ({ data }) => {
-        if (data.type === 'header') {
+      const onmessage = ({ data }) => {
+        if (finished) return;
+        if (data.type === 'ready') {
+          drawerReady = true;
+          toDrawer();
+        } else if (data.type === 'header') {
           header = data.header;
           headerWaiters.forEach((r) => r());
           headerWaiters = [];
         } else if (data.type === 'level' || data.type === 'done') {
-          const took = performance.now();
           const level = data.level;
+          // A drawer's level can come after the finisher's last one, or before an earlier
+          // one's bytes were all shown: only newer levels go up.
+          if (data.type === 'level' && level.bytes <= shownBytes) return;
+          shownBytes = level.bytes;
+          const took = performance.now();
           setLevel(geometry, level);
           const info = {
             bytes: level.bytes,
@@ -229,9 +259,12 @@ export class SPMLoader extends Loader {
           finish(e);
         }
       };
-      worker.onerror = (e) => finish(new Error(`SPMLoader: worker failed: ${e.message}`));
-      worker.postMessage({ type: 'start', interval: this.updateInterval, limits: this.limits });
-      feedAll(session).then(() => worker.postMessage({ type: 'end' }), finish);
+      for (const [w, draw] of [[drawer, true], [finisher, false]]) {
+        w.onmessage = onmessage;
+        w.onerror = (e) => finish(new Error(`SPMLoader: worker failed: ${e.message}`));
+        w.postMessage({ type: 'start', draw, interval: this.updateInterval, limits: this.limits });
+      }
+      feedAll(session).then(() => finisher.postMessage({ type: 'end' }), finish);
     });
   }
 }

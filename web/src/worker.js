@@ -1,32 +1,36 @@
-// The decoding thread of SPMLoader (src/SPMLoader.js): feeds the chunks it is sent to a
-// Decoder and posts the current level back, its arrays transferred, at most once per
-// `interval` ms (and always at the end), so the page's thread never decodes. A level costs
-// more to draw the larger it is (placement, docs/FORMAT.md §6.1: 7–9 s in WASM for the 1M sphere
-// past half its stream), so after each level the worker decodes for at least DRAW_SHARE times
-// what drawing it took. Drawing every `interval` kept the viewer of the 1M sphere busy for 104 s
-// on a stream that arrived at 10 Mbit/s in under a second; now it is done in 8.5 s. On a slow
-// network, where the worker waits for bytes anyway, levels come less often (docs/RESULTS.md §5).
+// The decoding threads of SPMLoader (src/SPMLoader.js). Each load runs two of these workers,
+// one per role, so that the page's thread never decodes and decoding never waits for drawing:
+// - the *finisher* (`draw: false`) feeds every chunk as it comes, sends the header, and posts
+//   the last level at the end: a complete stream needs no placement, so it is quick to build;
+// - the *drawer* (`draw: true`) asks for the bytes received since its last level (it posts
+//   `ready`), feeds them, and posts the level they give, its arrays transferred, at most once
+//   per `interval` ms. A level costs more to draw the larger it is (placement,
+//   docs/FORMAT.md §6.1: 5–7 s in WASM for the 1M sphere past half its stream); in one worker,
+//   decoding waited for those draws, and the 1M sphere's viewer at 10 Mbit/s took 8.5 s to show
+//   a stream that had arrived in under a second (docs/RESULTS.md §5).
 //
-// Messages in: {type: 'start', interval, limits}, {type: 'chunk', bytes}, {type: 'end'}.
-// Messages out: {type: 'header', header}, {type: 'level', level}, {type: 'done', level},
-// {type: 'error', code, message}.
+// Messages in: {type: 'start', draw, interval, limits}, {type: 'chunks', list} (Uint8Arrays),
+// {type: 'end'} (finisher). Messages out: {type: 'header', header} and {type: 'done', level}
+// (finisher), {type: 'ready'} and {type: 'level', level} (drawer), {type: 'error', code, message}.
 import createSalientModule from '../dist/salient_wasm.js';
 import { Decoder, SalientError } from './decoder.js';
 import { vertexNormals } from './normals.js';
 
-// Chunks are fed in slices this long, so an update can be posted between two slices of a
-// large chunk (a cached file arrives in a few big ones), and the first level follows the first
-// few kilobytes.
+// The drawer's first batch is fed in slices this long, so that the first level follows the
+// first few kilobytes even when a cached file arrives in a few big chunks.
 const SLICE = 4096;
-const DRAW_SHARE = 3;
 
 // The WebAssembly instance is made as soon as the worker runs, before it is told to start:
 // a worker from SPMLoader.preload() has it ready when the stream's first bytes come.
 const instance = createSalientModule();
 let decoder = null;
 let ready = null;
+let drawer = false;
 let interval = 250;
-let nextPost = -Infinity;  // when the next level may be posted
+let nextPost = -Infinity;  // when the drawer may post its next level
+let drawTimer = null;
+let drawn = false;  // the drawer has posted a level
+let drawnBytes = 0;  // the bytes its last level was drawn from
 let received = 0;
 let headerSent = false;
 let failed = false;
@@ -51,8 +55,7 @@ function post(type) {
   // `properties` holds the same arrays as `attributes`: sent once, rebuilt by the receiver.
   delete level.properties;
   self.postMessage({ type, level }, transfer);
-  const now = performance.now();
-  nextPost = now + Math.max(interval, DRAW_SHARE * (now - started));
+  nextPost = performance.now() + interval;
 }
 
 function fail(e) {
@@ -61,35 +64,53 @@ function fail(e) {
   self.postMessage({ type: 'error', code, message: e.message });
 }
 
+// Feeds `bytes`; returns false once the decoder has failed. The drawer's first level comes
+// after the first slice that completes the header.
 function feed(bytes) {
-  for (let at = 0; at < bytes.length && !failed; at += SLICE) {
+  for (let at = 0; at < bytes.length; at += SLICE) {
     const slice = bytes.subarray(at, Math.min(bytes.length, at + SLICE));
     received += slice.length;
     try {
       decoder.feed(slice);
     } catch (e) {
       fail(e);
-      return;
+      return false;
     }
     if (!decoder.hasHeader) continue;
     if (!headerSent) {
       headerSent = true;
-      self.postMessage({ type: 'header', header: decoder.header });
+      if (!drawer) self.postMessage({ type: 'header', header: decoder.header });
     }
-    if (performance.now() >= nextPost && !decoder.complete) post('level');
+    if (drawer && !drawn && !decoder.complete) draw();
   }
+  return true;
+}
+
+function draw() {
+  drawTimer = null;
+  if (!decoder.complete && received > drawnBytes) {
+    post('level');
+    drawn = true;
+    drawnBytes = received;
+  }
+  self.postMessage({ type: 'ready' });
 }
 
 self.onmessage = async ({ data }) => {
   if (data.type === 'start') {
+    drawer = data.draw;
     interval = data.interval ?? interval;
     ready = Decoder.create(data.limits ?? {}, instance).then((d) => { decoder = d; }, fail);
     return;
   }
   await ready;
   if (failed) return;
-  if (data.type === 'chunk') {
-    feed(data.bytes);
+  if (data.type === 'chunks') {
+    for (const bytes of data.list) if (!feed(bytes)) return;
+    if (!drawer) return;
+    // Ready for more bytes at once when no level is due yet; else draw first.
+    if (!drawn || !decoder.hasHeader) self.postMessage({ type: 'ready' });
+    else drawTimer ??= setTimeout(draw, Math.max(0, nextPost - performance.now()));
   } else if (data.type === 'end') {
     if (!decoder.hasHeader) {
       fail(new SalientError(3, 'input ends inside the stream header', 0));
