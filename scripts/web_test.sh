@@ -21,7 +21,9 @@ echo "web_test: npm ci"
 npm ci --no-audit --no-fund --loglevel=error
 echo "web_test: npm run build"
 npm run build --silent
-echo "web_test: package size $(cat dist/salient_wasm.js src/decoder.js src/ply.js src/index.js | gzip -9 | wc -c) bytes gzipped (WASM + JS)"
+wasm_gz=$(gzip -9 < dist/salient_wasm.wasm | wc -c)
+js_gz=$(cat dist/salient_wasm.js src/decoder.js src/ply.js src/index.js | gzip -9 | wc -c)
+echo "web_test: package size $((wasm_gz + js_gz)) bytes gzipped (gzip -9 of the .wasm $wasm_gz + of the JS files together $js_gz)"
 echo "web_test: node tests"
 npm test --silent
 echo "web_test: browser tests"

@@ -1,5 +1,6 @@
 // Decode speed and size of the WebAssembly decoder (issue 11's targets), measured in one run:
-//   - the package's size, gzipped (WASM + JS);
+//   - the package's size, gzipped: the .wasm and the JavaScript files, each gzipped as it is
+//     served (the .wasm alone, the JS files together);
 //   - the full decode of the generated 1M-vertex sphere in headless chromium, salient-decoder
 //     against draco3d's WebAssembly decoder on the Draco file of the same mesh (same page, same
 //     run, alternating, best of RUNS; viewer/bench.html);
@@ -62,9 +63,9 @@ run(SALIENT, 'sample', '--kind', 'sphere', '--vertices', VERTICES, '-o', ply, '-
 run(SALIENT, 'encode', ply, '-o', spm, '--qp', QP, '--quiet');
 run('draco_encoder', '-i', ply, '-o', drc, '-qp', QP, '-cl', DRACO_CL);
 
-const packageBytes = ['dist/salient_wasm.js', 'src/decoder.js', 'src/ply.js', 'src/index.js']
-  .map((f) => readFileSync(join(WEB, f)));
-const gzipped = gzipSync(Buffer.concat(packageBytes), { level: 9 }).length;
+const gzip = (files) => gzipSync(Buffer.concat(files.map((f) => readFileSync(join(WEB, f)))), { level: 9 }).length;
+const gzippedWasm = gzip(['dist/salient_wasm.wasm']);
+const gzippedJs = gzip(['dist/salient_wasm.js', 'src/decoder.js', 'src/ply.js', 'src/index.js']);
 
 // Native, whole process.
 const nativeSalient = bestProcess(SALIENT, 'decode', spm, '-o', join(SAMPLES, 'native.ply'), '--quiet');
@@ -128,7 +129,7 @@ chromium WASM salient / native salient (wall): ${r(web.salientMs, nativeSalient.
 node WASM salient / native salient (CPU):      ${r(nodeSalient.cpu, nativeSalient.cpu)}
 chromium WASM salient / draco3d (same page):   ${r(web.salientMs, web.dracoMs)} (target <= 1.5, floor 3)
 node draco3d / native draco CLI (CPU):         ${r(nodeDraco.cpu, nativeDraco.cpu)} (the CLI is no yardstick for draco3d)
-package: ${gzipped} bytes gzipped, WASM + JS (target <= 81920)
+package: ${gzippedWasm + gzippedJs} bytes gzipped: gzip -9 of the .wasm ${gzippedWasm} + of the JS files together ${gzippedJs} (target <= 81920)
 streams: salient ${web.spmBytes} bytes, draco ${web.drcBytes} bytes; vertices decoded: salient ${web.salientVertices}, draco ${web.dracoVertices}
 
 streamed at 10 Mbit/s in the viewer (chromium):

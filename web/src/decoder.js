@@ -3,6 +3,10 @@
 // copied out as typed arrays that the caller owns (and may transfer to another thread).
 import createSalientModule from '../dist/salient_wasm.js';
 
+// The WASM beside emscripten's glue, found from this module's own URL: Vite, webpack 5 and
+// Rollup recognise the pattern and ship the file as an asset, so users set up no path.
+const WASM_URL = new URL('../dist/salient_wasm.wasm', import.meta.url);
+
 /** StatusCode names, in include/salient/status.h order. */
 export const STATUS_NAMES = ['ok', 'invalid argument', 'corrupt data', 'truncated', 'unsupported version',
   'limit exceeded', 'i/o error'];
@@ -38,6 +42,45 @@ const DEFAULT_LIMITS = { maxVertices: 2 ** 23, maxTriangles: 2 ** 24 };
 // overhead is nothing and the optimised code takes over early.
 const EVENTS_PER_CALL = 1 << 14;
 
+let compiled = null;
+
+async function compile(url) {
+  // Node's fetch cannot read file: URLs; node:fs is imported only then, so that browser
+  // bundles leave it out.
+  if (url.protocol === 'file:') {
+    const { readFile } = await import(/* @vite-ignore */ /* webpackIgnore: true */ 'node:fs/promises');
+    return WebAssembly.compile(await readFile(url));
+  }
+  const response = await fetch(url);
+  if (!response.ok) throw new Error(`salient decoder: ${url}: HTTP ${response.status}`);
+  // compileStreaming compiles while the bytes arrive, but refuses any other MIME type.
+  if (response.headers.get('Content-Type') === 'application/wasm') return WebAssembly.compileStreaming(response);
+  return WebAssembly.compile(await response.arrayBuffer());
+}
+
+/**
+ * A new WebAssembly instance of the decoder (its own memory). The module is compiled once per
+ * JavaScript realm and shared by every instance, so a second decoder neither fetches nor
+ * compiles it again. A failed compilation is not kept, so that a later call tries again.
+ */
+export async function createInstance() {
+  compiled ??= compile(WASM_URL).catch((e) => {
+    compiled = null;
+    throw e;
+  });
+  const module = await compiled;
+  return new Promise((resolve, reject) => {
+    createSalientModule({
+      // In place of emscripten's own fetch and instantiation (emscripten 3.1.6): it waits for
+      // `receive(instance, module)` when this returns {}.
+      instantiateWasm(imports, receive) {
+        WebAssembly.instantiate(module, imports).then((instance) => receive(instance, module)).catch(reject);
+        return {};
+      },
+    }).then(resolve, reject);
+  });
+}
+
 function cString(heap, at) {
   let end = at;
   while (heap[end] !== 0) ++end;
@@ -56,7 +99,7 @@ export class Decoder {
    * A decoder in its own WebAssembly instance (its memory goes away with dispose()).
    * `instance`: the promise of one made ahead of time (src/worker.js), used by this decoder only.
    */
-  static async create(options = {}, instance = createSalientModule()) {
+  static async create(options = {}, instance = createInstance()) {
     const limits = { ...DEFAULT_LIMITS, ...options };
     return new Decoder(await instance, limits);
   }

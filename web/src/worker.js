@@ -10,8 +10,7 @@
 // Messages in: {type: 'start', interval, limits}, {type: 'chunk', bytes}, {type: 'end'}.
 // Messages out: {type: 'header', header}, {type: 'level', level}, {type: 'done', level},
 // {type: 'error', code, message}.
-import createSalientModule from '../dist/salient_wasm.js';
-import { Decoder, SalientError } from './decoder.js';
+import { createInstance, Decoder, SalientError } from './decoder.js';
 import { vertexNormals } from './normals.js';
 
 // Chunks are fed in slices this long, so an update can be posted between two slices of a
@@ -20,9 +19,10 @@ import { vertexNormals } from './normals.js';
 const SLICE = 4096;
 const DRAW_SHARE = 3;
 
-// The WebAssembly instance is made as soon as the worker runs, before it is told to start:
-// a worker from SPMLoader.preload() has it ready when the stream's first bytes come.
-const instance = createSalientModule();
+// The WASM is fetched and compiled, and its instance made, as soon as the worker runs, before
+// it is told to start: a worker from SPMLoader.preload() has it ready when the stream's first
+// bytes come.
+const instance = createInstance();
 let decoder = null;
 let ready = null;
 let interval = 250;

@@ -1,6 +1,6 @@
 # The WebAssembly decoder (issue 11): salient::decoder and its C ABI, linked by emscripten into
-# one JavaScript file with the WASM embedded (-sSINGLE_FILE), which web/scripts/build.mjs wraps
-# into an ES module. Configured by `emcmake cmake -DSALIENT_WASM=ON` (web/scripts/build.mjs).
+# salient_wasm.wasm and its JavaScript glue, which web/scripts/build.mjs wraps into an ES module.
+# Configured by `emcmake cmake -DSALIENT_WASM=ON` (web/scripts/build.mjs).
 add_executable(salient_wasm salient_wasm.cpp)
 target_link_libraries(salient_wasm PRIVATE salient::decoder)
 target_include_directories(salient_wasm PRIVATE ${PROJECT_SOURCE_DIR}/src)
@@ -20,8 +20,11 @@ list(JOIN SALIENT_WASM_EXPORTS "," SALIENT_WASM_EXPORT_LIST)
 set_target_properties(salient_wasm PROPERTIES OUTPUT_NAME salient_wasm SUFFIX .js)
 target_link_options(salient_wasm PRIVATE
   -sMODULARIZE=1 -sEXPORT_NAME=createSalientModule
-  -sSINGLE_FILE=1            # the WASM as base64 inside the JS: no path to set up
-  -sENVIRONMENT=web,worker   # plain browser code; Node 20 runs it too (fetch, atob, WebAssembly)
+  # The WASM is a file of its own, not base64 in the glue (-sSINGLE_FILE): base64 cost 17.5 KB
+  # of the gzipped package, and a file can be compiled once and shared by every instance.
+  # web/src/decoder.js finds it beside the glue and hands it to the glue's instantiateWasm
+  # hook, so the glue's own fetch of it (and its locateFile path) is never used.
+  -sENVIRONMENT=web,worker   # plain browser code; Node 20 runs it too (given the instance)
   -sFILESYSTEM=0 -sALLOW_MEMORY_GROWTH=1 -sMAXIMUM_MEMORY=4GB
   # The package's size (issue 11: at most 80 KB gzipped). The sources are compiled at -O3
   # (Release); -Oz here only sets how binaryen rewrites the linked module and how the glue is
