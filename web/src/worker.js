@@ -12,17 +12,17 @@
 // Messages in: {type: 'start', draw, interval, limits}, {type: 'chunks', list} (Uint8Arrays),
 // {type: 'end'} (finisher). Messages out: {type: 'header', header} and {type: 'done', level}
 // (finisher), {type: 'ready'} and {type: 'level', level} (drawer), {type: 'error', code, message}.
-import createSalientModule from '../dist/salient_wasm.js';
-import { Decoder, SalientError } from './decoder.js';
+import { createInstance, Decoder, SalientError } from './decoder.js';
 import { vertexNormals } from './normals.js';
 
 // The drawer's first batch is fed in slices this long, so that the first level follows the
 // first few kilobytes even when a cached file arrives in a few big chunks.
 const SLICE = 4096;
 
-// The WebAssembly instance is made as soon as the worker runs, before it is told to start:
-// a worker from SPMLoader.preload() has it ready when the stream's first bytes come.
-const instance = createSalientModule();
+// The WASM is fetched and compiled, and its instance made, as soon as the worker runs, before
+// it is told to start: a worker from SPMLoader.preload() has it ready when the stream's first
+// bytes come.
+const instance = createInstance();
 let decoder = null;
 let ready = null;
 let drawer = false;
