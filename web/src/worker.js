@@ -2,9 +2,9 @@
 // one per role, so that the page's thread never decodes and decoding never waits for drawing:
 // - the *finisher* (`draw: false`) feeds every chunk as it comes, sends the header, and posts
 //   the last level at the end: a complete stream needs no placement, so it is quick to build;
-// - the *drawer* (`draw: true`) asks for the bytes received since its last level (it posts
-//   `ready`), feeds them, and posts the level they give, its arrays transferred, at most once
-//   per `interval` ms. A level costs more to draw the larger it is (placement,
+// - the *drawer* (`draw: true`) is sent what arrived while it was busy, in one batch (it posts
+//   `ready` when it wants more), and posts a level, its arrays transferred, every `interval`
+//   ms of its own decoding. A level costs more to draw the larger it is (placement,
 //   docs/FORMAT.md §6.1: 5–7 s in WASM for the 1M sphere past half its stream); in one worker,
 //   decoding waited for those draws, and the 1M sphere's viewer at 10 Mbit/s took 8.5 s to show
 //   a stream that had arrived in under a second (docs/RESULTS.md §5).
@@ -29,8 +29,7 @@ let drawer = false;
 let interval = 250;
 let nextPost = -Infinity;  // when the drawer may post its next level
 let drawTimer = null;
-let drawn = false;  // the drawer has posted a level
-let drawnBytes = 0;  // the bytes its last level was drawn from
+let drawnBytes = 0;  // the bytes the drawer's last level was drawn from
 let received = 0;
 let headerSent = false;
 let failed = false;
@@ -64,8 +63,10 @@ function fail(e) {
   self.postMessage({ type: 'error', code, message: e.message });
 }
 
-// Feeds `bytes`; returns false once the decoder has failed. The drawer's first level comes
-// after the first slice that completes the header.
+// Feeds `bytes` slice by slice; returns false once the decoder has failed. The drawer draws
+// between two slices once `interval` has passed since its last level: so that levels keep
+// coming while the bytes arrive faster than they decode, and the first one follows the first
+// few kilobytes.
 function feed(bytes) {
   for (let at = 0; at < bytes.length; at += SLICE) {
     const slice = bytes.subarray(at, Math.min(bytes.length, at + SLICE));
@@ -81,19 +82,17 @@ function feed(bytes) {
       headerSent = true;
       if (!drawer) self.postMessage({ type: 'header', header: decoder.header });
     }
-    if (drawer && !drawn && !decoder.complete) draw();
+    if (drawer && performance.now() >= nextPost) draw();
   }
   return true;
 }
 
 function draw() {
+  clearTimeout(drawTimer);
   drawTimer = null;
-  if (!decoder.complete && received > drawnBytes) {
-    post('level');
-    drawn = true;
-    drawnBytes = received;
-  }
-  self.postMessage({ type: 'ready' });
+  if (decoder.complete || received === drawnBytes) return;
+  post('level');
+  drawnBytes = received;
 }
 
 self.onmessage = async ({ data }) => {
@@ -108,9 +107,10 @@ self.onmessage = async ({ data }) => {
   if (data.type === 'chunks') {
     for (const bytes of data.list) if (!feed(bytes)) return;
     if (!drawer) return;
-    // Ready for more bytes at once when no level is due yet; else draw first.
-    if (!drawn || !decoder.hasHeader) self.postMessage({ type: 'ready' });
-    else drawTimer ??= setTimeout(draw, Math.max(0, nextPost - performance.now()));
+    // The bytes of this batch not drawn yet are drawn when the interval is up, unless the next
+    // batch comes first.
+    if (received > drawnBytes && decoder.hasHeader) drawTimer ??= setTimeout(draw, Math.max(0, nextPost - performance.now()));
+    self.postMessage({ type: 'ready' });
   } else if (data.type === 'end') {
     if (!decoder.hasHeader) {
       fail(new SalientError(3, 'input ends inside the stream header', 0));
