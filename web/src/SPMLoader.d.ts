@@ -2,7 +2,7 @@
 import { BufferGeometry, Loader, LoadingManager } from 'three';
 import type { DecoderLimits, MeshAttribute } from './index.js';
 
-/** A decoded level as the worker sends it. */
+/** A decoded level as a worker sends it. */
 export interface SPMLevel {
   positions: Float32Array;
   indices: Uint32Array;
@@ -51,7 +51,7 @@ export declare class SPMLoader extends Loader<BufferGeometry> {
   setTargetBpv(bpv: number): this;
   setUpdateInterval(ms: number): this;
   setDecoderLimits(limits: DecoderLimits): this;
-  /** Starts a worker and its WebAssembly instance now, for the next load() or parse(). */
+  /** Starts the two workers (drawer and finisher) and their WebAssembly instances now, for the next load() or parse(). */
   preload(): this;
   load(url: string, onLoad?: (geometry: BufferGeometry) => void, onProgress?: (event: { loaded: number; total: number }) => void,
     onError?: (error: unknown) => void): Promise<BufferGeometry>;

@@ -1,0 +1,25 @@
+import { buildViewer, launch, serve, throttle, SAMPLES } from '../browser/harness.mjs';
+import { copyFileSync, mkdirSync } from 'node:fs';
+await buildViewer();
+mkdirSync(SAMPLES, { recursive: true });
+copyFileSync('/tmp/s11/sph.spm', SAMPLES + '/sphere.spm');
+copyFileSync('/tmp/s11/p150.spm', SAMPLES + '/painted.spm');
+const server = await serve();
+const browser = await launch();
+const streamed = async (name) => {
+  const warm = await browser.context.newPage();
+  await warm.goto(`${server.url}?src=samples/${name}`);
+  await warm.waitForFunction(() => window.salientDone === true, null, { timeout: 600000 });
+  await warm.close();
+  const page = await browser.context.newPage();
+  await throttle(page, 10e6 / 8);
+  await page.goto(`${server.url}?src=${encodeURIComponent(`samples/${name}?run=throttled`)}`);
+  await page.waitForFunction(() => window.salientDone === true, null, { timeout: 600000 });
+  const list = await page.evaluate(() => window.salientEvents.filter((e) => e.pane === 0));
+  await page.close();
+  const gaps = list.slice(1).map((e, i) => e.ms - list[i].ms);
+  return `${name}: first ${(list[0].ms - list[0].firstChunkMs).toFixed(0)} ms, ${list.length} updates, longest wait ${Math.max(0, ...gaps).toFixed(0)} ms, done ${list.at(-1).ms.toFixed(0)} ms; at ${list.map((e) => (e.ms / 1000).toFixed(2) + 's/' + e.vertices).join(' ')}`;
+};
+for (const n of (process.env.NAMES ?? 'sphere.spm,painted.spm').split(',')) console.log(process.env.TAG, await streamed(n));
+await browser.close();
+await server.close();
