@@ -13,7 +13,7 @@ import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 import { SPMLoader, setLevel } from '../src/SPMLoader.js';
 import { toPLY } from '../src/ply.js';
 
-// The first stream's workers start before anything else on the page (its WebAssembly is ready
+// The first stream's workers start before anything else on the page (their WebAssembly is ready
 // when the first bytes come: docs/RESULTS.md §5).
 let preloaded = new SPMLoader().preload();
 
