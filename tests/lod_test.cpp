@@ -39,12 +39,13 @@ Mesh height_field(int n) {
 // The encoder after a quarter of its events (a coarse level).
 struct Level {
   codec::KdEncoder kd;
-  explicit Level(const Mesh& mesh, StreamParams params = testing::bits_params(10), uint64_t events = 0) {
-    EXPECT_TRUE(kd.prepare(mesh, params));
+  explicit Level(const Mesh& mesh, StreamParams params = testing::bits_params(10), uint64_t events = 0,
+                 const EncoderOptions& options = {}) {
+    EXPECT_TRUE(kd.prepare(mesh, params, options));
     entropy::RangeEncoder sink;
     if (events == 0) {
       const uint64_t all = kd.run(sink, UINT64_MAX);
-      EXPECT_TRUE(kd.prepare(mesh, params));
+      EXPECT_TRUE(kd.prepare(mesh, params, options));
       events = all / 4;
     }
     kd.run(sink, events);
@@ -259,6 +260,74 @@ TEST(DataOrder, HeaderCarriesItsFieldsAndRefusesUnknownOrders) {
   bad[8] = 1;
   bad[9] = 0;  // order_gain 0
   EXPECT_EQ(read_header(bad).status().code(), StatusCode::kCorruptData);
+}
+
+// Mean, over the input vertices, of |T − T of its node| for the scalar attribute `name`.
+double field_error(const Mesh& input, const Level& level, const std::string& name) {
+  const Mesh lod = level.kd.image_mesh();
+  auto find = [&](const Mesh& m) -> const VertexAttribute* {
+    for (const VertexAttribute& a : m.attributes)
+      if (a.name == name) return &a;
+    return nullptr;
+  };
+  const VertexAttribute* in = find(input);
+  const VertexAttribute* out = find(lod);
+  EXPECT_TRUE(in && out);
+  if (!in || !out) return 0;
+  double sum = 0;
+  for (size_t v = 0; v < input.positions.size(); ++v)
+    sum += std::fabs(in->values[v] - out->values[level.kd.vertex_node(static_cast<uint32_t>(v)).value]);
+  return sum / static_cast<double>(input.positions.size());
+}
+
+// docs/FORMAT.md §3.1, order_reach (format 10): a smooth field is refined where its contrast
+// reaches further than the cell, and the encoder takes that when only scalar fields drive.
+TEST(DataOrder, AReachRefinesASmoothFieldWhereItsErrorExceedsTheCellSize) {
+  const Mesh field = make_sample(SampleKind::kScalar, 6000);
+  StreamParams params = testing::bits_params(10);
+  params.order = RefinementOrder::kData;
+  EncoderOptions options;
+  options.drive = {{DriveTerm::Kind::kScalar, "temperature", 1.0}};
+  Expected<EncodeResult> enc = encode(field, params, options);
+  ASSERT_TRUE(enc) << enc.status().to_string();
+  Expected<StreamHeader> h = read_header(enc->bytes);
+  ASSERT_TRUE(h);
+  EXPECT_EQ(h->params.order_reach, StreamParams::kScalarOrderReach);  // auto, a scalar drives
+  StreamParams contrast = params;
+  contrast.order_reach = 0;
+  for (uint64_t events : {1500u, 3000u}) {
+    Level a(field, contrast, events, options), b(field, params, events, options);
+    SCOPED_TRACE(events);
+    EXPECT_LT(field_error(field, b, "temperature"), 0.95 * field_error(field, a, "temperature"));
+  }
+  testing::expect_lossless(field, params, options);
+  testing::expect_prefixes_valid(field, params, 173, options);
+}
+
+TEST(DataOrder, TheReachIsInTheHeaderAndZeroWhenAColourDrives) {
+  const Mesh painted = make_sample(SampleKind::kPainted, 300);
+  StreamParams params = testing::bits_params(10);
+  params.order = RefinementOrder::kData;
+  Expected<EncodeResult> enc = encode(painted, params);  // auto: the colour drives
+  ASSERT_TRUE(enc);
+  Expected<StreamHeader> h = read_header(enc->bytes);
+  ASSERT_TRUE(h);
+  EXPECT_EQ(h->params.order_reach, 0);
+  params.order_reach = 5;
+  enc = encode(painted, params);
+  ASSERT_TRUE(enc);
+  h = read_header(enc->bytes);
+  ASSERT_TRUE(h);
+  EXPECT_EQ(h->params.order_reach, 5);
+  // order_reach follows order_gain, order_step and order_bend (offsets 9 to 11).
+  std::vector<uint8_t> bad = enc->bytes;
+  ASSERT_EQ(bad[12], 5);
+  bad[12] = 32;
+  EXPECT_EQ(read_header(bad).status().code(), StatusCode::kCorruptData);
+  EXPECT_EQ(parse_order_reach("auto").value(), StreamParams::kOrderReachAuto);
+  EXPECT_EQ(parse_order_reach("31").value(), 31);
+  EXPECT_FALSE(parse_order_reach("32"));
+  EXPECT_FALSE(parse_order_reach("3x"));
 }
 
 TEST(DataOrder, CurvatureSteersItByTheBendOfTheDecodedSurface) {

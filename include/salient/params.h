@@ -32,6 +32,8 @@ const char* refinement_order_name(RefinementOrder order);
 /// the thin-plate pass of §6.1.1. kAuto is the encoder's choice, never in a stream.
 enum class Placement : uint8_t { kTaubin = 0, kThinPlate = 1, kAuto = 255 };
 Expected<Placement> parse_placement(const std::string& name);
+/// "auto" (StreamParams::kOrderReachAuto) or 0..31.
+Expected<int> parse_order_reach(const std::string& text);
 const char* placement_name(Placement placement);
 
 /// The order a split mode takes unless told otherwise: data-driven with data-driven cuts.
@@ -93,6 +95,14 @@ struct StreamParams {
   // its cell centre lies from its neighbours' mean, in cell diagonals): what `--drive
   // curvature` steers, since curvature itself is not in the stream. 0..255.
   int order_bend = 0;
+  // kData order: how a contrast becomes a boost (docs/FORMAT.md §3.1). 0: the contrast in
+  // steps is the boost; r in 1..31: a node is queued as a cell whose diagonal is the contrast
+  // times 2^(B − r) grid units would be, when that is larger than its own. kOrderReachAuto:
+  // the encoder takes kScalarOrderReach when only scalar fields drive, else 0 (measured in
+  // docs/RESULTS.md §4).
+  static constexpr int kOrderReachAuto = -1;
+  static constexpr int kScalarOrderReach = 3;
+  int order_reach = kOrderReachAuto;
   // Coded centroids (docs/FORMAT.md §5.7): a child of a split holding at least
   // centroid_threshold vertices gets the centroid of its vertices coded to 2^centroid_bits
   // slots per axis of its box, which the level of detail draws it at (§6.1). 0 = off.

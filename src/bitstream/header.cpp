@@ -145,11 +145,12 @@ Expected<StreamHeader> parse_header(std::span<const uint8_t> bytes, const Decode
                   static_cast<int64_t>(r.position()) - 1);
   h.params.order = static_cast<RefinementOrder>(order);
   if (h.params.order == RefinementOrder::kData) {
-    uint8_t gain = 0, step = 0, bend = 0;
-    if (!r.u8(gain) || !r.u8(step) || !r.u8(bend)) return r.status();
+    uint8_t gain = 0, step = 0, bend = 0, reach = 0;
+    if (!r.u8(gain) || !r.u8(step) || !r.u8(bend) || !r.u8(reach)) return r.status();
     h.params.order_gain = gain;
     h.params.order_step = step;
     h.params.order_bend = bend;
+    h.params.order_reach = reach;
   }
   uint64_t threshold = 0;
   if (!r.varint(threshold)) return r.status();
@@ -216,6 +217,7 @@ std::vector<uint8_t> write_header(const StreamHeader& h) {
     w.u8(static_cast<uint8_t>(h.params.order_gain));
     w.u8(static_cast<uint8_t>(h.params.order_step));
     w.u8(static_cast<uint8_t>(h.params.order_bend));
+    w.u8(static_cast<uint8_t>(h.params.order_reach));
   }
   w.varint(h.params.centroid_threshold);
   if (h.params.centroid_threshold > 0) w.u8(static_cast<uint8_t>(h.params.centroid_bits));

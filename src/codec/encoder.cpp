@@ -278,7 +278,14 @@ Status KdEncoder::prepare_order(const EncoderOptions& options) {
   // Each coded property that drives takes its weight, in sixteenths, into its descriptor
   // (docs/FORMAT.md §2.1); curvature is not in the stream, so it steers by the bend of the
   // decoded surface instead (order_bend, §3.1).
-  for (const DriveTerm& t : drive_terms(options)) {
+  const std::vector<DriveTerm> terms = drive_terms(options);
+  if (header_.params.order_reach == StreamParams::kOrderReachAuto) {
+    const bool fields = !terms.empty() && std::all_of(terms.begin(), terms.end(), [](const DriveTerm& t) {
+      return t.kind == DriveTerm::Kind::kScalar;
+    });
+    header_.params.order_reach = fields ? StreamParams::kScalarOrderReach : 0;
+  }
+  for (const DriveTerm& t : terms) {
     if (t.kind == DriveTerm::Kind::kCurvature) {
       header_.params.order_bend = static_cast<int>(std::clamp(std::lround(16 * t.weight), 0L, 255L));
       continue;

@@ -2,6 +2,7 @@
 // in encoder_options.cpp.
 #include "salient/params.h"
 
+#include <charconv>
 #include <string>
 
 #include "salient/stream_info.h"
@@ -52,6 +53,15 @@ Expected<Placement> parse_placement(const std::string& name) {
   return Status(StatusCode::kInvalidArgument, "unknown placement '" + name + "' (known: auto, taubin, thin-plate)");
 }
 
+Expected<int> parse_order_reach(const std::string& text) {
+  if (text == "auto") return StreamParams::kOrderReachAuto;
+  int value = 0;
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (error != std::errc() || end != text.data() + text.size() || value < 0 || value > 31)
+    return Status(StatusCode::kInvalidArgument, "order reach must be auto or in [0, 31], got '" + text + "'");
+  return value;
+}
+
 const char* color_space_name(ColorSpace space) {
   switch (space) {
     case ColorSpace::kRgb8: return "rgb8";
@@ -92,6 +102,8 @@ Status StreamParams::validate() const {
     return {StatusCode::kInvalidArgument, "order gain must be in [1, 32], got " + std::to_string(order_gain)};
   if (order_bend < 0 || order_bend > 255)
     return {StatusCode::kInvalidArgument, "order bend weight must be in [0, 255], got " + std::to_string(order_bend)};
+  if (order_reach < kOrderReachAuto || order_reach > 31)
+    return {StatusCode::kInvalidArgument, "order reach must be auto or in [0, 31], got " + std::to_string(order_reach)};
   if (order_step < 1 || order_step > 255)
     return {StatusCode::kInvalidArgument, "order step must be in [1, 255], got " + std::to_string(order_step)};
   if (placement != Placement::kTaubin && placement != Placement::kThinPlate && placement != Placement::kAuto)

@@ -8,6 +8,8 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
+#include <cstdint>
 #include <cmath>
 #include <vector>
 
@@ -15,6 +17,14 @@
 #include "salient/stream_info.h"
 
 namespace salient::kdtree {
+
+/// The bucket of a squared length d2 >= 1 (docs/FORMAT.md §3): 4 per octave of d2, the two
+/// bits after its leading one between. A box's bucket is that of its squared diagonal.
+inline int squared_bucket(uint64_t d2) {
+  const int e = std::bit_width(d2) - 1;
+  const uint64_t quarter = e >= 2 ? d2 >> (e - 2) : d2 << (2 - e);  // the two bits after the leading one
+  return 4 * e + static_cast<int>(quarter & 3);
+}
 
 class RefinementPriority {
  public:
@@ -34,18 +44,24 @@ class RefinementPriority {
       }
     bend_ = h.params.order_bend / (16.0 * h.params.order_step);
     enabled_ = enabled_ || h.params.order_bend > 0;
+    // A power of two: the scaling is exact.
+    reach_ = h.params.order_reach > 0 ? std::ldexp(1.0, h.params.position_bits - h.params.order_reach) : 0;
   }
 
-  /// Buckets by which node `c` goes ahead of its size: 0 for a single vertex (its properties
-  /// are exact already), else the largest contrast with a neighbour (summed over the
-  /// components), in steps, up to the gain.
-  int boost(const complex::Complex& cx, complex::NodeId c) const { return enabled_ ? contrast_boost(cx, c) : 0; }
+  /// Buckets by which node `c`, of size bucket `bucket`, goes ahead of its size: 0 for a single
+  /// vertex (its properties are exact already), else from the largest contrast with a
+  /// neighbour (summed over the components, in steps), up to the gain: the contrast itself
+  /// (order_reach 0), or how far the bucket of a length of `contrast × 2^(B − order_reach)`
+  /// grid units lies above the node's own.
+  int boost(const complex::Complex& cx, complex::NodeId c, int bucket) const {
+    return enabled_ ? contrast_boost(cx, c, bucket) : 0;
+  }
   bool enabled() const { return enabled_; }
 
  private:
   // Out of line: the traversal's push() must stay small enough to be inlined into the event
   // loops (docs/RESULTS.md §4, lossless size and speed).
-  [[gnu::noinline]] int contrast_boost(const complex::Complex& cx, complex::NodeId c) const {
+  [[gnu::noinline]] int contrast_boost(const complex::Complex& cx, complex::NodeId c, int bucket) const {
     const double n = cx.cell(c).count;
     if (n < 2) return 0;
     const uint64_t* sc = cx.sums(c);
@@ -75,13 +91,29 @@ class RefinementPriority {
       }
       most += std::sqrt(d2 / diag2) * 256.0 * bend_;
     }
+    if (reach_ > 0) return reach_boost(most * reach_, bucket);
     return static_cast<int>(std::min<double>(gain_, most));
+  }
+
+  // With order_reach (format 10): a cell goes where a cell of its contrast's reach would. Its
+  // error in the field is about the contrast, its error in the surface about its size, and the
+  // larger of the two is refined first. Against the contrast's own boost (order_reach 0), on a
+  // smooth field (heat on horse.off) the field error fell 15-28% more at three of four rates,
+  // but on colours with borders ΔE fell less (docs/RESULTS.md §4): the encoder takes it for
+  // scalar fields only.
+  int reach_boost(double length, int bucket) const {
+    const double squared = length * length;
+    if (!(squared >= 1.0)) return 0;
+    constexpr double kTop = 0x1p62;
+    const uint64_t d2 = squared >= kTop ? uint64_t{1} << 62 : static_cast<uint64_t>(squared);
+    return std::clamp(squared_bucket(d2) - bucket, 0, gain_);
   }
 
   bool enabled_ = false;
   int gain_ = 0;
   std::vector<double> scale_;  // per property component
   double bend_ = 0;            // order_bend / (16 × order_step)
+  double reach_ = 0;           // 2^(B − order_reach), or 0
 };
 
 }  // namespace salient::kdtree

@@ -25,9 +25,7 @@ namespace salient::kdtree {
 inline int size_bucket(const Box& b) {
   uint64_t d2 = 0;
   for (int a = 0; a < 3; ++a) d2 += uint64_t{b.size(a)} * b.size(a);
-  const int e = std::bit_width(d2) - 1;  // d2 >= 3 for any box, so e >= 1
-  const uint64_t quarter = e >= 2 ? d2 >> (e - 2) : d2 << (2 - e);  // the two bits after the leading one
-  return 4 * e + static_cast<int>(quarter & 3);
+  return squared_bucket(d2);  // d2 >= 3 for any box
 }
 
 class Traversal {
@@ -105,7 +103,7 @@ class Traversal {
   /// The data-driven order's push. Out of line: with it inside push(), the event loops grew
   /// past what GCC inlines, and middle-cut decodes ran 4.6% more instructions (callgrind).
   [[gnu::noinline]] void push_boosted(const complex::Complex& cx, complex::NodeId id, int k) {
-    queue(id, k + priority_.boost(cx, id));
+    queue(id, k + priority_.boost(cx, id, k));
   }
 
   /// Makes bucket k the front, keeping the place reached in the bucket it leaves.

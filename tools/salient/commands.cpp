@@ -103,6 +103,9 @@ Status run_encode(const EncodeArgs& args) {
   params.placement = *placement;
   params.order_gain = args.order_gain;
   params.order_step = args.order_step;
+  Expected<int> reach = parse_order_reach(args.order_reach);
+  if (!reach) return reach.status();
+  params.order_reach = *reach;
   SALIENT_RETURN_IF_ERROR(parse_property_params(args, params.properties));
   SALIENT_RETURN_IF_ERROR(params.validate());
 
@@ -392,6 +395,9 @@ Status run_rd(const RdArgs& args) {
   options.params.placement = *placement;
   options.params.order_gain = args.order_gain;
   options.params.order_step = args.order_step;
+  Expected<int> reach = parse_order_reach(args.order_reach);
+  if (!reach) return reach.status();
+  options.params.order_reach = *reach;
   Expected<std::vector<DriveTerm>> drive = parse_drive(args.drive);
   if (!drive) return drive.status();
   options.encoder.drive = std::move(*drive);

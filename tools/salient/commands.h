@@ -55,6 +55,7 @@ struct EncodeArgs {
   std::string placement = "auto";                                    // --placement
   int order_gain = StreamParams{}.order_gain;                        // --order-gain
   int order_step = StreamParams{}.order_step;                        // --order-step
+  std::string order_reach = "auto";                                  // --order-reach
   double threshold = EncoderOptions{}.saliency_threshold;            // --threshold
   bool quiet = false;             // only errors on stderr, nothing on stdout
   bool json = false;              // summary as one JSON object
@@ -128,6 +129,7 @@ struct RdArgs {
   std::string placement = "auto";                    // --placement
   int order_gain = StreamParams{}.order_gain;        // --order-gain
   int order_step = StreamParams{}.order_step;        // --order-step
+  std::string order_reach = "auto";                  // --order-reach
   double threshold = EncoderOptions{}.saliency_threshold;  // --threshold
   uint64_t samples = EvalOptions().samples;          // --samples: area samples per surface
   bool no_draco = false;                             // --no-draco: skip draco_encoder

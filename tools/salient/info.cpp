@@ -57,6 +57,7 @@ std::vector<Field> header_fields(const StreamHeader& h, size_t file_bytes) {
     f.push_back({"order_gain", h.params.order_gain});
     f.push_back({"order_step", h.params.order_step});
     f.push_back({"order_bend", h.params.order_bend});
+    f.push_back({"order_reach", h.params.order_reach});
   }
   f.push_back({"centroid_threshold", h.params.centroid_threshold});
   if (h.params.centroid_threshold > 0) f.push_back({"centroid_bits", h.params.centroid_bits});

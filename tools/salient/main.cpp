@@ -120,6 +120,10 @@ int main(int argc, char** argv) {
   encode->add_option("--order-step", enc.order_step,
                      "With the data order: the contrast, in 256ths of a component's range, worth one bucket (1..255)")
       ->capture_default_str();
+  encode->add_option("--order-reach", enc.order_reach,
+                     "With the data order: auto (3 when only scalar fields drive, else 0), 0 (the contrast is the "
+                     "boost) or r in 1..31 (a contrast of one step counts as a cell of 2^(B-r) grid units; FORMAT §3.1)")
+      ->capture_default_str();
   encode->add_option("--threshold", enc.threshold,
                      "With --split data: saliency below which the middle cut is kept (1 = ΔE 1, 1 degree, 1% of a range)")
       ->capture_default_str();
@@ -255,6 +259,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   rd->add_option("--order-gain", rda.order_gain, "As for encode")->capture_default_str();
   rd->add_option("--order-step", rda.order_step, "As for encode")->capture_default_str();
+  rd->add_option("--order-reach", rda.order_reach, "As for encode")->capture_default_str();
   rd->add_option("--threshold", rda.threshold, "With --split data: saliency below which the middle cut is kept")
       ->capture_default_str();
   rd->add_option("--samples", rda.samples, "Points sampled by area on each surface, per level")
