@@ -21,9 +21,11 @@ TEST(DecoderHostile, HeaderErrorsAreDistinct) {
   std::vector<uint8_t> bad = good;
   bad[0] = 'X';
   EXPECT_EQ(decode(bad).status().code(), StatusCode::kCorruptData);
-  bad = good;
-  bad[4] = 10;  // format_version 10
-  EXPECT_EQ(decode(bad).status().code(), StatusCode::kUnsupportedVersion);
+  for (uint8_t version : {9, 11}) {  // the version before this one (10) and the next
+    bad = good;
+    bad[4] = version;
+    EXPECT_EQ(decode(bad).status().code(), StatusCode::kUnsupportedVersion) << int{version};
+  }
   EXPECT_EQ(decode(std::span(good).first(5)).status().code(), StatusCode::kTruncated);
   bad = good;
   bad.push_back(0);

@@ -42,6 +42,8 @@ constexpr Golden kGolden[] = {
     {"painted300_v8_data.spm", 8, SplitMode::kData},
     {"painted300_v9_middle.spm", 9, SplitMode::kMiddle},
     {"painted300_v9_data.spm", 9, SplitMode::kData},
+    {"painted300_v10_middle.spm", 10, SplitMode::kMiddle},
+    {"painted300_v10_data.spm", 10, SplitMode::kData},
 };
 
 void PrintTo(const Golden& g, std::ostream* os) { *os << g.file; }
