@@ -275,6 +275,37 @@ TEST(RdTest, SideBySideShowsTheLevelsFromOneViewpoint) {
   EXPECT_NE(r.points[0].picture.rgb, r.original_picture.rgb) << "1 bpv looks different from the input";
 }
 
+// A measured scalar on a mesh without colours is drawn on a colour ramp, so the pictures show
+// the field: its lowest values blue, its highest red.
+TEST(RdTest, AFieldIsPaintedInThePictures) {
+  const Mesh field = make_sample(SampleKind::kScalar, 1500);
+  RdOptions o = small_options();
+  o.splits = {SplitMode::kMiddle};
+  o.rates = {4};
+  o.reference = false;
+  o.eval.views = 0;
+  auto tinted = [](const RgbImage& img) {
+    size_t blue = 0, red = 0;
+    for (size_t i = 0; i + 2 < img.rgb.size(); i += 3) {
+      const int r = img.rgb[i], b = img.rgb[i + 2];
+      blue += b > r + 40;
+      red += r > b + 40;
+    }
+    return std::pair{blue, red};
+  };
+  Expected<RdResult> grey = rd_sweep(field, o);
+  ASSERT_TRUE(grey) << grey.status().to_string();
+  EXPECT_EQ(tinted(grey->original_picture), (std::pair<size_t, size_t>{0, 0})) << "no field measured: grey";
+  o.eval.scalar = "temperature";
+  Expected<RdResult> painted = rd_sweep(field, o);
+  ASSERT_TRUE(painted) << painted.status().to_string();
+  for (const RgbImage* img : {&painted->original_picture, &painted->points[0].picture}) {
+    const auto [blue, red] = tinted(*img);
+    EXPECT_GT(blue, 0u);
+    EXPECT_GT(red, 0u);
+  }
+}
+
 // --- the simplifier's reference line
 
 TEST(RdReferenceTest, ReachesAboutTheRequestedVertexCount) {

@@ -1,9 +1,11 @@
 // rd_sweep(): one encode per split mode, one decode and one evaluation per rate.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 #include <set>
 #include <span>
+#include <string>
 
 #include <fmt/format.h>
 
@@ -37,8 +39,48 @@ std::string rd_rate_label(const RdPoint& point) { return point.full ? "full" : f
 
 namespace {
 
+// The pictures of a measured scalar field on a mesh without colours: grey shading shows only
+// the shape, and the side-by-side pictures are where a user looks for the isotherms (issue 10,
+// item 6). The field goes on a blue–white–red ramp over the input's range, the same for every
+// level. Empty `name` when there is nothing to paint.
+struct FieldRamp {
+  std::string name;
+  double lo = 0, hi = 0;
+};
+
+FieldRamp field_ramp(const Mesh& input, const EvalOptions& eval) {
+  FieldRamp ramp;
+  const VertexAttribute* field = eval.scalar.empty() ? nullptr : input.find_attribute(eval.scalar);
+  if (!field || field->values.empty() || input.find_attribute("red")) return ramp;
+  const auto [lo, hi] = std::minmax_element(field->values.begin(), field->values.end());
+  if (!std::isfinite(*lo) || !std::isfinite(*hi)) return ramp;
+  ramp = {eval.scalar, *lo, *hi};
+  return ramp;
+}
+
+// The picture of `m`, painted by `ramp` when it names a field that `m` has.
+Expected<RgbImage> picture(const Mesh& m, const Mesh& frame, const FieldRamp& ramp, bool colors, const RdOptions& options) {
+  const VertexAttribute* field = ramp.name.empty() ? nullptr : m.find_attribute(ramp.name);
+  if (!field) return metrics::render_mesh_view(m, frame, options.picture_view, options.picture_size, colors);
+  // Blue (59, 76, 192) at the lowest value, light grey (221, 221, 221) half way, red (180, 4, 38)
+  // at the highest: Moreland's diverging "cool to warm" end and middle colours.
+  constexpr std::array<std::array<double, 3>, 3> kStops = {{{59, 76, 192}, {221, 221, 221}, {180, 4, 38}}};
+  Mesh painted = m;
+  std::array<VertexAttribute, 3> rgb{{{"red", ScalarType::kUInt8, {}}, {"green", ScalarType::kUInt8, {}},
+                                      {"blue", ScalarType::kUInt8, {}}}};
+  const double span = ramp.hi > ramp.lo ? ramp.hi - ramp.lo : 1.0;
+  for (double v : field->values) {
+    const double t = std::isfinite(v) ? 2.0 * std::clamp((v - ramp.lo) / span, 0.0, 1.0) : 1.0;
+    const int k = t < 1.0 ? 0 : 1;
+    for (int c = 0; c < 3; ++c) rgb[c].values.push_back(std::round(kStops[k][c] + (t - k) * (kStops[k + 1][c] - kStops[k][c])));
+  }
+  for (VertexAttribute& a : rgb) painted.attributes.push_back(std::move(a));
+  return metrics::render_mesh_view(painted, frame, options.picture_view, options.picture_size, true);
+}
+
 // Fills p's counts, metrics and picture: `level` against the input, as evaluate() measures it.
-Status measure(const Mesh& input, const Mesh& level, const EvalOptions& eval, const RdOptions& options, RdPoint& p) {
+Status measure(const Mesh& input, const Mesh& level, const EvalOptions& eval, const RdOptions& options,
+               const FieldRamp& ramp, RdPoint& p) {
   p.vertices = level.vertex_count();
   p.faces = level.triangles.size();
   Expected<EvalResult> e = evaluate(input, level, eval);
@@ -49,10 +91,9 @@ Status measure(const Mesh& input, const Mesh& level, const EvalOptions& eval, co
   p.psnr = e->psnr;
   p.ssim = e->ssim;
   p.scalar_err = e->scalar_err;
-  Expected<RgbImage> picture =
-      metrics::render_mesh_view(level, input, options.picture_view, options.picture_size, eval.render_colors);
-  if (!picture) return picture.status();
-  p.picture = std::move(*picture);
+  Expected<RgbImage> drawn = picture(level, input, ramp, eval.render_colors, options);
+  if (!drawn) return drawn.status();
+  p.picture = std::move(*drawn);
   return Status::ok();
 }
 
@@ -95,8 +136,8 @@ Expected<RdResult> rd_sweep(const Mesh& mesh, const RdOptions& options) {
     if (options.progress) options.progress(done, total, what);
   };
 
-  Expected<RgbImage> original =
-      metrics::render_mesh_view(mesh, mesh, options.picture_view, options.picture_size, eval.render_colors);
+  const FieldRamp ramp = field_ramp(mesh, eval);
+  Expected<RgbImage> original = picture(mesh, mesh, ramp, eval.render_colors, options);
   if (!original) return original.status();
   result.original_picture = std::move(*original);
   // Levels of equal vertex count (often middle and data at a low rate) share one reference.
@@ -135,7 +176,7 @@ Expected<RdResult> rd_sweep(const Mesh& mesh, const RdOptions& options) {
       decode_options.max_bytes = p.bytes;
       Expected<DecodeResult> decoded = decode(stream, decode_options);
       if (!decoded) return decoded.status();
-      SALIENT_RETURN_IF_ERROR(measure(mesh, decoded->mesh, eval, options, p));
+      SALIENT_RETURN_IF_ERROR(measure(mesh, decoded->mesh, eval, options, ramp, p));
       result.points.push_back(std::move(p));
       const RdPoint& last = result.points.back();
       step(fmt::format("{}: {}", split_mode_name(split), last.full ? "full" : rd_rate_label(last) + " bpv"));
@@ -149,7 +190,7 @@ Expected<RdResult> rd_sweep(const Mesh& mesh, const RdOptions& options) {
         if (!simplified) return simplified.status();
         snap_to_stream_grid(simplified->mesh, *header);
         RdPoint r;
-        SALIENT_RETURN_IF_ERROR(measure(mesh, simplified->mesh, eval, options, r));
+        SALIENT_RETURN_IF_ERROR(measure(mesh, simplified->mesh, eval, options, ramp, r));
         cached = reference_of_count.emplace(last.vertices, std::move(r)).first;
       }
       RdPoint r = cached->second;
