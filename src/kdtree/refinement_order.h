@@ -98,7 +98,7 @@ class RefinementPriority {
   // With order_reach (format 10): a cell goes where a cell of its contrast's reach would. Its
   // error in the field is about the contrast, its error in the surface about its size, and the
   // larger of the two is refined first. Against the contrast's own boost (order_reach 0), heat
-  // fields on six shared meshes and two simulation fields lost 12.6% of their field error
+  // fields on five more shared meshes and two simulation fields lost 12.6% of their field error
   // against middle cuts on average, where they lost 8.7%; on colours, whose borders are jumps
   // rather than slopes, ΔE fell less (docs/RESULTS.md §4): the encoder takes it for scalar
   // fields only.
