@@ -248,8 +248,8 @@ export class SPMLoader extends Loader {
           headerWaiters = [];
         } else if (data.type === 'level' || data.type === 'done') {
           const level = data.level;
-          // A drawer's level can come after the finisher's last one, or before an earlier
-          // one's bytes were all shown: only newer levels go up.
+          // Only a drawer's level of more bytes than the one shown goes up (the finisher's
+          // last level ends the load, and whatever comes after it).
           if (data.type === 'level' && level.bytes <= shownBytes) return;
           shownBytes = level.bytes;
           const took = performance.now();

@@ -15,8 +15,8 @@
 import { createInstance, Decoder, SalientError } from './decoder.js';
 import { vertexNormals } from './normals.js';
 
-// The drawer's first batch is fed in slices this long, so that the first level follows the
-// first few kilobytes even when a cached file arrives in a few big chunks.
+// Chunks are fed in slices this long, so that the drawer can draw between two slices of a big
+// chunk (a cached file arrives in a few), and its first level follows the first few kilobytes.
 const SLICE = 4096;
 
 // The WASM is fetched and compiled, and its instance made, as soon as the worker runs, before
@@ -90,7 +90,7 @@ function feed(bytes) {
 function draw() {
   clearTimeout(drawTimer);
   drawTimer = null;
-  if (decoder.complete || received === drawnBytes) return;
+  if (failed || decoder.complete || received === drawnBytes) return;
   post('level');
   drawnBytes = received;
 }
