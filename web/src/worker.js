@@ -16,8 +16,12 @@ import { createInstance, Decoder, SalientError } from './decoder.js';
 import { vertexNormals } from './normals.js';
 
 // Chunks are fed in slices this long, so that the drawer can draw between two slices of a big
-// chunk (a cached file arrives in a few), and its first level follows the first few kilobytes.
+// chunk (a cached file arrives in a few). Its first level is drawn after the first 512 bytes:
+// coarse (34 vertices of the 150k painted sample, 101 of the 1M sphere, replaced about 0.5 s
+// later), but on screen 69–85 ms after the first chunk; after 4 KB (555 and 1,203 vertices) it
+// took 108–166 ms (docs/RESULTS.md §5).
 const SLICE = 4096;
+const FIRST_SLICE = 512;
 
 // The WASM is fetched and compiled, and its instance made, as soon as the worker runs, before
 // it is told to start: a worker from SPMLoader.preload() has it ready when the stream's first
@@ -65,11 +69,12 @@ function fail(e) {
 
 // Feeds `bytes` slice by slice; returns false once the decoder has failed. The drawer draws
 // between two slices once `interval` has passed since its last level: so that levels keep
-// coming while the bytes arrive faster than they decode, and the first one follows the first
-// few kilobytes.
+// coming while the bytes arrive faster than they decode; its first level comes after
+// FIRST_SLICE bytes.
 function feed(bytes) {
-  for (let at = 0; at < bytes.length; at += SLICE) {
-    const slice = bytes.subarray(at, Math.min(bytes.length, at + SLICE));
+  for (let at = 0, size; at < bytes.length; at += size) {
+    size = drawer && drawnBytes === 0 ? FIRST_SLICE : SLICE;
+    const slice = bytes.subarray(at, Math.min(bytes.length, at + size));
     received += slice.length;
     try {
       decoder.feed(slice);
