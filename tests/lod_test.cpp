@@ -262,6 +262,16 @@ TEST(DataOrder, HeaderCarriesItsFieldsAndRefusesUnknownOrders) {
   EXPECT_EQ(read_header(bad).status().code(), StatusCode::kCorruptData);
 }
 
+// The stream parameters in the header of `mesh` encoded as asked (defaults if it fails).
+StreamParams encoded_header(const Mesh& mesh, const StreamParams& params, const EncoderOptions& options) {
+  Expected<EncodeResult> enc = encode(mesh, params, options);
+  EXPECT_TRUE(enc) << enc.status().to_string();
+  if (!enc) return {};
+  Expected<StreamHeader> h = read_header(enc->bytes);
+  EXPECT_TRUE(h);
+  return h ? h->params : StreamParams{};
+}
+
 // Mean, over the input vertices, of |T − T of its node| for the scalar attribute `name`.
 double field_error(const Mesh& input, const Level& level, const std::string& name) {
   const Mesh lod = level.kd.image_mesh();
@@ -288,11 +298,7 @@ TEST(DataOrder, AReachRefinesASmoothFieldWhereItsErrorExceedsTheCellSize) {
   params.order = RefinementOrder::kData;
   EncoderOptions options;
   options.drive = {{DriveTerm::Kind::kScalar, "temperature", 1.0}};
-  Expected<EncodeResult> enc = encode(field, params, options);
-  ASSERT_TRUE(enc) << enc.status().to_string();
-  Expected<StreamHeader> h = read_header(enc->bytes);
-  ASSERT_TRUE(h);
-  EXPECT_EQ(h->params.order_reach, StreamParams::kScalarOrderReach);  // auto, a scalar drives
+  EXPECT_EQ(encoded_header(field, params, options).order_reach, StreamParams::kScalarOrderReach);  // auto
   StreamParams contrast = params;
   contrast.order_reach = 0;
   for (uint64_t events : {1500u, 3000u}) {
@@ -336,11 +342,7 @@ TEST(DataOrder, CurvatureSteersItByTheBendOfTheDecodedSurface) {
   params.order = RefinementOrder::kData;
   EncoderOptions options;
   options.drive = {{DriveTerm::Kind::kCurvature, "", 2.0}};
-  Expected<EncodeResult> enc = encode(field, params, options);
-  ASSERT_TRUE(enc) << enc.status().to_string();
-  Expected<StreamHeader> h = read_header(enc->bytes);
-  ASSERT_TRUE(h);
-  EXPECT_EQ(h->params.order_bend, 32);  // weight 2 in sixteenths; curvature itself is not stored
+  EXPECT_EQ(encoded_header(field, params, options).order_bend, 32);  // weight 2 in sixteenths: not curvature itself
   testing::expect_lossless(field, params, options);
   testing::expect_prefixes_valid(field, params, 211, options);
 }
