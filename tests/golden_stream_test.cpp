@@ -44,6 +44,8 @@ constexpr Golden kGolden[] = {
     {"painted300_v9_data.spm", 9, SplitMode::kData},
     {"painted300_v10_middle.spm", 10, SplitMode::kMiddle},
     {"painted300_v10_data.spm", 10, SplitMode::kData},
+    {"painted300_v11_middle.spm", 11, SplitMode::kMiddle},
+    {"painted300_v11_data.spm", 11, SplitMode::kData},
 };
 
 void PrintTo(const Golden& g, std::ostream* os) { *os << g.file; }

@@ -158,6 +158,19 @@ TEST(Placement, EveryLevelTakesAtLeast32ThinPlateSteps) {
   EXPECT_EQ(codec::thin_plate_steps(1000000), 32);
 }
 
+TEST(Placement, LargeLevelsShareTaubinsRoundsButTakeAtLeast8) {
+  // 40 rounds up to 2^22 / 40 moving nodes, then a share of 2^22 node-rounds down to 8: a level
+  // of the 1M sphere past a third of its stream took 40 rounds for nothing that SSIM sees
+  // (docs/RESULTS.md §4, format version 11).
+  EXPECT_EQ(codec::taubin_rounds(0), 0);
+  EXPECT_EQ(codec::taubin_rounds(1), 40);
+  EXPECT_EQ(codec::taubin_rounds(104857), 40);
+  EXPECT_EQ(codec::taubin_rounds(104858), 39);
+  EXPECT_EQ(codec::taubin_rounds(400000), 10);
+  EXPECT_EQ(codec::taubin_rounds(524288), 8);
+  EXPECT_EQ(codec::taubin_rounds(4000000), 8);
+}
+
 TEST(Placement, TheEncoderWritesItsChoiceInTheHeader) {
   const Mesh smooth = dome_field(64);
   StreamParams params = testing::bits_params(10);

@@ -26,7 +26,13 @@ namespace {
 // shared coloured meshes against Taubin's 1/2, −53/100 and 10 to 60 rounds (docs/RESULTS.md §4).
 // Jacobi steps converge slowly on the long, flat terraces of a coarse level, so it takes tens
 // of rounds; Gauss–Seidel steps drifted (the RMS distance grew with the rounds).
+// A level of more than 2^22 / 40 moving nodes shares 2^22 node-rounds, but takes at least 8
+// (format 11): its cells are small and the thin-plate pass follows; on the 1M sphere's levels at
+// 2–4 bpv 8 rounds left SSIM within 0.001 of 40, 4 rounds lost 0.0007 at 4 bpv, and no Taubin
+// at all lost 0.1–0.17 (docs/RESULTS.md §4).
 constexpr int kRounds = 40;
+constexpr int64_t kMinRounds = 8;
+constexpr int64_t kRoundBudget = int64_t{1} << 22;  // a level's rounds × moving nodes, unless below the minimum
 constexpr std::array<std::array<int64_t, 2>, 2> kSteps = {{{63, 100}, {-67, 100}}};
 
 // A node of more neighbours than this keeps its centre: the sum of their coordinates
@@ -242,6 +248,12 @@ void thin_plate(const Complex& cx, int position_bits, const SmoothingLists& mova
 
 }  // namespace
 
+int taubin_rounds(size_t moving) {
+  if (moving == 0) return 0;
+  return static_cast<int>(
+      std::min<int64_t>(kRounds, std::max(kMinRounds, kRoundBudget / static_cast<int64_t>(moving))));
+}
+
 int thin_plate_steps(size_t moving) {
   if (moving == 0) return 0;
   return static_cast<int>(
@@ -282,7 +294,8 @@ std::vector<int64_t> place(const Complex& cx, Placement mode, int position_bits,
   }
 
   std::vector<Coord> next(3 * movable.size());
-  for (int round = 0; round < kRounds; ++round) {
+  const int rounds = taubin_rounds(movable.size());
+  for (int round = 0; round < rounds; ++round) {
     for (const auto& fraction : kSteps) {
       // Plain copies: clang before 16 cannot capture a structured binding in a lambda.
       const int64_t num = fraction[0], den = fraction[1];

@@ -32,6 +32,10 @@ static_assert(kPlacementScale == complex::kCentroidScale, "centroid intervals ar
 std::vector<int64_t> place_nodes(const complex::Complex& cx, Placement mode, int position_bits,
                                  std::vector<int64_t>* taubin = nullptr);
 
+/// Taubin's round count for a level of `moving` moving nodes (§6.1):
+/// min(40, max(8, 2^22 / moving)), 0 without moving nodes.
+int taubin_rounds(size_t moving);
+
 /// The thin-plate pass's step count for a level of `moving` moving nodes (§6.1.1):
 /// min(200, max(32, 2^21 / moving)), 0 without moving nodes.
 int thin_plate_steps(size_t moving);
