@@ -55,7 +55,7 @@ struct Level {
 TEST(Placement, KeepsEveryNodeOnTheGridPointsOfItsCell) {
   Level level(height_field(40));
   const complex::Complex& cx = level.kd.complex();
-  const std::vector<int64_t> p = codec::place_nodes(cx, Placement::kTaubin, 10);
+  const std::vector<int64_t> p = codec::place_nodes(cx, Placement::kTaubin, Outline::kKept, 10);
   ASSERT_EQ(p.size(), 3 * cx.node_count());
   size_t moved = 0;
   for (size_t i = 0; i < cx.node_count(); ++i) {
@@ -76,9 +76,9 @@ TEST(Placement, KeepsEveryNodeOnTheGridPointsOfItsCell) {
 TEST(Placement, ThirtyTwoBitCoordinatesDrawTheSameLevelAsSixtyFourBitOnes) {
   Level level(height_field(40), testing::bits_params(22));
   const complex::Complex& cx = level.kd.complex();
-  const std::vector<int64_t> narrow = codec::place_nodes(cx, Placement::kTaubin, 22);
+  const std::vector<int64_t> narrow = codec::place_nodes(cx, Placement::kTaubin, Outline::kKept, 22);
   ASSERT_EQ(narrow.size(), 3 * cx.node_count());
-  EXPECT_EQ(narrow, codec::place_nodes(cx, Placement::kTaubin, 23));
+  EXPECT_EQ(narrow, codec::place_nodes(cx, Placement::kTaubin, Outline::kKept, 23));
   EXPECT_GT(*std::max_element(narrow.begin(), narrow.end()), int64_t{1} << 30);
 }
 
@@ -127,8 +127,8 @@ TEST(Placement, ThinPlateBendsTheTerracesOfALowDomeAway) {
   for (uint64_t events : {300, 900, 2000}) {
     Level level(dome_field(64), testing::bits_params(10), events);
     const complex::Complex& cx = level.kd.complex();
-    const std::vector<int64_t> taubin = codec::place_nodes(cx, Placement::kTaubin, 10);
-    const std::vector<int64_t> bent = codec::place_nodes(cx, Placement::kThinPlate, 10);
+    const std::vector<int64_t> taubin = codec::place_nodes(cx, Placement::kTaubin, Outline::kKept, 10);
+    const std::vector<int64_t> bent = codec::place_nodes(cx, Placement::kThinPlate, Outline::kKept, 10);
     ASSERT_EQ(bent.size(), 3 * cx.node_count());
     for (size_t i = 0; i < cx.node_count(); ++i) {
       const complex::Box& box = cx.cells()[i].box;
@@ -192,14 +192,74 @@ TEST(Placement, TheEncoderWritesItsChoiceInTheHeader) {
   EXPECT_EQ(read_header(bad).status().code(), StatusCode::kUnsupportedVersion);
 }
 
+// Mean distance, in grid units, of a level's boundary nodes (ends of edges of one triangle
+// record) from the outline of height_field's square, placed by `outline`.
+double outline_gap(const complex::Complex& cx, Outline outline, int bits) {
+  const std::vector<int64_t> p = codec::place_nodes(cx, Placement::kTaubin, outline, bits);
+  std::vector<std::pair<uint32_t, uint32_t>> edges;
+  for (size_t t = 0; t < cx.tri_count(); ++t) {
+    const auto& v = cx.tri(complex::TriId(static_cast<uint32_t>(t))).v;
+    for (int k = 0; k < 3; ++k) edges.push_back(std::minmax(v[k].value, v[(k + 1) % 3].value));
+  }
+  std::sort(edges.begin(), edges.end());
+  std::vector<uint8_t> on(cx.node_count(), 0);
+  for (size_t i = 0; i < edges.size(); ++i)
+    if ((i == 0 || edges[i - 1] != edges[i]) && (i + 1 == edges.size() || edges[i + 1] != edges[i]))
+      on[edges[i].first] = on[edges[i].second] = 1;
+  // The square's outline: grid points 0 and 2^bits − 1 on x and y, at (2g + 1) × kPlacementScale.
+  const double lo = codec::kPlacementScale, hi = double((int64_t{2} << bits) - 1) * codec::kPlacementScale;
+  double sum = 0;
+  size_t count = 0;
+  for (size_t i = 0; i < cx.node_count(); ++i) {
+    if (!on[i] || p.empty()) continue;
+    const double x = double(p[3 * i]), y = double(p[3 * i + 1]);
+    sum += std::min({x - lo, hi - x, y - lo, hi - y}) / (2.0 * codec::kPlacementScale);
+    ++count;
+  }
+  EXPECT_GT(count, 8u);
+  return sum / double(count);
+}
+
+TEST(Placement, PushedOutlinesReachTheBoundaryOfAnOpenSurface) {
+  // A boundary node's centroid lies half a patch inside the outline its vertices reach
+  // (docs/FORMAT.md §6.1.2); the push takes a third of that gap away at these levels (0.62–0.77
+  // of it left), and never moves a node past the grid.
+  for (uint64_t events : {300, 600, 1200}) {
+    Level level(height_field(40), testing::bits_params(10), events);
+    const double kept = outline_gap(level.kd.complex(), Outline::kKept, 10);
+    const double pushed = outline_gap(level.kd.complex(), Outline::kPushed, 10);
+    EXPECT_LT(pushed, 0.8 * kept) << "after " << events << " events: " << pushed << " against " << kept;
+    EXPECT_GE(pushed, 0) << "after " << events << " events";
+  }
+}
+
+TEST(Placement, TheEncoderPushesOutlinesOnlyWhereTheInputHasThem) {
+  StreamParams params = testing::bits_params(10);
+  Expected<EncodeResult> open = encode(height_field(16), params);  // kAuto
+  ASSERT_TRUE(open);
+  Expected<StreamHeader> h = read_header(open->bytes);
+  ASSERT_TRUE(h);
+  EXPECT_EQ(h->params.outline, Outline::kPushed);
+  Expected<EncodeResult> sphere = encode(make_sample(SampleKind::kPainted, 400), params);
+  ASSERT_TRUE(sphere);
+  h = read_header(sphere->bytes);
+  ASSERT_TRUE(h);
+  EXPECT_EQ(h->params.outline, Outline::kKept);
+  // `outline` follows `placement` (byte 11 of this header); another value is another version.
+  std::vector<uint8_t> bad = open->bytes;
+  ASSERT_EQ(bad[12], 1);
+  bad[12] = 2;
+  EXPECT_EQ(read_header(bad).status().code(), StatusCode::kUnsupportedVersion);
+}
+
 TEST(Placement, MovesNothingOnceEveryCellIsAGridPoint) {
   const Mesh mesh = height_field(12);
   codec::KdEncoder kd;
   ASSERT_TRUE(kd.prepare(mesh, testing::bits_params(8)));
   entropy::RangeEncoder sink;
   kd.run(sink, UINT64_MAX);
-  EXPECT_TRUE(codec::place_nodes(kd.complex(), Placement::kTaubin, 8).empty());
-  EXPECT_TRUE(codec::place_nodes(kd.complex(), Placement::kThinPlate, 8).empty());
+  EXPECT_TRUE(codec::place_nodes(kd.complex(), Placement::kTaubin, Outline::kKept, 8).empty());
+  EXPECT_TRUE(codec::place_nodes(kd.complex(), Placement::kThinPlate, Outline::kKept, 8).empty());
 }
 
 // Mean, over the input vertices, of the distance between a vertex's colour and its node's

@@ -36,6 +36,13 @@ Expected<Placement> parse_placement(const std::string& name);
 Expected<int> parse_order_reach(const std::string& text);
 const char* placement_name(Placement placement);
 
+/// Where a level draws the nodes of an open boundary (docs/FORMAT.md §6.1.2): where placement
+/// leaves them, or pushed out to the outline their vertices reach. kAuto is the encoder's
+/// choice (pushed when the input has an edge of one face), never in a stream.
+enum class Outline : uint8_t { kKept = 0, kPushed = 1, kAuto = 255 };
+Expected<Outline> parse_outline(const std::string& name);
+const char* outline_name(Outline outline);
+
 /// The order a split mode takes unless told otherwise: data-driven with data-driven cuts.
 inline RefinementOrder default_order(SplitMode split) {
   return split == SplitMode::kData ? RefinementOrder::kData : RefinementOrder::kLargest;
@@ -111,6 +118,7 @@ struct StreamParams {
   // kAuto: the encoder draws a few of its own levels both ways and keeps the one whose nodes
   // lie nearer their vertices' centroids (docs/RESULTS.md §4).
   Placement placement = Placement::kAuto;
+  Outline outline = Outline::kAuto;
   PropertyParams properties;
 
   Status validate() const;

@@ -169,6 +169,12 @@ Expected<StreamHeader> parse_header(std::span<const uint8_t> bytes, const Decode
     return Status(StatusCode::kUnsupportedVersion, "unknown placement " + std::to_string(placement),
                   static_cast<int64_t>(r.position()) - 1);
   h.params.placement = static_cast<Placement>(placement);
+  uint8_t outline = 0;
+  if (!r.u8(outline)) return r.status();
+  if (outline > static_cast<uint8_t>(Outline::kPushed))
+    return Status(StatusCode::kUnsupportedVersion, "unknown outline " + std::to_string(outline),
+                  static_cast<int64_t>(r.position()) - 1);
+  h.params.outline = static_cast<Outline>(outline);
   if (Status s = h.params.validate(); !s) return Status(StatusCode::kCorruptData, s.message(), 6);
   if (!r.varint(h.vertex_count) || !r.varint(h.triangle_count) || !r.varint(h.isolated_count)) return r.status();
   if (h.vertex_count > limits.max_vertices)
@@ -222,6 +228,7 @@ std::vector<uint8_t> write_header(const StreamHeader& h) {
   w.varint(h.params.centroid_threshold);
   if (h.params.centroid_threshold > 0) w.u8(static_cast<uint8_t>(h.params.centroid_bits));
   w.u8(static_cast<uint8_t>(h.params.placement));
+  w.u8(static_cast<uint8_t>(h.params.outline));
   w.varint(h.vertex_count);
   w.varint(h.triangle_count);
   w.varint(h.isolated_count);

@@ -74,6 +74,22 @@ constexpr double kMinCubeSize = 0x1p-990;
 
 }  // namespace
 
+bool KdEncoder::has_open_edge() const {
+  // An edge of one face: around vertex v, a neighbour w > v that one face alone shares with it.
+  // A face and its opposite count twice, so a two-sided sheet is closed.
+  std::vector<uint32_t> others;
+  for (uint32_t v = 0; v + 1 < vt_offset_.size(); ++v) {
+    others.clear();
+    for (uint32_t k = vt_offset_[v]; k < vt_offset_[v + 1]; ++k)
+      for (uint32_t w : tris_[vt_list_[k]])
+        if (w > v) others.push_back(w);
+    std::sort(others.begin(), others.end());
+    for (size_t i = 0; i < others.size(); ++i)
+      if ((i == 0 || others[i - 1] != others[i]) && (i + 1 == others.size() || others[i + 1] != others[i])) return true;
+  }
+  return false;
+}
+
 Status KdEncoder::prepare(const Mesh& mesh, const StreamParams& params, const EncoderOptions& options) {
   SALIENT_RETURN_IF_ERROR(params.validate());
   SALIENT_RETURN_IF_ERROR(options.validate());
@@ -158,6 +174,8 @@ Status KdEncoder::prepare(const Mesh& mesh, const StreamParams& params, const En
   std::vector<uint32_t> fill(vt_offset_.begin(), vt_offset_.end() - 1);
   for (uint32_t f = 0; f < tris_.size(); ++f)
     for (uint32_t v : tris_[f]) vt_list_[fill[v]++] = f;
+  if (header_.params.outline == Outline::kAuto)
+    header_.params.outline = has_open_edge() ? Outline::kPushed : Outline::kKept;
 
   // Vertices that no kept face uses go to a tree of their own, after the surface's (FORMAT.md
   // §3.2), when there is a surface: perm_ holds the surface's vertices first.

@@ -70,6 +70,8 @@ class KdEncoder {
   void choose_placement();
   /// The node count of the first level measure_placement draws, for n vertices.
   static uint64_t first_placement_level(uint64_t n);
+  /// Whether an edge of the input lies on one face alone (Outline::kAuto, docs/FORMAT.md §6.1.2).
+  bool has_open_edge() const;
   static constexpr uint64_t kFirstLevel = 2048, kSecondLevel = 8192;
 
   StreamHeader header_;

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <array>
 #include <bit>
+#include <cmath>
 #include <cstdlib>
 
 #if SALIENT_PARALLEL_PLACEMENT
@@ -262,11 +263,80 @@ int thin_plate_steps(size_t moving) {
 
 namespace {
 
+// Outline::kPushed (§6.1.2). A node on an open boundary stands for a patch of vertices whose
+// outer row is the boundary, and its centroid, where placement starts and which it keeps to,
+// lies inside the patch: drawn there, an outline shrinks by half a patch (swirl_colorgradient's
+// square came out rounded and pinched at 2–4 bpv). Each node with two boundary neighbours moves
+// out, across its boundary's tangent, by kPushNum / kPushDen of the inset of a square patch of
+// its n vertices, (1 − 1/√n)/2 of its spacing to its boundary neighbours: the whole inset
+// overshot on ragged scan outlines (frag_115; docs/RESULTS.md §4). The encoder asks for it only
+// when the input has an open edge: the holes of a closed surface's coarse levels are no outline.
+// Integers throughout, as the rest of placement; directions are kept to kDirectionBits.
+constexpr int64_t kPushNum = 7, kPushDen = 10;
+constexpr int kDirectionBits = 15;
+constexpr int kPushBits = 26;  // differences of positions are shifted below 2^26 first
+
+uint64_t isqrt(uint64_t x) {  // floor(√x): std::sqrt is exact below 2^52, the loops fix the rest
+  auto r = static_cast<uint64_t>(std::sqrt(static_cast<double>(x)));
+  while (r > 0 && r * r > x) --r;
+  while ((r + 1) * (r + 1) <= x) ++r;
+  return r;
+}
+
+/// `v` shifted right (arithmetic) until every component is below 2^bits in magnitude.
+void shrink(std::array<int64_t, 3>& v, int bits) {
+  const uint64_t top = std::max({std::abs(v[0]), std::abs(v[1]), std::abs(v[2])});
+  const int down = std::max(0, static_cast<int>(std::bit_width(top)) - bits);
+  for (auto& c : v) c >>= down;
+}
+
+template <typename Coord>
+void push_boundary(const Complex& cx, int position_bits, const SmoothingLists& lists, const std::vector<Coord>& lowest,
+                   const std::vector<Coord>& highest, std::vector<Coord>& p) {
+  const std::vector<Coord> from(p);
+  const int sh = std::max(0, position_bits + 10 - kPushBits);  // p < 2^(B + 10)
+  auto diff = [&](uint32_t x, uint32_t y) {
+    std::array<int64_t, 3> d;
+    for (int a = 0; a < 3; ++a) d[a] = (int64_t{from[3 * x + a]} - int64_t{from[3 * y + a]}) >> sh;
+    return d;
+  };
+  auto length = [](const std::array<int64_t, 3>& d) {
+    return static_cast<int64_t>(isqrt(static_cast<uint64_t>(d[0] * d[0] + d[1] * d[1] + d[2] * d[2])));
+  };
+  for_each_node(lists.nodes.size(), [&](size_t k) {
+    const uint32_t i = lists.nodes[k];
+    const auto& nbrs = cx.node(NodeId(i)).nbrs;
+    if (lists.first[k + 1] - lists.first[k] != 2 || nbrs.size() <= 2) return;  // not on one boundary
+    const uint32_t b1 = lists.pull[lists.first[k]], b2 = lists.pull[lists.first[k] + 1];
+    std::array<int64_t, 3> out{}, tangent = diff(b2, b1);
+    for (NodeId x : nbrs) {
+      const auto d = diff(i, x.value);
+      for (int a = 0; a < 3; ++a) out[a] += d[a];
+    }
+    shrink(out, kDirectionBits);
+    shrink(tangent, kDirectionBits);
+    const int64_t tt = tangent[0] * tangent[0] + tangent[1] * tangent[1] + tangent[2] * tangent[2];
+    const int64_t ot = out[0] * tangent[0] + out[1] * tangent[1] + out[2] * tangent[2];
+    if (tt > 0)
+      for (int a = 0; a < 3; ++a) out[a] = out[a] * tt - tangent[a] * ot;
+    shrink(out, kDirectionBits);
+    const int64_t norm = length(out);
+    const uint32_t n = cx.cells()[i].count;
+    if (norm == 0 || n < 2) return;
+    const int64_t root = static_cast<int64_t>(isqrt(uint64_t{n} << 16));  // 256 √n
+    const int64_t spacing = (length(diff(b1, i)) + length(diff(b2, i))) / 2;
+    const int64_t reach = spacing * kPushNum * (root - 256) / (2 * kPushDen * root);
+    for (int a = 0; a < 3; ++a)
+      p[3 * i + a] = std::clamp<int64_t>(int64_t{from[3 * i + a]} + (reach * out[a] / norm) * (int64_t{1} << sh),
+                                         lowest[3 * k + a], highest[3 * k + a]);
+  });
+}
+
 /// place_nodes() with the positions, bounds and Laplacians kept as `Coord`; every sum, product
 /// and step is computed in int64_t, so the result does not depend on it.
 template <typename Coord>
-std::vector<int64_t> place(const Complex& cx, Placement mode, int position_bits, const SmoothingLists& lists,
-                           std::vector<int64_t>* taubin) {
+std::vector<int64_t> place(const Complex& cx, Placement mode, Outline outline, int position_bits,
+                           const SmoothingLists& lists, std::vector<int64_t>* taubin) {
   const size_t n = cx.node_count();
   const std::vector<uint32_t>& movable = lists.nodes;
   const std::vector<uint32_t>& first = lists.first;
@@ -317,6 +387,7 @@ std::vector<int64_t> place(const Complex& cx, Placement mode, int position_bits,
       });
     }
   }
+  if (outline == Outline::kPushed) push_boundary(cx, position_bits, lists, lowest, highest, p);
   if (taubin) taubin->assign(p.begin(), p.end());
   if (mode == Placement::kThinPlate && !movable.empty()) {
     // The bending may move a node a quarter of its range either way from where Taubin's steps
@@ -342,14 +413,15 @@ constexpr int kInt32PositionBits = 22;
 
 }  // namespace
 
-std::vector<int64_t> place_nodes(const Complex& cx, Placement mode, int position_bits, std::vector<int64_t>* taubin) {
+std::vector<int64_t> place_nodes(const Complex& cx, Placement mode, Outline outline, int position_bits,
+                                 std::vector<int64_t>* taubin) {
   bool coarse = false;
   const SmoothingLists movable = movable_nodes(cx, coarse);
   // With coded centroids (§5.7) a node starts at the middle of its centroid's interval and stays
   // in it, even without neighbours to pull it.
   if (movable.nodes.empty() && !(cx.has_centroids() && coarse)) return {};
-  return position_bits <= kInt32PositionBits ? place<int32_t>(cx, mode, position_bits, movable, taubin)
-                                             : place<int64_t>(cx, mode, position_bits, movable, taubin);
+  return position_bits <= kInt32PositionBits ? place<int32_t>(cx, mode, outline, position_bits, movable, taubin)
+                                             : place<int64_t>(cx, mode, outline, position_bits, movable, taubin);
 }
 
 }  // namespace salient::codec

@@ -24,12 +24,12 @@ inline constexpr int64_t kPlacementScale = 256;
 static_assert(kPlacementScale == complex::kCentroidScale, "centroid intervals are in placement units");
 
 /// Places every node of `cx`: three coordinates per node, in 2x grid units times
-/// kPlacementScale, each within the grid points of the node's box (Taubin's smoothing, then with
-/// Placement::kThinPlate the thin-plate pass of §6.1.1, for a grid of `position_bits`). Empty
-/// when every node is a unit cell (then every node sits at its centre, which is exact).
-/// `taubin`, if given, receives the placement after Taubin's smoothing alone (the encoder's
-/// choice compares both without smoothing twice).
-std::vector<int64_t> place_nodes(const complex::Complex& cx, Placement mode, int position_bits,
+/// kPlacementScale, each within the grid points of the node's box (Taubin's smoothing, with
+/// Outline::kPushed the boundary push of §6.1.2, then with Placement::kThinPlate the thin-plate
+/// pass of §6.1.1, for a grid of `position_bits`). Empty when every node is a unit cell (then
+/// every node sits at its centre, which is exact). `taubin`, if given, receives the placement
+/// before the thin-plate pass (the encoder's choice compares both without smoothing twice).
+std::vector<int64_t> place_nodes(const complex::Complex& cx, Placement mode, Outline outline, int position_bits,
                                  std::vector<int64_t>* taubin = nullptr);
 
 /// Taubin's round count for a level of `moving` moving nodes (§6.1):

@@ -53,6 +53,22 @@ Expected<Placement> parse_placement(const std::string& name) {
   return Status(StatusCode::kInvalidArgument, "unknown placement '" + name + "' (known: auto, taubin, thin-plate)");
 }
 
+const char* outline_name(Outline outline) {
+  switch (outline) {
+    case Outline::kKept: return "kept";
+    case Outline::kPushed: return "pushed";
+    case Outline::kAuto: return "auto";
+  }
+  return "unknown";
+}
+
+Expected<Outline> parse_outline(const std::string& name) {
+  if (name == "kept") return Outline::kKept;
+  if (name == "pushed") return Outline::kPushed;
+  if (name == "auto") return Outline::kAuto;
+  return Status(StatusCode::kInvalidArgument, "unknown outline '" + name + "' (known: auto, kept, pushed)");
+}
+
 Expected<int> parse_order_reach(const std::string& text) {
   if (text == "auto") return StreamParams::kOrderReachAuto;
   int value = 0;
@@ -108,6 +124,8 @@ Status StreamParams::validate() const {
     return {StatusCode::kInvalidArgument, "order step must be in [1, 255], got " + std::to_string(order_step)};
   if (placement != Placement::kTaubin && placement != Placement::kThinPlate && placement != Placement::kAuto)
     return {StatusCode::kInvalidArgument, "unknown placement " + std::to_string(static_cast<int>(placement))};
+  if (outline != Outline::kKept && outline != Outline::kPushed && outline != Outline::kAuto)
+    return {StatusCode::kInvalidArgument, "unknown outline " + std::to_string(static_cast<int>(outline))};
   if (centroid_threshold == 1 || centroid_threshold > (uint32_t{1} << 28))
     return {StatusCode::kInvalidArgument,
             "centroid threshold must be 0 (off) or in [2, 2^28], got " + std::to_string(centroid_threshold)};

@@ -101,6 +101,9 @@ Status run_encode(const EncodeArgs& args) {
   Expected<Placement> placement = parse_placement(args.placement);
   if (!placement) return placement.status();
   params.placement = *placement;
+  Expected<Outline> outline = parse_outline(args.outline);
+  if (!outline) return outline.status();
+  params.outline = *outline;
   params.order_gain = args.order_gain;
   params.order_step = args.order_step;
   Expected<int> reach = parse_order_reach(args.order_reach);
@@ -393,6 +396,9 @@ Status run_rd(const RdArgs& args) {
   Expected<Placement> placement = parse_placement(args.placement);
   if (!placement) return placement.status();
   options.params.placement = *placement;
+  Expected<Outline> outline = parse_outline(args.outline);
+  if (!outline) return outline.status();
+  options.params.outline = *outline;
   options.params.order_gain = args.order_gain;
   options.params.order_step = args.order_step;
   Expected<int> reach = parse_order_reach(args.order_reach);

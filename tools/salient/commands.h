@@ -53,6 +53,7 @@ struct EncodeArgs {
   uint32_t centroid_threshold = StreamParams{}.centroid_threshold;   // --centroid-threshold
   int centroid_bits = StreamParams{}.centroid_bits;                  // --centroid-bits
   std::string placement = "auto";                                    // --placement
+  std::string outline = "auto";                                      // --outline
   int order_gain = StreamParams{}.order_gain;                        // --order-gain
   int order_step = StreamParams{}.order_step;                        // --order-step
   std::string order_reach = "auto";                                  // --order-reach
@@ -127,6 +128,7 @@ struct RdArgs {
   uint32_t centroid_threshold = StreamParams{}.centroid_threshold;  // --centroid-threshold
   int centroid_bits = StreamParams{}.centroid_bits;  // --centroid-bits
   std::string placement = "auto";                    // --placement
+  std::string outline = "auto";                      // --outline
   int order_gain = StreamParams{}.order_gain;        // --order-gain
   int order_step = StreamParams{}.order_step;        // --order-step
   std::string order_reach = "auto";                  // --order-reach

@@ -114,6 +114,10 @@ int main(int argc, char** argv) {
                      "Where coarse levels draw their vertices: auto (the encoder measures both), taubin, thin-plate "
                      "(FORMAT §6.1)")
       ->capture_default_str();
+  encode->add_option("--outline", enc.outline,
+                     "Where coarse levels draw the vertices of an open boundary: auto (pushed when the mesh has an "
+                     "edge of one face), kept, pushed (FORMAT §6.1.2)")
+      ->capture_default_str();
   encode->add_option("--order-gain", enc.order_gain,
                      "With the data order: the most size buckets a contrasting cell moves ahead (1..32; FORMAT §3.1)")
       ->capture_default_str();
@@ -255,6 +259,7 @@ int main(int argc, char** argv) {
                  "Code the centroid of every cell holding at least this many vertices (0 = off), as for encode")
       ->capture_default_str();
   rd->add_option("--placement", rda.placement, "As for encode")->capture_default_str();
+  rd->add_option("--outline", rda.outline, "As for encode")->capture_default_str();
   rd->add_option("--centroid-bits", rda.centroid_bits, "Bits per axis of a coded centroid (1..8), as for encode")
       ->capture_default_str();
   rd->add_option("--order-gain", rda.order_gain, "As for encode")->capture_default_str();
