@@ -14,7 +14,9 @@ size_t images(uint8_t orient) { return (orient & kSame ? 1 : 0) + (orient & kFli
 }  // namespace
 
 LodSource::LodSource(const Complex& cx, const StreamHeader& header)
-    : cx_(cx), header_(header), placed_(place_nodes(cx, header.params.placement, header.params.outline, header.params.position_bits)) {
+    : cx_(cx),
+      header_(header),
+      placed_(place_nodes(cx, header.params.placement, header.params.outline, header.params.position_bits)) {
   const BigVector<Tri>& tris = cx.tris();
   std::vector<Triangle> pairs;
   for (size_t i = 0; i < tris.size(); ++i) {

@@ -33,7 +33,8 @@ void KdEncoder::measure_placement() {
     count[c] += 1;
   }
   std::vector<int64_t> taubin;
-  const std::vector<int64_t> bent = place_nodes(cx_, Placement::kThinPlate, header_.params.outline, header_.params.position_bits, &taubin);
+  const std::vector<int64_t> bent =
+      place_nodes(cx_, Placement::kThinPlate, header_.params.outline, header_.params.position_bits, &taubin);
   if (bent.empty()) return;  // every node a unit cell: both draw the same
   const std::vector<int64_t>* drawn[2] = {&taubin, &bent};
   for (int k = 0; k < 2; ++k) {
