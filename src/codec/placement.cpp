@@ -291,8 +291,7 @@ void shrink(std::array<int64_t, 3>& v, int bits) {
 }
 
 template <typename Coord>
-void push_boundary(const Complex& cx, int position_bits, const SmoothingLists& lists, const std::vector<Coord>& lowest,
-                   const std::vector<Coord>& highest, std::vector<Coord>& p) {
+void push_boundary(const Complex& cx, int position_bits, const SmoothingLists& lists, std::vector<Coord>& p) {
   const std::vector<Coord> from(p);
   const int sh = std::max(0, position_bits + 10 - kPushBits);  // p < 2^(B + 10)
   auto diff = [&](uint32_t x, uint32_t y) {
@@ -326,9 +325,14 @@ void push_boundary(const Complex& cx, int position_bits, const SmoothingLists& l
     const int64_t root = static_cast<int64_t>(isqrt(uint64_t{n} << 16));  // 256 √n
     const int64_t spacing = (length(diff(b1, i)) + length(diff(b2, i))) / 2;
     const int64_t reach = spacing * kPushNum * (root - 256) / (2 * kPushDen * root);
+    // Within the cell's box, not the centroid's interval (format 12): the outline lies at the
+    // patch's edge, outside the slot of its centroid, and a node held in its slot stayed inside
+    // (swirl_colorgradient at 2 bpv: SSIM 0.932, 0.944 clamped to the box; docs/RESULTS.md §4).
+    const Box& box = cx.cells()[i].box;
     for (int a = 0; a < 3; ++a)
       p[3 * i + a] = std::clamp<int64_t>(int64_t{from[3 * i + a]} + (reach * out[a] / norm) * (int64_t{1} << sh),
-                                         lowest[3 * k + a], highest[3 * k + a]);
+                                         (2 * int64_t{box.lo[a]} + 1) * kPlacementScale,
+                                         (2 * int64_t{box.hi[a]} - 1) * kPlacementScale);
   });
 }
 
@@ -387,7 +391,7 @@ std::vector<int64_t> place(const Complex& cx, Placement mode, Outline outline, i
       });
     }
   }
-  if (outline == Outline::kPushed) push_boundary(cx, position_bits, lists, lowest, highest, p);
+  if (outline == Outline::kPushed) push_boundary(cx, position_bits, lists, p);
   if (taubin) taubin->assign(p.begin(), p.end());
   if (mode == Placement::kThinPlate && !movable.empty()) {
     // The bending may move a node a quarter of its range either way from where Taubin's steps

@@ -3,7 +3,8 @@
 // that colour borders and isotherms get their vertices at low rates (issue 10; where the
 // vertices of a prefix go is decided by the order, not by the cut, which only places planes in
 // the few largest cells). Only what the decoder has already decoded enters: the cells' exact
-// count-weighted means.
+// count-weighted means. With the outline pushed (§6.1.2), the cells on an open boundary go
+// ahead too (format 12): a silhouette's error is its cells' size.
 #pragma once
 
 #include <algorithm>
@@ -29,9 +30,11 @@ inline int squared_bucket(uint64_t d2) {
 class RefinementPriority {
  public:
   void reset(const StreamHeader& h) {
-    enabled_ = false;
     scale_.clear();
     gain_ = h.params.order_gain;
+    outline_ = h.params.outline == Outline::kPushed;
+    contrast_ = false;
+    enabled_ = outline_;
     if (h.params.order != RefinementOrder::kData) return;
     // A component's difference in 1/256 of its range, times the property's weight in
     // sixteenths, over the step: the boost. Divisions by powers of two, and one by the step,
@@ -40,21 +43,24 @@ class RefinementPriority {
       for (uint8_t bits : p.bits) {
         const double range = static_cast<double>(uint64_t{1} << bits);
         scale_.push_back(p.order_weight * 16.0 / (range * h.params.order_step));
-        enabled_ = enabled_ || p.order_weight > 0;
+        contrast_ = contrast_ || p.order_weight > 0;
       }
     bend_ = h.params.order_bend / (16.0 * h.params.order_step);
-    enabled_ = enabled_ || h.params.order_bend > 0;
+    contrast_ = contrast_ || h.params.order_bend > 0;
+    enabled_ = enabled_ || contrast_;
     // A power of two: the scaling is exact.
     reach_ = h.params.order_reach > 0 ? std::ldexp(1.0, h.params.position_bits - h.params.order_reach) : 0;
   }
 
-  /// Buckets by which node `c`, of size bucket `bucket`, goes ahead of its size: 0 for a single
-  /// vertex (its properties are exact already), else from the largest contrast with a
-  /// neighbour (summed over the components, in steps), up to the gain: the contrast itself
-  /// (order_reach 0), or how far the bucket of a length of `contrast × 2^(B − order_reach)`
-  /// grid units lies above the node's own.
+  /// Buckets by which node `c`, of size bucket `bucket`, goes ahead of its size. With the data
+  /// order: 0 for a single vertex (its properties are exact already), else from the largest
+  /// contrast with a neighbour (summed over the components, in steps), up to the gain: the
+  /// contrast itself (order_reach 0), or how far the bucket of a length of
+  /// `contrast × 2^(B − order_reach)` grid units lies above the node's own. With the outline
+  /// pushed, plus the outline's boost.
   int boost(const complex::Complex& cx, complex::NodeId c, int bucket) const {
-    return enabled_ ? contrast_boost(cx, c, bucket) : 0;
+    if (!enabled_) return 0;
+    return (contrast_ ? contrast_boost(cx, c, bucket) : 0) + (outline_ ? outline_boost(cx, c) : 0);
   }
   bool enabled() const { return enabled_; }
 
@@ -110,7 +116,35 @@ class RefinementPriority {
     return std::clamp(squared_bucket(d2) - bucket, 0, gain_);
   }
 
-  bool enabled_ = false;
+  // The outline's boost (format 12): a node with an edge on a single triangle record of its own
+  // (an open boundary of the level, as §6.1 finds it) goes 32 buckets (four halvings of its
+  // box's diagonal) ahead when it holds a single vertex, 4 otherwise. The outline is what a
+  // rendered view of an open surface shows most: swirl_colorgradient's 2 bpv level with its
+  // outline's nodes moved onto the input's outline rendered at SSIM 0.979 instead of 0.932.
+  // A single vertex's bits only narrow its box, which is cheap, and they put the outline where
+  // it is; new vertices along the outline cost what the interior then lacks: boosting every
+  // outline cell by 8 to 24 cost frag_115's ΔE 5–22% and color.ply's 11–49% (docs/RESULTS.md
+  // §4). A node of more than kOutlineMaxEntries edges or records is not looked at (the scan is
+  // their product).
+  static constexpr int kOutlineVertexBoost = 32;
+  static constexpr int kOutlineCellBoost = 4;
+  static constexpr size_t kOutlineMaxEntries = 64;
+  [[gnu::noinline]] int outline_boost(const complex::Complex& cx, complex::NodeId c) const {
+    const auto& nbrs = cx.node(c).nbrs;
+    const auto& tris = cx.node(c).tris;
+    if (nbrs.size() > kOutlineMaxEntries || tris.size() > kOutlineMaxEntries) return 0;
+    for (complex::NodeId x : nbrs) {
+      int records = 0;
+      for (complex::TriId t : tris)
+        for (complex::NodeId y : cx.others(t, c)) records += y == x;
+      if (records == 1) return cx.cell(c).count == 1 ? kOutlineVertexBoost : kOutlineCellBoost;
+    }
+    return 0;
+  }
+
+  bool enabled_ = false;   // any boost
+  bool contrast_ = false;  // the data order's
+  bool outline_ = false;   // the outline's
   int gain_ = 0;
   std::vector<double> scale_;  // per property component
   double bend_ = 0;            // order_bend / (16 × order_step)

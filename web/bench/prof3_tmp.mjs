@@ -1,0 +1,10 @@
+import { Decoder } from '../src/index.js';
+import { readFileSync } from 'node:fs';
+const bytes = readFileSync(process.argv[2]);
+const frac = Number(process.argv[3] ?? 1);
+const d = await Decoder.create();
+d.feed(bytes.subarray(0, Math.floor(bytes.length * frac)));
+d.mesh();
+const t1 = performance.now();
+for (let i = 0; i < 3; ++i) d.mesh();
+console.log('mesh x3', (performance.now() - t1).toFixed(0));
