@@ -124,8 +124,12 @@ double mean_height_error(const Level& level, const std::vector<int64_t>& p, doub
 }
 
 TEST(Placement, ThinPlateBendsTheTerracesOfALowDomeAway) {
+  // In the plain largest-first order this test was written for: the pushed outline's order
+  // (FORMAT §3.1) makes other levels of the same event counts, which docs/RESULTS.md §4 measures.
+  StreamParams params = testing::bits_params(10);
+  params.outline = Outline::kKept;
   for (uint64_t events : {300, 900, 2000}) {
-    Level level(dome_field(64), testing::bits_params(10), events);
+    Level level(dome_field(64), params, events);
     const complex::Complex& cx = level.kd.complex();
     const std::vector<int64_t> taubin = codec::place_nodes(cx, Placement::kTaubin, Outline::kKept, 10);
     const std::vector<int64_t> bent = codec::place_nodes(cx, Placement::kThinPlate, Outline::kKept, 10);
