@@ -237,6 +237,46 @@ TEST(Placement, PushedOutlinesReachTheBoundaryOfAnOpenSurface) {
   }
 }
 
+TEST(Placement, APushedNodeLeavesItsCentroidsIntervalButNotItsBox) {
+  // The outline lies at the edge of a boundary node's patch, outside the slot its coded
+  // centroid narrows it to (docs/FORMAT.md §5.7): the push is held by the box alone (§6.1.2).
+  Level level(height_field(40), testing::bits_params(10), 300);
+  const complex::Complex& cx = level.kd.complex();
+  ASSERT_TRUE(cx.has_centroids());
+  const std::vector<int64_t> p = codec::place_nodes(cx, Placement::kTaubin, Outline::kPushed, 10);
+  ASSERT_EQ(p.size(), 3 * cx.node_count());
+  size_t outside = 0;
+  for (size_t i = 0; i < cx.node_count(); ++i) {
+    const complex::Box& box = cx.cells()[i].box;
+    const complex::CentroidBox c = cx.centroid(complex::NodeId(static_cast<uint32_t>(i)));
+    bool out = false;
+    for (int a = 0; a < 3; ++a) {
+      EXPECT_GE(p[3 * i + a], (2 * int64_t{box.lo[a]} + 1) * codec::kPlacementScale) << "node " << i;
+      EXPECT_LE(p[3 * i + a], (2 * int64_t{box.hi[a]} - 1) * codec::kPlacementScale) << "node " << i;
+      out = out || p[3 * i + a] < c.lo[a] || p[3 * i + a] > c.hi[a];
+    }
+    outside += out;
+  }
+  EXPECT_GT(outside, 0u);
+}
+
+TEST(OutlineOrder, RefinesTheOutlineOfAnOpenSurfaceFirst) {
+  // With the outline pushed, the cells on the outline go ahead in the order (docs/FORMAT.md
+  // §3.1): at the same event counts, the pushed outline's nodes lie nearer to the square's
+  // outline than in the plain largest-first order, with the same placement. Measured here:
+  // 0.50–0.69 of the gap left.
+  StreamParams plain = testing::bits_params(10);
+  plain.outline = Outline::kKept;
+  StreamParams ahead = plain;
+  ahead.outline = Outline::kPushed;
+  for (uint64_t events : {300, 600, 1200}) {
+    Level a(height_field(40), plain, events), b(height_field(40), ahead, events);
+    const double before = outline_gap(a.kd.complex(), Outline::kPushed, 10);
+    const double after = outline_gap(b.kd.complex(), Outline::kPushed, 10);
+    EXPECT_LT(after, 0.8 * before) << "after " << events << " events: " << after << " against " << before;
+  }
+}
+
 TEST(Placement, TheEncoderPushesOutlinesOnlyWhereTheInputHasThem) {
   StreamParams params = testing::bits_params(10);
   Expected<EncodeResult> open = encode(height_field(16), params);  // kAuto
