@@ -116,30 +116,22 @@ class RefinementPriority {
     return std::clamp(squared_bucket(d2) - bucket, 0, gain_);
   }
 
-  // The outline's boost (format 12): a node with an edge on a single triangle record of its own
-  // (an open boundary of the level, as §6.1 finds it) goes 32 buckets (four halvings of its
-  // box's diagonal) ahead when it holds a single vertex, 4 otherwise. The outline is what a
-  // rendered view of an open surface shows most: swirl_colorgradient's 2 bpv level with its
-  // outline's nodes moved onto the input's outline rendered at SSIM 0.979 instead of 0.932.
-  // A single vertex's bits only narrow its box, which is cheap, and they put the outline where
-  // it is; new vertices along the outline cost what the interior then lacks: boosting every
-  // outline cell by 8 to 24 cost frag_115's ΔE 5–22% and color.ply's 11–49% (docs/RESULTS.md
-  // §4). A node of more than kOutlineMaxEntries edges or records is not looked at (the scan is
-  // their product).
+  // The outline's boost (format 12): a node with fewer triangle records than neighbours (an
+  // open fan: a vertex on a manifold's boundary has one triangle fewer than edges; inside, as
+  // many) goes 32 buckets (four halvings of its box's diagonal) ahead when it holds a single
+  // vertex, 4 otherwise. The outline is what a rendered view of an open surface shows most:
+  // swirl_colorgradient's 2 bpv level with its outline's nodes moved onto the input's outline
+  // rendered at SSIM 0.979 instead of 0.932. A single vertex's bits only narrow its box, which
+  // is cheap, and put the outline where it is; new vertices along the outline cost what the
+  // interior then lacks: boosting every outline cell by 8 to 24 cost frag_115's ΔE 5–22% and
+  // color.ply's 11–49% (docs/RESULTS.md §4). Counting each edge's records instead cost 50% of
+  // frag_115's decode; the two sizes are at hand.
   static constexpr int kOutlineVertexBoost = 32;
   static constexpr int kOutlineCellBoost = 4;
-  static constexpr size_t kOutlineMaxEntries = 64;
-  [[gnu::noinline]] int outline_boost(const complex::Complex& cx, complex::NodeId c) const {
-    const auto& nbrs = cx.node(c).nbrs;
-    const auto& tris = cx.node(c).tris;
-    if (nbrs.size() > kOutlineMaxEntries || tris.size() > kOutlineMaxEntries) return 0;
-    for (complex::NodeId x : nbrs) {
-      int records = 0;
-      for (complex::TriId t : tris)
-        for (complex::NodeId y : cx.others(t, c)) records += y == x;
-      if (records == 1) return cx.cell(c).count == 1 ? kOutlineVertexBoost : kOutlineCellBoost;
-    }
-    return 0;
+  static int outline_boost(const complex::Complex& cx, complex::NodeId c) {
+    const complex::Node& node = cx.node(c);
+    if (node.tris.size() >= node.nbrs.size()) return 0;
+    return cx.cell(c).count == 1 ? kOutlineVertexBoost : kOutlineCellBoost;
   }
 
   bool enabled_ = false;   // any boost
