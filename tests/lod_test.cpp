@@ -125,7 +125,7 @@ double mean_height_error(const Level& level, const std::vector<int64_t>& p, doub
 
 TEST(Placement, ThinPlateBendsTheTerracesOfALowDomeAway) {
   // In the plain largest-first order this test was written for: the pushed outline's order
-  // (FORMAT §3.1) makes other levels of the same event counts, which docs/RESULTS.md §4 measures.
+  // (FORMAT §3.1.1) makes other levels of the same event counts, which docs/RESULTS.md §4 measures.
   StreamParams params = testing::bits_params(10);
   params.outline = Outline::kKept;
   for (uint64_t events : {300, 900, 2000}) {
@@ -262,7 +262,7 @@ TEST(Placement, APushedNodeLeavesItsCentroidsIntervalButNotItsBox) {
 
 TEST(OutlineOrder, RefinesTheOutlineOfAnOpenSurfaceFirst) {
   // With the outline pushed, the cells on the outline go ahead in the order (docs/FORMAT.md
-  // §3.1): at the same event counts, the pushed outline's nodes lie nearer to the square's
+  // §3.1.1): at the same event counts, the pushed outline's nodes lie nearer to the square's
   // outline than in the plain largest-first order, with the same placement. Measured here:
   // 0.50–0.69 of the gap left.
   StreamParams plain = testing::bits_params(10);
