@@ -8,6 +8,7 @@
 #include "codec/kd_encoder.h"
 #include "codec/lod_mesh.h"
 #include "codec/placement.h"
+#include "kdtree/refinement_order.h"
 #include "codec_checks.h"
 #include "salient/decoder.h"
 #include "salient/encoder.h"
@@ -277,13 +278,51 @@ TEST(OutlineOrder, RefinesTheOutlineOfAnOpenSurfaceFirst) {
   }
 }
 
+TEST(OutlineOrder, AThinOutlineBoostsOnlyItsSingleVertices) {
+  // docs/FORMAT.md §3.1.1: a node of an open fan gains 32 buckets if it holds one vertex, and 4
+  // (Outline::kPushed) or 0 (Outline::kThin) if it holds more; nodes inside gain nothing.
+  Level level(height_field(40), testing::bits_params(10), 3000);
+  const complex::Complex& cx = level.kd.complex();
+  StreamHeader header = level.kd.header();
+  kdtree::RefinementPriority pushed, thin, kept;
+  header.params.outline = Outline::kPushed;
+  pushed.reset(header);
+  header.params.outline = Outline::kThin;
+  thin.reset(header);
+  header.params.outline = Outline::kKept;
+  kept.reset(header);
+  size_t singles = 0, cells = 0, inside = 0;
+  for (uint32_t i = 0; i < cx.node_count(); ++i) {
+    const complex::NodeId c(i);
+    const bool open = cx.node(c).tris.size() < cx.node(c).nbrs.size();
+    const bool single = cx.cell(c).count == 1;
+    SCOPED_TRACE(i);
+    EXPECT_EQ(kept.boost(cx, c, 0), 0);
+    EXPECT_EQ(pushed.boost(cx, c, 0), open ? (single ? 32 : 4) : 0);
+    EXPECT_EQ(thin.boost(cx, c, 0), open && single ? 32 : 0);
+    singles += open && single;
+    cells += open && !single;
+    inside += !open;
+  }
+  EXPECT_GT(singles, 0u);
+  EXPECT_GT(cells, 0u);
+  EXPECT_GT(inside, 0u);
+}
+
 TEST(Placement, TheEncoderPushesOutlinesOnlyWhereTheInputHasThem) {
   StreamParams params = testing::bits_params(10);
-  Expected<EncodeResult> open = encode(height_field(16), params);  // kAuto
+  // A 40 × 40 grid has 156 of its 1,600 vertices on the outline (under an eighth): pushed.
+  Expected<EncodeResult> open = encode(height_field(40), params);  // kAuto
   ASSERT_TRUE(open);
   Expected<StreamHeader> h = read_header(open->bytes);
   ASSERT_TRUE(h);
   EXPECT_EQ(h->params.outline, Outline::kPushed);
+  // A 16 × 16 grid has 60 of 256 (more than an eighth): thin, its cells left in their order.
+  Expected<EncodeResult> thin = encode(height_field(16), params);
+  ASSERT_TRUE(thin);
+  h = read_header(thin->bytes);
+  ASSERT_TRUE(h);
+  EXPECT_EQ(h->params.outline, Outline::kThin);
   Expected<EncodeResult> sphere = encode(make_sample(SampleKind::kPainted, 400), params);
   ASSERT_TRUE(sphere);
   h = read_header(sphere->bytes);
@@ -292,7 +331,7 @@ TEST(Placement, TheEncoderPushesOutlinesOnlyWhereTheInputHasThem) {
   // `outline` follows `placement` (byte 11 of this header); another value is another version.
   std::vector<uint8_t> bad = open->bytes;
   ASSERT_EQ(bad[12], 1);
-  bad[12] = 2;
+  bad[12] = 3;
   EXPECT_EQ(read_header(bad).status().code(), StatusCode::kUnsupportedVersion);
 }
 

@@ -36,10 +36,12 @@ Expected<Placement> parse_placement(const std::string& name);
 Expected<int> parse_order_reach(const std::string& text);
 const char* placement_name(Placement placement);
 
-/// Where a level draws the nodes of an open boundary (docs/FORMAT.md §6.1.2): where placement
-/// leaves them, or pushed out to the outline their vertices reach. kAuto is the encoder's
-/// choice (pushed when the input has an edge of one face), never in a stream.
-enum class Outline : uint8_t { kKept = 0, kPushed = 1, kAuto = 255 };
+/// Where a level draws the nodes of an open boundary (docs/FORMAT.md §6.1.2, §3.1.1): where
+/// placement leaves them; or pushed out to the outline their vertices reach, with the outline's
+/// cells ahead in the order (kPushed), or only its single vertices (kThin, for a surface that is
+/// mostly outline). kAuto is the encoder's choice (pushed when the input has an edge of one face,
+/// thin when an eighth of its vertices or more lie on such edges), never in a stream.
+enum class Outline : uint8_t { kKept = 0, kPushed = 1, kThin = 2, kAuto = 255 };
 Expected<Outline> parse_outline(const std::string& name);
 const char* outline_name(Outline outline);
 

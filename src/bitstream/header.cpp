@@ -171,7 +171,7 @@ Expected<StreamHeader> parse_header(std::span<const uint8_t> bytes, const Decode
   h.params.placement = static_cast<Placement>(placement);
   uint8_t outline = 0;
   if (!r.u8(outline)) return r.status();
-  if (outline > static_cast<uint8_t>(Outline::kPushed))
+  if (outline > static_cast<uint8_t>(Outline::kThin))
     return Status(StatusCode::kUnsupportedVersion, "unknown outline " + std::to_string(outline),
                   static_cast<int64_t>(r.position()) - 1);
   h.params.outline = static_cast<Outline>(outline);

@@ -74,10 +74,11 @@ constexpr double kMinCubeSize = 0x1p-990;
 
 }  // namespace
 
-bool KdEncoder::has_open_edge() const {
+size_t KdEncoder::open_edge_vertices() const {
   // An edge of one face: around vertex v, a neighbour w > v that one face alone shares with it.
   // A face and its opposite count twice, so a two-sided sheet is closed.
   std::vector<uint32_t> others;
+  std::vector<uint8_t> on(vt_offset_.empty() ? 0 : vt_offset_.size() - 1, 0);
   for (uint32_t v = 0; v + 1 < vt_offset_.size(); ++v) {
     others.clear();
     for (uint32_t k = vt_offset_[v]; k < vt_offset_[v + 1]; ++k)
@@ -85,9 +86,10 @@ bool KdEncoder::has_open_edge() const {
         if (w > v) others.push_back(w);
     std::sort(others.begin(), others.end());
     for (size_t i = 0; i < others.size(); ++i)
-      if ((i == 0 || others[i - 1] != others[i]) && (i + 1 == others.size() || others[i + 1] != others[i])) return true;
+      if ((i == 0 || others[i - 1] != others[i]) && (i + 1 == others.size() || others[i + 1] != others[i]))
+        on[v] = on[others[i]] = 1;
   }
-  return false;
+  return static_cast<size_t>(std::count(on.begin(), on.end(), 1));
 }
 
 Status KdEncoder::prepare(const Mesh& mesh, const StreamParams& params, const EncoderOptions& options) {
@@ -174,8 +176,12 @@ Status KdEncoder::prepare(const Mesh& mesh, const StreamParams& params, const En
   std::vector<uint32_t> fill(vt_offset_.begin(), vt_offset_.end() - 1);
   for (uint32_t f = 0; f < tris_.size(); ++f)
     for (uint32_t v : tris_[f]) vt_list_[fill[v]++] = f;
-  if (header_.params.outline == Outline::kAuto)
-    header_.params.outline = has_open_edge() ? Outline::kPushed : Outline::kKept;
+  if (header_.params.outline == Outline::kAuto) {
+    // A surface that is mostly outline (a strip: color.ply, a sixth of its vertices) keeps its
+    // cells in their order, and only its single vertices go ahead (docs/RESULTS.md §4).
+    const size_t open = open_edge_vertices();
+    header_.params.outline = open == 0 ? Outline::kKept : (8 * open >= n ? Outline::kThin : Outline::kPushed);
+  }
 
   // Vertices that no kept face uses go to a tree of their own, after the surface's (FORMAT.md
   // §3.2), when there is a surface: perm_ holds the surface's vertices first.

@@ -70,8 +70,9 @@ class KdEncoder {
   void choose_placement();
   /// The node count of the first level measure_placement draws, for n vertices.
   static uint64_t first_placement_level(uint64_t n);
-  /// Whether an edge of the input lies on one face alone (Outline::kAuto, docs/FORMAT.md §6.1.2).
-  bool has_open_edge() const;
+  /// How many input vertices lie on an edge of one face alone (Outline::kAuto, docs/FORMAT.md
+  /// §6.1.2).
+  size_t open_edge_vertices() const;
   static constexpr uint64_t kFirstLevel = 2048, kSecondLevel = 8192;
 
   StreamHeader header_;

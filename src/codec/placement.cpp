@@ -263,7 +263,7 @@ int thin_plate_steps(size_t moving) {
 
 namespace {
 
-// Outline::kPushed (§6.1.2). A node on an open boundary stands for a patch of vertices whose
+// Outline::kPushed and kThin (§6.1.2). A node on an open boundary stands for a patch of vertices whose
 // outer row is the boundary, and its centroid, where placement starts and which it keeps to,
 // lies inside the patch: drawn there, an outline shrinks by half a patch (swirl_colorgradient's
 // square came out rounded and pinched at 2–4 bpv). Each node with two boundary neighbours moves
@@ -391,7 +391,7 @@ std::vector<int64_t> place(const Complex& cx, Placement mode, Outline outline, i
       });
     }
   }
-  if (outline == Outline::kPushed) push_boundary(cx, position_bits, lists, p);
+  if (outline != Outline::kKept) push_boundary(cx, position_bits, lists, p);
   if (taubin) taubin->assign(p.begin(), p.end());
   if (mode == Placement::kThinPlate && !movable.empty()) {
     // The bending may move a node a quarter of its range either way from where Taubin's steps

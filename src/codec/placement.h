@@ -25,7 +25,7 @@ static_assert(kPlacementScale == complex::kCentroidScale, "centroid intervals ar
 
 /// Places every node of `cx`: three coordinates per node, in 2x grid units times
 /// kPlacementScale, each within the grid points of the node's box (Taubin's smoothing, with
-/// Outline::kPushed the boundary push of §6.1.2, then with Placement::kThinPlate the thin-plate
+/// Outline::kPushed or kThin the boundary push of §6.1.2, then with Placement::kThinPlate the thin-plate
 /// pass of §6.1.1, for a grid of `position_bits`). Empty when every node is a unit cell (then
 /// every node sits at its centre, which is exact). `taubin`, if given, receives the placement
 /// before the thin-plate pass (the encoder's choice compares both without smoothing twice).

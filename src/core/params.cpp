@@ -57,6 +57,7 @@ const char* outline_name(Outline outline) {
   switch (outline) {
     case Outline::kKept: return "kept";
     case Outline::kPushed: return "pushed";
+    case Outline::kThin: return "thin";
     case Outline::kAuto: return "auto";
   }
   return "unknown";
@@ -65,8 +66,9 @@ const char* outline_name(Outline outline) {
 Expected<Outline> parse_outline(const std::string& name) {
   if (name == "kept") return Outline::kKept;
   if (name == "pushed") return Outline::kPushed;
+  if (name == "thin") return Outline::kThin;
   if (name == "auto") return Outline::kAuto;
-  return Status(StatusCode::kInvalidArgument, "unknown outline '" + name + "' (known: auto, kept, pushed)");
+  return Status(StatusCode::kInvalidArgument, "unknown outline '" + name + "' (known: auto, kept, pushed, thin)");
 }
 
 Expected<int> parse_order_reach(const std::string& text) {
@@ -124,7 +126,7 @@ Status StreamParams::validate() const {
     return {StatusCode::kInvalidArgument, "order step must be in [1, 255], got " + std::to_string(order_step)};
   if (placement != Placement::kTaubin && placement != Placement::kThinPlate && placement != Placement::kAuto)
     return {StatusCode::kInvalidArgument, "unknown placement " + std::to_string(static_cast<int>(placement))};
-  if (outline != Outline::kKept && outline != Outline::kPushed && outline != Outline::kAuto)
+  if (outline != Outline::kKept && outline != Outline::kPushed && outline != Outline::kThin && outline != Outline::kAuto)
     return {StatusCode::kInvalidArgument, "unknown outline " + std::to_string(static_cast<int>(outline))};
   if (centroid_threshold == 1 || centroid_threshold > (uint32_t{1} << 28))
     return {StatusCode::kInvalidArgument,

@@ -32,7 +32,8 @@ class RefinementPriority {
   void reset(const StreamHeader& h) {
     scale_.clear();
     gain_ = h.params.order_gain;
-    outline_ = h.params.outline == Outline::kPushed;
+    outline_ = h.params.outline != Outline::kKept;
+    cell_boost_ = h.params.outline == Outline::kPushed ? kOutlineCellBoost : 0;
     contrast_ = false;
     enabled_ = outline_;
     if (h.params.order != RefinementOrder::kData) return;
@@ -119,24 +120,26 @@ class RefinementPriority {
   // The outline's boost (format 12): a node with fewer triangle records than neighbours (an
   // open fan: a vertex on a manifold's boundary has one triangle fewer than edges; inside, as
   // many) goes 32 buckets (four halvings of its box's diagonal) ahead when it holds a single
-  // vertex, 4 otherwise. The outline is what a rendered view of an open surface shows most:
+  // vertex, 4 otherwise (0 with Outline::kThin). The outline is what a rendered view of an open surface shows most:
   // swirl_colorgradient's 2 bpv level with its outline's nodes moved onto the input's outline
   // rendered at SSIM 0.979 instead of 0.932. A single vertex's bits only narrow its box, which
   // is cheap, and put the outline where it is; new vertices along the outline cost what the
   // interior then lacks: boosting every outline cell by 8 to 24 cost frag_115's ΔE 5–22% and
-  // color.ply's 11–49% (docs/RESULTS.md §4). Counting each edge's records instead cost 50% of
+  // color.ply's 11–49% (docs/RESULTS.md §4); on color.ply, a sixth of whose vertices are on the
+  // outline, 4 still cost 7% where single vertices alone cost 1%. Counting each edge's records instead cost 50% of
   // frag_115's decode; the two sizes are at hand.
   static constexpr int kOutlineVertexBoost = 32;
   static constexpr int kOutlineCellBoost = 4;
-  static int outline_boost(const complex::Complex& cx, complex::NodeId c) {
+  int outline_boost(const complex::Complex& cx, complex::NodeId c) const {
     const complex::Node& node = cx.node(c);
     if (node.tris.size() >= node.nbrs.size()) return 0;
-    return cx.cell(c).count == 1 ? kOutlineVertexBoost : kOutlineCellBoost;
+    return cx.cell(c).count == 1 ? kOutlineVertexBoost : cell_boost_;
   }
 
   bool enabled_ = false;   // any boost
   bool contrast_ = false;  // the data order's
   bool outline_ = false;   // the outline's
+  int cell_boost_ = 0;     // the outline's, for a cell of two vertices or more
   int gain_ = 0;
   std::vector<double> scale_;  // per property component
   double bend_ = 0;            // order_bend / (16 × order_step)

@@ -116,7 +116,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   encode->add_option("--outline", enc.outline,
                      "Where coarse levels draw the vertices of an open boundary: auto (pushed when the mesh has an "
-                     "edge of one face), kept, pushed (pushed out, and refined first: FORMAT §6.1.2, §3.1.1)")
+                     "edge of one face; thin when an eighth of its vertices are on such edges), kept, pushed (pushed out, "
+                     "and refined first: FORMAT §6.1.2, §3.1.1), thin (pushed, and only single vertices refined first)")
       ->capture_default_str();
   encode->add_option("--order-gain", enc.order_gain,
                      "With the data order: the most size buckets a contrasting cell moves ahead (1..32; FORMAT §3.1)")
