@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "codec/kd_encoder.h"
 #include "codec/lod_mesh.h"
@@ -176,22 +177,27 @@ TEST(Placement, LargeLevelsShareTaubinsRoundsButTakeAtLeast8) {
   EXPECT_EQ(codec::taubin_rounds(4000000), 8);
 }
 
+// The stream `mesh` encodes to, and the parameters its header carries (empty bytes on failure).
+std::pair<std::vector<uint8_t>, StreamParams> encoded(const Mesh& mesh, const StreamParams& params) {
+  Expected<EncodeResult> enc = encode(mesh, params);
+  EXPECT_TRUE(enc);
+  if (!enc) return {};
+  Expected<StreamHeader> h = read_header(enc->bytes);
+  EXPECT_TRUE(h);
+  if (!h) return {};
+  return {enc->bytes, h->params};
+}
+
 TEST(Placement, TheEncoderWritesItsChoiceInTheHeader) {
   const Mesh smooth = dome_field(64);
   StreamParams params = testing::bits_params(10);
-  Expected<EncodeResult> enc = encode(smooth, params);  // kAuto
-  ASSERT_TRUE(enc);
-  Expected<StreamHeader> h = read_header(enc->bytes);
-  ASSERT_TRUE(h);
-  EXPECT_EQ(h->params.placement, Placement::kThinPlate);
+  EXPECT_EQ(encoded(smooth, params).second.placement, Placement::kThinPlate);  // kAuto
   params.placement = Placement::kTaubin;
-  enc = encode(smooth, params);
-  ASSERT_TRUE(enc);
-  h = read_header(enc->bytes);
-  ASSERT_TRUE(h);
-  EXPECT_EQ(h->params.placement, Placement::kTaubin);
+  const auto [bytes, written] = encoded(smooth, params);
+  EXPECT_EQ(written.placement, Placement::kTaubin);
   // `placement` follows split, order, centroid_threshold (16, one byte) and centroid_bits.
-  std::vector<uint8_t> bad = enc->bytes;
+  std::vector<uint8_t> bad = bytes;
+  ASSERT_GT(bad.size(), 11u);
   ASSERT_EQ(bad[11], 0);
   bad[11] = 2;
   EXPECT_EQ(read_header(bad).status().code(), StatusCode::kUnsupportedVersion);
@@ -310,26 +316,16 @@ TEST(OutlineOrder, AThinOutlineBoostsOnlyItsSingleVertices) {
 }
 
 TEST(Placement, TheEncoderPushesOutlinesOnlyWhereTheInputHasThem) {
-  StreamParams params = testing::bits_params(10);
+  const StreamParams params = testing::bits_params(10);  // kAuto
   // A 40 × 40 grid has 156 of its 1,600 vertices on the outline (under an eighth): pushed.
-  Expected<EncodeResult> open = encode(height_field(40), params);  // kAuto
-  ASSERT_TRUE(open);
-  Expected<StreamHeader> h = read_header(open->bytes);
-  ASSERT_TRUE(h);
-  EXPECT_EQ(h->params.outline, Outline::kPushed);
+  const auto [bytes, written] = encoded(height_field(40), params);
+  EXPECT_EQ(written.outline, Outline::kPushed);
   // A 16 × 16 grid has 60 of 256 (more than an eighth): thin, its cells left in their order.
-  Expected<EncodeResult> thin = encode(height_field(16), params);
-  ASSERT_TRUE(thin);
-  h = read_header(thin->bytes);
-  ASSERT_TRUE(h);
-  EXPECT_EQ(h->params.outline, Outline::kThin);
-  Expected<EncodeResult> sphere = encode(make_sample(SampleKind::kPainted, 400), params);
-  ASSERT_TRUE(sphere);
-  h = read_header(sphere->bytes);
-  ASSERT_TRUE(h);
-  EXPECT_EQ(h->params.outline, Outline::kKept);
+  EXPECT_EQ(encoded(height_field(16), params).second.outline, Outline::kThin);
+  EXPECT_EQ(encoded(make_sample(SampleKind::kPainted, 400), params).second.outline, Outline::kKept);
   // `outline` follows `placement` (byte 11 of this header); another value is another version.
-  std::vector<uint8_t> bad = open->bytes;
+  std::vector<uint8_t> bad = bytes;
+  ASSERT_GT(bad.size(), 12u);
   ASSERT_EQ(bad[12], 1);
   bad[12] = 3;
   EXPECT_EQ(read_header(bad).status().code(), StatusCode::kUnsupportedVersion);
