@@ -146,7 +146,9 @@ TEST(Placement, ThinPlateBendsTheTerracesOfALowDomeAway) {
         }
       }
     }
-    EXPECT_LT(mean_height_error(level, bent, dome), 0.9 * mean_height_error(level, taubin, dome))
+    // At 300 events Taubin's damped steps (format 13) leave 0.0046 and the bend 0.0041 (whole
+    // steps left 0.0048); at 900 and 2000 the bend takes off 36–42%.
+    EXPECT_LT(mean_height_error(level, bent, dome), 0.95 * mean_height_error(level, taubin, dome))
         << "after " << events << " events";
   }
 }
@@ -175,6 +177,61 @@ TEST(Placement, LargeLevelsShareTaubinsRoundsButTakeAtLeast8) {
   EXPECT_EQ(codec::taubin_rounds(400000), 10);
   EXPECT_EQ(codec::taubin_rounds(524288), 8);
   EXPECT_EQ(codec::taubin_rounds(4000000), 8);
+}
+
+// Over the nodes of at least `min_count` vertices that are not on the outline, the mean
+// distance along the surface between where `p` draws each node and the centroid of its input
+// vertices, in units of its box's mean side.
+double tangential_offset(const Level& level, const Mesh& mesh, const std::vector<int64_t>& p, uint32_t min_count) {
+  const complex::Complex& cx = level.kd.complex();
+  const StreamHeader& h = level.kd.header();
+  std::vector<std::array<double, 3>> centroid(cx.node_count(), {0, 0, 0});
+  for (uint32_t v = 0; v < mesh.positions.size(); ++v)
+    for (int a = 0; a < 3; ++a) centroid[level.kd.vertex_node(v).value][a] += mesh.positions[v][a];
+  double sum = 0;
+  size_t nodes = 0;
+  for (size_t i = 0; i < cx.node_count(); ++i) {
+    const complex::Cell& cell = cx.cells()[i];
+    const complex::Node& node = cx.node(complex::NodeId(static_cast<uint32_t>(i)));
+    if (cell.count < min_count || node.tris.size() < node.nbrs.size()) continue;  // small, or on the outline
+    auto world = [&](int a, double units2x) { return codec::world_coordinate(h, a, units2x); };
+    std::array<double, 3> c, d;
+    double side = 0;
+    for (int a = 0; a < 3; ++a) {
+      c[a] = centroid[i][a] / cell.count;
+      d[a] = world(a, static_cast<double>(p[3 * i + a]) / codec::kPlacementScale) - c[a];
+      side += (world(a, 2.0 * cell.box.hi[a]) - world(a, 2.0 * cell.box.lo[a])) / 3;
+    }
+    // The height field's normal at the centroid: (−∂z/∂x, −∂z/∂y, 1), by central differences.
+    const double e = 1e-4;
+    std::array<double, 3> n = {-(height(c[0] + e, c[1]) - height(c[0] - e, c[1])) / (2 * e),
+                               -(height(c[0], c[1] + e) - height(c[0], c[1] - e)) / (2 * e), 1.0};
+    const double nn = n[0] * n[0] + n[1] * n[1] + n[2] * n[2];
+    const double dn = (d[0] * n[0] + d[1] * n[1] + d[2] * n[2]) / nn;
+    double t2 = 0;
+    for (int a = 0; a < 3; ++a) t2 += (d[a] - dn * n[a]) * (d[a] - dn * n[a]);
+    sum += std::sqrt(t2) / side;
+    ++nodes;
+  }
+  return nodes == 0 ? 0 : sum / static_cast<double>(nodes);
+}
+
+TEST(Placement, TaubinsStepsKeepALargeNodeNearItsVerticesAlongTheSurface) {
+  // Along the surface a node carries its vertices' colour or field value with it: Taubin's
+  // steps keep 3/8 of their part along it for the nodes of 3 vertices or more (FORMAT §6.1,
+  // format 13). On a grid whose spacing grows from nothing at one end to twice the mean at the
+  // other, where the umbrella steps space the nodes out, whole steps left these nodes 0.109 of
+  // their box's side from their vertices' centroid along the surface (mean of four levels),
+  // damped ones 0.090.
+  Mesh mesh = height_field(64);
+  for (Position& q : mesh.positions) q[0] = q[0] * q[0] / 2, q[2] = height(q[0], q[1]);
+  double offset = 0;
+  for (uint64_t events : {100, 200, 600, 1200}) {
+    Level level(mesh, testing::bits_params(10), events);
+    const std::vector<int64_t> p = codec::place_nodes(level.kd.complex(), Placement::kTaubin, Outline::kKept, 10);
+    offset += tangential_offset(level, mesh, p, 3) / 4;
+  }
+  EXPECT_LT(offset, 0.1);
 }
 
 // The stream `mesh` encodes to, and the parameters its header carries (empty bytes on failure).

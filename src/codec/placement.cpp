@@ -336,6 +336,54 @@ void push_boundary(const Complex& cx, int position_bits, const SmoothingLists& l
   });
 }
 
+// Taubin's steps damped along the surface (format 13). A step pulls a node towards its
+// neighbours' mean as much along the surface as across it. Along it, the node carries its
+// vertices' colour or field value away from where they are (the thin plate moves along the
+// normal only for the same reason), and in the few rounds of a large level it spends the
+// steps on spacing the nodes out instead of taking the staircase away. So a node of at least
+// kDampedCount vertices keeps each step's part along its normal and kTangentKeep /
+// 2^kTangentShift of the rest. Over the 48 levels of bench/rd_claim.sh: ΔE ×0.955, the heat
+// field's error ×0.87, SSIM −0.0003; the 1M sphere at 3% / 12% of its stream SSIM 0.966 /
+// 0.983 → 0.985 / 0.995. Smaller nodes keep whole steps: their tangential smoothing is what
+// hides the grid (damped too, the sphere at 40% fell from 0.991 to 0.978; from 4 vertices,
+// ΔE ×0.957 and the heat ×0.88). With the normal part alone SSIM fell 0.005, with half the rest
+// ΔE was ×0.97 (docs/RESULTS.md §4). The normals are the thin plate's (§6.1.1), renewed every
+// kNormalEvery rounds, as unit vectors of kUnitBits, so that a step takes products and shifts
+// (with divisions, a large level drew 30% slower).
+constexpr int64_t kTangentKeep = 3;
+constexpr int kTangentShift = 3;
+constexpr int kUnitBits = 14;  // a unit normal's components fit an int16_t
+constexpr uint32_t kDampedCount = 3;
+
+int64_t rounded_shift(int64_t x, int bits) { return (x + (int64_t{1} << (bits - 1))) >> bits; }
+
+/// Each movable node's unit normal in kUnitBits (docs/FORMAT.md §6.1), from positions `p`; 0 for
+/// nodes on a boundary and where the normal is unknown (those steps stay whole).
+template <typename Coord>
+void unit_normals(const Complex& cx, int position_bits, const SmoothingLists& lists, const std::vector<Coord>& p,
+                  std::vector<int16_t>& unit) {
+  const int shift = std::max(0, position_bits + 9 - kCrossBits);  // as the thin plate's
+  for_each_node(lists.nodes.size(), [&](size_t k) {
+    const NodeId id(lists.nodes[k]);
+    std::array<int64_t, 3> n{};
+    if (cx.cells()[id.value].count >= kDampedCount && lists.first[k + 1] - lists.first[k] == cx.node(id).nbrs.size())
+      n = node_normal(cx, id, p, shift);
+    const auto length = static_cast<int64_t>(isqrt(static_cast<uint64_t>(n[0] * n[0] + n[1] * n[1] + n[2] * n[2])));
+    for (int a = 0; a < 3; ++a)
+      unit[3 * k + a] = static_cast<int16_t>(length == 0 ? 0 : n[a] * (int64_t{1} << kUnitBits) / length);
+  });
+}
+
+/// `step` with its part across the unit normal `u` kept and the rest damped.
+void damp_tangent(const int16_t* u, std::array<int64_t, 3>& step) {
+  if ((u[0] | u[1] | u[2]) == 0) return;
+  const int64_t along = rounded_shift(step[0] * u[0] + step[1] * u[1] + step[2] * u[2], kUnitBits);
+  for (int a = 0; a < 3; ++a) {
+    const int64_t normal = rounded_shift(along * u[a], kUnitBits);
+    step[a] = normal + rounded_shift((step[a] - normal) * kTangentKeep, kTangentShift);
+  }
+}
+
 /// place_nodes() with the positions, bounds and Laplacians kept as `Coord`; every sum, product
 /// and step is computed in int64_t, so the result does not depend on it.
 template <typename Coord>
@@ -368,8 +416,10 @@ std::vector<int64_t> place(const Complex& cx, Placement mode, Outline outline, i
   }
 
   std::vector<Coord> next(3 * movable.size());
+  std::vector<int16_t> unit(3 * movable.size());
   const int rounds = taubin_rounds(movable.size());
   for (int round = 0; round < rounds; ++round) {
+    if (round % kNormalEvery == 0) unit_normals(cx, position_bits, lists, p, unit);
     for (const auto& fraction : kSteps) {
       // Plain copies: clang before 16 cannot capture a structured binding in a lambda.
       const int64_t num = fraction[0], den = fraction[1];
@@ -380,11 +430,11 @@ std::vector<int64_t> place(const Complex& cx, Placement mode, Outline outline, i
         for (uint32_t m = first[k]; m < first[k + 1]; ++m)
           for (int a = 0; a < 3; ++a) sum[a] += p[3 * pull[m] + a];
         const int64_t deg = first[k + 1] - first[k];
-        for (int a = 0; a < 3; ++a) {
-          const int64_t here = p[3 * i + a];
-          const int64_t moved = here + floor_div((floor_div(sum[a], deg) - here) * num, den);
-          next[3 * k + a] = std::clamp<int64_t>(moved, lowest[3 * k + a], highest[3 * k + a]);
-        }
+        std::array<int64_t, 3> step;
+        for (int a = 0; a < 3; ++a) step[a] = floor_div((floor_div(sum[a], deg) - p[3 * i + a]) * num, den);
+        damp_tangent(&unit[3 * k], step);
+        for (int a = 0; a < 3; ++a)
+          next[3 * k + a] = std::clamp<int64_t>(p[3 * i + a] + step[a], lowest[3 * k + a], highest[3 * k + a]);
       });
       for_each_node(movable.size(), [&](size_t k) {
         for (int a = 0; a < 3; ++a) p[3 * movable[k] + a] = next[3 * k + a];
