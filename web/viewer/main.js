@@ -147,6 +147,7 @@ function openSpm(pane, url, name) {
   preloaded = null;
   if (params.has('budget')) loader.setByteBudget(Number(params.get('budget')));
   if (params.has('bpv')) loader.setTargetBpv(Number(params.get('bpv')));
+  if (params.has('interval')) loader.setUpdateInterval(Number(params.get('interval')));
   loader.onUpdate = (geometry, info) => {
     const took = performance.now();
     keep(pane, info.level, info.ms, info.firstChunkMs, geometry);
