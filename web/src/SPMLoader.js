@@ -55,8 +55,8 @@ export class SPMLoader extends Loader {
     this.byteBudget = Infinity;
     this.targetBpv = Infinity;
     // The drawer's decoding between two levels, in ms: at most a few updates a second. At 10
-    // Mbit/s, 150 gave the 150k painted sample waits of 0.48–0.55 s between levels, where 250
-    // gave 0.69–0.72 s and 100 0.56–0.62 s (docs/RESULTS.md §5).
+    // Mbit/s, 150 gave the 150k painted sample longest waits of 0.48–0.63 s between levels (six
+    // runs), where 250 gave 0.69–0.72 s and 100 0.56–0.62 s (docs/RESULTS.md §5).
     this.updateInterval = 150;
     this.limits = {};
     /** Called with (geometry, info) for every level shown, the last one included. */
