@@ -96,6 +96,9 @@ TEST(Codec, EveryPrefixOfSmallStreams) {
 }
 
 TEST(Codec, SampledPrefixesOfLargerStream) { expect_prefixes_valid(testing::sphere_mesh(5), bits_params(14), 97); }
+// Placement's products at the largest precision (docs/FORMAT.md §6.1: coordinates near 2^39, the
+// damped steps' unit normals of 2^14); UBSan, in CI, reports any that overflows.
+TEST(Codec, PrefixesAtTheHighestPrecision) { expect_prefixes_valid(testing::sphere_mesh(4), bits_params(30), 211); }
 
 // The CLI writes a decoded level of detail straight from the decoder (DecodeResult::source,
 // write_ply_file): the file must hold exactly the bytes of write_ply of the decoded Mesh, for
