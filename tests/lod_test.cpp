@@ -188,13 +188,13 @@ double tangential_offset(const Level& level, const Mesh& mesh, const std::vector
   std::vector<std::array<double, 3>> centroid(cx.node_count(), {0, 0, 0});
   for (uint32_t v = 0; v < mesh.positions.size(); ++v)
     for (int a = 0; a < 3; ++a) centroid[level.kd.vertex_node(v).value][a] += mesh.positions[v][a];
+  auto world = [&](int a, double units2x) { return codec::world_coordinate(h, a, units2x); };
   double sum = 0;
   size_t nodes = 0;
   for (size_t i = 0; i < cx.node_count(); ++i) {
     const complex::Cell& cell = cx.cells()[i];
     const complex::Node& node = cx.node(complex::NodeId(static_cast<uint32_t>(i)));
     if (cell.count < min_count || node.tris.size() < node.nbrs.size()) continue;  // small, or on the outline
-    auto world = [&](int a, double units2x) { return codec::world_coordinate(h, a, units2x); };
     std::array<double, 3> c, d;
     double side = 0;
     for (int a = 0; a < 3; ++a) {

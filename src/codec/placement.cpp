@@ -158,7 +158,7 @@ BendLists bend_lists(const Complex& cx, const SmoothingLists& movable) {
 constexpr int kThinPlateSteps = 200;
 constexpr int64_t kThinPlateMinSteps = 32;
 constexpr int64_t kThinPlateBudget = int64_t{1} << 21;  // a level's steps × moving nodes, unless below the minimum
-constexpr int kNormalEvery = 8;   // steps between two estimates of the normals
+constexpr int kNormalEvery = 8;   // steps (Taubin's rounds too) between two estimates of the normals
 constexpr int kNormalBits = 8;    // a normal is kept to 8 bits per component
 constexpr int kCrossBits = 20;    // coordinates are shifted below 2^20 for the cross products
 constexpr size_t kMaxNormalTris = size_t{1} << 16;
@@ -345,8 +345,8 @@ void push_boundary(const Complex& cx, int position_bits, const SmoothingLists& l
 // 2^kTangentShift of the rest. Over the 48 levels of bench/rd_claim.sh: ΔE ×0.955, the heat
 // field's error ×0.87, SSIM −0.0003; the 1M sphere at 3% / 12% of its stream SSIM 0.966 /
 // 0.983 → 0.985 / 0.995. Smaller nodes keep whole steps: their tangential smoothing is what
-// hides the grid (damped too, the sphere at 40% fell from 0.991 to 0.978; from 4 vertices,
-// ΔE ×0.957 and the heat ×0.88). With the normal part alone SSIM fell 0.005, with half the rest
+// hides the grid (damped too, the sphere at 40% fell from 0.991 to 0.978; from 4 vertices a
+// node, ΔE ×0.957 and the heat ×0.88). With the normal part alone SSIM fell 0.005, with half the rest
 // ΔE was ×0.97 (docs/RESULTS.md §4). The normals are the thin plate's (§6.1.1), renewed every
 // kNormalEvery rounds, as unit vectors of kUnitBits, so that a step takes products and shifts
 // (with divisions, a large level drew 30% slower).
@@ -358,7 +358,8 @@ constexpr uint32_t kDampedCount = 3;
 int64_t rounded_shift(int64_t x, int bits) { return (x + (int64_t{1} << (bits - 1))) >> bits; }
 
 /// Each movable node's unit normal in kUnitBits (docs/FORMAT.md §6.1), from positions `p`; 0 for
-/// nodes on a boundary and where the normal is unknown (those steps stay whole).
+/// nodes of fewer than kDampedCount vertices, nodes on a boundary and where the normal is
+/// unknown (their steps stay whole).
 template <typename Coord>
 void unit_normals(const Complex& cx, int position_bits, const SmoothingLists& lists, const std::vector<Coord>& p,
                   std::vector<int16_t>& unit) {
