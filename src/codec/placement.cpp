@@ -104,6 +104,11 @@ SmoothingLists movable_nodes(const Complex& cx, bool& coarse) {
   return m;
 }
 
+/// Whether movable node `k` is off the boundary: all its neighbours pull it.
+bool is_inner(const Complex& cx, const SmoothingLists& movable, uint32_t k) {
+  return movable.first[k + 1] - movable.first[k] == cx.node(NodeId(movable.nodes[k])).nbrs.size();
+}
+
 /// What the thin plate bends: `inner`, the moving nodes off the boundary (by index into the
 /// movable nodes), and `reads`, the nodes whose Laplacians a bend reads (the inner nodes and
 /// their smoothing neighbours) with their own smoothing neighbours: late in a stream the moving
@@ -118,7 +123,7 @@ BendLists bend_lists(const Complex& cx, const SmoothingLists& movable) {
   const size_t n = cx.node_count(), m = movable.nodes.size();
   BendLists b;
   for (uint32_t k = 0; k < m; ++k)
-    if (movable.first[k + 1] - movable.first[k] == cx.node(NodeId(movable.nodes[k])).nbrs.size()) b.inner.push_back(k);
+    if (is_inner(cx, movable, k)) b.inner.push_back(k);
   std::vector<uint8_t> read(n, 0);
   for (uint32_t k : b.inner) {
     read[movable.nodes[k]] = 1;
@@ -164,6 +169,9 @@ constexpr int kCrossBits = 20;    // coordinates are shifted below 2^20 for the 
 constexpr size_t kMaxNormalTris = size_t{1} << 16;
 constexpr int64_t kThinPlateWindow = 4;  // a node's reach: its range over this, either way
 
+/// The right shift of positions below 2^kCrossBits for node_normal(): p < 2^(B + 9).
+int normal_shift(int position_bits) { return std::max(0, position_bits + 9 - kCrossBits); }
+
 /// Each node's normal from its oriented records (kBoth ones count for neither side), from
 /// positions shifted right by `shift`, scaled down to kNormalBits per component; 0 if unknown.
 template <typename Coord>
@@ -199,7 +207,7 @@ void thin_plate(const Complex& cx, int position_bits, const SmoothingLists& mova
   const size_t n = cx.node_count(), m = movable.nodes.size();
   const int steps = thin_plate_steps(m);
   const std::vector<uint32_t>& inner = bend.inner;
-  const int shift = std::max(0, position_bits + 9 - kCrossBits);  // p < 2^(B + 9)
+  const int shift = normal_shift(position_bits);
   std::vector<Coord> lap(3 * n), prev(p), normal(3 * m);
   // The umbrella Laplacian of node i on the three axes, in one pass over its neighbours (a pass
   // per axis read every neighbour list three times).
@@ -363,11 +371,11 @@ int64_t rounded_shift(int64_t x, int bits) { return (x + (int64_t{1} << (bits - 
 template <typename Coord>
 void unit_normals(const Complex& cx, int position_bits, const SmoothingLists& lists, const std::vector<Coord>& p,
                   std::vector<int16_t>& unit) {
-  const int shift = std::max(0, position_bits + 9 - kCrossBits);  // as the thin plate's
+  const int shift = normal_shift(position_bits);
   for_each_node(lists.nodes.size(), [&](size_t k) {
     const NodeId id(lists.nodes[k]);
     std::array<int64_t, 3> n{};
-    if (cx.cells()[id.value].count >= kDampedCount && lists.first[k + 1] - lists.first[k] == cx.node(id).nbrs.size())
+    if (cx.cells()[id.value].count >= kDampedCount && is_inner(cx, lists, static_cast<uint32_t>(k)))
       n = node_normal(cx, id, p, shift);
     const auto length = static_cast<int64_t>(isqrt(static_cast<uint64_t>(n[0] * n[0] + n[1] * n[1] + n[2] * n[2])));
     for (int a = 0; a < 3; ++a)
