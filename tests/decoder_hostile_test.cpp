@@ -21,7 +21,7 @@ TEST(DecoderHostile, HeaderErrorsAreDistinct) {
   std::vector<uint8_t> bad = good;
   bad[0] = 'X';
   EXPECT_EQ(decode(bad).status().code(), StatusCode::kCorruptData);
-  for (uint8_t version : {12, 14}) {  // the version before this one (13) and the next
+  for (uint8_t version : {13, 15}) {  // the version before this one (14) and the next
     bad = good;
     bad[4] = version;
     EXPECT_EQ(decode(bad).status().code(), StatusCode::kUnsupportedVersion) << int{version};

@@ -50,6 +50,8 @@ constexpr Golden kGolden[] = {
     {"painted300_v12_data.spm", 12, SplitMode::kData},
     {"painted300_v13_middle.spm", 13, SplitMode::kMiddle},
     {"painted300_v13_data.spm", 13, SplitMode::kData},
+    {"painted300_v14_middle.spm", 14, SplitMode::kMiddle},
+    {"painted300_v14_data.spm", 14, SplitMode::kData},
 };
 
 void PrintTo(const Golden& g, std::ostream* os) { *os << g.file; }

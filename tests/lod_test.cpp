@@ -288,12 +288,19 @@ double outline_gap(const complex::Complex& cx, Outline outline, int bits) {
   return sum / double(count);
 }
 
+/// A stream whose open outline is pushed (§6.1.2), without outline points (§5.8).
+StreamParams pushed_params() {
+  StreamParams p = testing::bits_params(10);
+  p.outline_bits = 0;
+  return p;
+}
+
 TEST(Placement, PushedOutlinesReachTheBoundaryOfAnOpenSurface) {
   // A boundary node's centroid lies half a patch inside the outline its vertices reach
   // (docs/FORMAT.md §6.1.2); the push takes a third of that gap away at these levels (0.62–0.77
   // of it left), and never moves a node past the grid.
   for (uint64_t events : {300, 600, 1200}) {
-    Level level(height_field(40), testing::bits_params(10), events);
+    Level level(height_field(40), pushed_params(), events);
     const double kept = outline_gap(level.kd.complex(), Outline::kKept, 10);
     const double pushed = outline_gap(level.kd.complex(), Outline::kPushed, 10);
     EXPECT_LT(pushed, 0.8 * kept) << "after " << events << " events: " << pushed << " against " << kept;
@@ -301,10 +308,24 @@ TEST(Placement, PushedOutlinesReachTheBoundaryOfAnOpenSurface) {
   }
 }
 
+TEST(Placement, OutlinePointsDrawTheOutlineNearerThanThePush) {
+  // With outline points (§5.8) a boundary node is drawn in the slot of its outline vertices'
+  // mean, where the push only guesses: at the same events (the same cells) the outline's nodes
+  // lie nearer the square's outline. Measured here: 0.22–0.28 of the pushed gap left.
+  for (uint64_t events : {300, 600, 1200}) {
+    Level pushed(height_field(40), pushed_params(), events), coded(height_field(40), testing::bits_params(10), events);
+    ASSERT_TRUE(coded.kd.complex().outline_points().enabled());
+    const double push = outline_gap(pushed.kd.complex(), Outline::kPushed, 10);
+    const double point = outline_gap(coded.kd.complex(), Outline::kPushed, 10);
+    EXPECT_LT(point, 0.5 * push) << "after " << events << " events: " << point << " against " << push;
+    EXPECT_GE(point, 0) << "after " << events << " events";
+  }
+}
+
 TEST(Placement, APushedNodeLeavesItsCentroidsIntervalButNotItsBox) {
   // The outline lies at the edge of a boundary node's patch, outside the slot its coded
   // centroid narrows it to (docs/FORMAT.md §5.7): the push is held by the box alone (§6.1.2).
-  Level level(height_field(40), testing::bits_params(10), 300);
+  Level level(height_field(40), pushed_params(), 300);
   const complex::Complex& cx = level.kd.complex();
   ASSERT_TRUE(cx.has_centroids());
   const std::vector<int64_t> p = codec::place_nodes(cx, Placement::kTaubin, Outline::kPushed, 10);
@@ -329,7 +350,7 @@ TEST(OutlineOrder, RefinesTheOutlineOfAnOpenSurfaceFirst) {
   // §3.1.1): at the same event counts, the pushed outline's nodes lie nearer to the square's
   // outline than in the plain largest-first order, with the same placement. Measured here:
   // 0.50–0.69 of the gap left.
-  StreamParams plain = testing::bits_params(10);
+  StreamParams plain = pushed_params();
   plain.outline = Outline::kKept;
   StreamParams ahead = plain;
   ahead.outline = Outline::kPushed;

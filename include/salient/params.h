@@ -121,6 +121,10 @@ struct StreamParams {
   // lie nearer their vertices' centroids (docs/RESULTS.md §4).
   Placement placement = Placement::kAuto;
   Outline outline = Outline::kAuto;
+  // With an outline (kPushed, kThin): a child of two or more vertices that holds vertices of the
+  // input's outline gets the mean of those coded to 2^outline_bits slots per axis of its box,
+  // where the level of detail draws it (docs/FORMAT.md §5.8). 0 = off.
+  int outline_bits = 3;  // 0..8
   PropertyParams properties;
 
   Status validate() const;

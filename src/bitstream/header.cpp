@@ -175,6 +175,12 @@ Expected<StreamHeader> parse_header(std::span<const uint8_t> bytes, const Decode
     return Status(StatusCode::kUnsupportedVersion, "unknown outline " + std::to_string(outline),
                   static_cast<int64_t>(r.position()) - 1);
   h.params.outline = static_cast<Outline>(outline);
+  h.params.outline_bits = 0;
+  if (h.params.outline != Outline::kKept) {
+    uint8_t bits = 0;
+    if (!r.u8(bits)) return r.status();
+    h.params.outline_bits = bits;
+  }
   if (Status s = h.params.validate(); !s) return Status(StatusCode::kCorruptData, s.message(), 6);
   if (!r.varint(h.vertex_count) || !r.varint(h.triangle_count) || !r.varint(h.isolated_count)) return r.status();
   if (h.vertex_count > limits.max_vertices)
@@ -229,6 +235,7 @@ std::vector<uint8_t> write_header(const StreamHeader& h) {
   if (h.params.centroid_threshold > 0) w.u8(static_cast<uint8_t>(h.params.centroid_bits));
   w.u8(static_cast<uint8_t>(h.params.placement));
   w.u8(static_cast<uint8_t>(h.params.outline));
+  if (h.params.outline != Outline::kKept) w.u8(static_cast<uint8_t>(h.params.outline_bits));
   w.varint(h.vertex_count);
   w.varint(h.triangle_count);
   w.varint(h.isolated_count);

@@ -144,6 +144,8 @@ Status ProgressiveDecoder::feed(std::span<const uint8_t> bytes) {
     // The surface tree first; the isolated tree's root is added when it is done (§3.2).
     s.cx.reset(root, static_cast<uint32_t>(s.header.vertex_count - s.header.isolated_count), root_sums);
     if (s.header.params.centroid_threshold > 0) s.cx.enable_centroids(codec::box_range(root));
+    if (s.header.params.outline_bits > 0 && s.cx.node_count() > 0)
+      s.cx.outline_points().enable(codec::NodeId(0), codec::box_range(root));
     s.property_models.reset(s.header.properties);
     // Room for the whole mesh, but never more than the payload could plausibly describe
     // (a hostile header must not make us reserve gigabytes): 64 per payload byte.

@@ -74,11 +74,12 @@ constexpr double kMinCubeSize = 0x1p-990;
 
 }  // namespace
 
-size_t KdEncoder::open_edge_vertices() const {
+size_t KdEncoder::mark_outline_vertices() {
   // An edge of one face: around vertex v, a neighbour w > v that one face alone shares with it.
   // A face and its opposite count twice, so a two-sided sheet is closed.
   std::vector<uint32_t> others;
-  std::vector<uint8_t> on(vt_offset_.empty() ? 0 : vt_offset_.size() - 1, 0);
+  std::vector<uint8_t>& on = on_outline_;
+  on.assign(vt_offset_.empty() ? 0 : vt_offset_.size() - 1, 0);
   for (uint32_t v = 0; v + 1 < vt_offset_.size(); ++v) {
     others.clear();
     for (uint32_t k = vt_offset_[v]; k < vt_offset_[v + 1]; ++k)
@@ -176,12 +177,16 @@ Status KdEncoder::prepare(const Mesh& mesh, const StreamParams& params, const En
   std::vector<uint32_t> fill(vt_offset_.begin(), vt_offset_.end() - 1);
   for (uint32_t f = 0; f < tris_.size(); ++f)
     for (uint32_t v : tris_[f]) vt_list_[fill[v]++] = f;
+  const size_t open = header_.params.outline == Outline::kKept ? 0 : mark_outline_vertices();
   if (header_.params.outline == Outline::kAuto) {
     // A surface that is mostly outline (a strip: color.ply, a sixth of its vertices) keeps its
     // cells in their order, and only its single vertices go ahead (docs/RESULTS.md §4).
-    const size_t open = open_edge_vertices();
     header_.params.outline = open == 0 ? Outline::kKept : (8 * open >= n ? Outline::kThin : Outline::kPushed);
   }
+  // Outline points (FORMAT.md §5.8) only where there is an outline; the header has no field for
+  // them without one.
+  if (header_.params.outline == Outline::kKept || open == 0) header_.params.outline_bits = 0;
+  if (header_.params.outline_bits == 0) on_outline_ = {};
 
   // Vertices that no kept face uses go to a tree of their own, after the surface's (FORMAT.md
   // §3.2), when there is a surface: perm_ holds the surface's vertices first.
@@ -228,6 +233,7 @@ Status KdEncoder::prepare(const Mesh& mesh, const StreamParams& params, const En
   }
   cx_.reset(root, surface, root_sums);
   if (params.centroid_threshold > 0) cx_.enable_centroids(box_range(root));
+  if (header_.params.outline_bits > 0 && cx_.node_count() > 0) cx_.outline_points().enable(NodeId(0), box_range(root));
   cx_.reserve(n, header_.triangle_count);  // the final sizes: no regrowth, no copies
   order_.reset(cx_, n > 0);
   models_ = SplitModels{};
@@ -460,6 +466,16 @@ void KdEncoder::derive_split(NodeId c, NodeId c2, uint32_t n1) {
     for (uint32_t i = b; i < b + n; ++i)
       for (int a = 0; a < 3; ++a)
         (i < b + n1 ? d_.position_sum1 : d_.position_sum2)[a] += 2 * uint64_t{qpos_[perm_[i]][a]} + 1;
+  }
+  if (cx_.outline_points().find(c) != nullptr) {  // the truth of §5.8, over the outline's vertices
+    d_.outline_count1 = d_.outline_count2 = 0;
+    d_.outline_sum1 = d_.outline_sum2 = {};
+    for (uint32_t i = b; i < b + n; ++i) {
+      const uint32_t v = perm_[i];
+      if (!on_outline_[v]) continue;
+      ++(i < b + n1 ? d_.outline_count1 : d_.outline_count2);
+      for (int a = 0; a < 3; ++a) (i < b + n1 ? d_.outline_sum1 : d_.outline_sum2)[a] += 2 * uint64_t{qpos_[v][a]} + 1;
+    }
   }
   // The exact sums: the property coder codes them to the children's precision (FORMAT §5.6).
   d_.sums1.assign(stride_, 0);

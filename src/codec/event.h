@@ -1,6 +1,6 @@
 // One split event (docs/FORMAT.md §5), the skeleton both sides run: the unit-cell test, the cut
 // and the count, the empty child kept, the axis history, the child boxes, the connectivity and
-// the centroids, the properties, the split applied, the event done. Written once, as the coders are, so that
+// the centroids and outline points, the properties, the split applied, the event done. Written once, as the coders are, so that
 // encoder and decoder cannot drift apart.
 //
 // `Side` is a handle on the state both sides keep, and supplies its own steps:
@@ -25,6 +25,7 @@
 #include "codec/centroid.h"
 #include "codec/connectivity_coder.h"
 #include "codec/geometry_coder.h"
+#include "codec/outline_points.h"
 #include "codec/split_models.h"
 #include "complex/complex.h"
 #include "kdtree/cell.h"
@@ -66,6 +67,7 @@ bool code_event(Side side, IO& io, NodeId c) {
     const uint32_t old_lo = p.box.lo[cut.axis];
     kdtree::keep_child(p.box, cut, n1 == 0);
     if (cx.has_centroids()) cx.keep_centroid_in_box(c, cut.axis, old_lo);
+    cx.outline_points().keep_in_box(c, p.box, cut.axis);
     p.history = history;
     side.order().done(cx, c);
     return true;
@@ -82,10 +84,12 @@ bool code_event(Side side, IO& io, NodeId c) {
   // Before the properties: their records count an event once it is whole, at their end
   // (docs/FORMAT.md §5.6), so they must stay the event's last symbols.
   code_centroids(io, side.models().centroid, side.header(), cx, c, cut.axis, d);
+  code_outline_points(io, side.models().outline, side.header(), cx, c, cut.axis, d);
   if (side.code_properties_now(io))
     properties::code_properties(io, side.property_models(), cx, c, side.header().properties, d);
   if (const Check s = side.check_split(io); s != Check::kGo) return s == Check::kWait;
   cx.apply_split(c, d, history);
+  apply_outline_points(cx, c, c2, d);
   properties::apply_pending(side.property_models().pending_pairs, cx, c, c2);
   side.split_applied(c, n1);
   side.order().done(cx, c, c2);

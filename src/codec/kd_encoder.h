@@ -70,9 +70,9 @@ class KdEncoder {
   void choose_placement();
   /// The node count of the first level measure_placement draws, for n vertices.
   static uint64_t first_placement_level(uint64_t n);
-  /// How many input vertices lie on an edge of one face alone (Outline::kAuto, docs/FORMAT.md
-  /// §6.1.2).
-  size_t open_edge_vertices() const;
+  /// Marks the input vertices that lie on an edge of one face alone, the outline, in on_outline_
+  /// (Outline::kAuto, docs/FORMAT.md §5.8, §6.1.2); returns how many.
+  size_t mark_outline_vertices();
   static constexpr uint64_t kFirstLevel = 2048, kSecondLevel = 8192;
 
   StreamHeader header_;
@@ -84,6 +84,7 @@ class KdEncoder {
   std::vector<uint32_t> internal_of_;          // input vertex -> internal number (renumber_spatially)
   std::vector<NodeId> vnode_;                  // per vertex: its node
   std::vector<uint32_t> pq_;                   // per vertex: quantized property components
+  std::vector<uint8_t> on_outline_;            // per vertex: on the outline (streams with outline points)
   size_t stride_ = 0;                          // property components per vertex
   uint64_t dropped_ = 0;
 

@@ -298,8 +298,10 @@ void shrink(std::array<int64_t, 3>& v, int bits) {
   for (auto& c : v) c >>= down;
 }
 
+/// The push of §6.1.2 for the boundary nodes without an outline point (`on_point`, by movable index).
 template <typename Coord>
-void push_boundary(const Complex& cx, int position_bits, const SmoothingLists& lists, std::vector<Coord>& p) {
+void push_boundary(const Complex& cx, int position_bits, const SmoothingLists& lists,
+                   const std::vector<uint8_t>& on_point, std::vector<Coord>& p) {
   const std::vector<Coord> from(p);
   const int sh = std::max(0, position_bits + 10 - kPushBits);  // p < 2^(B + 10)
   auto diff = [&](uint32_t x, uint32_t y) {
@@ -313,6 +315,7 @@ void push_boundary(const Complex& cx, int position_bits, const SmoothingLists& l
   for_each_node(lists.nodes.size(), [&](size_t k) {
     const uint32_t i = lists.nodes[k];
     const auto& nbrs = cx.node(NodeId(i)).nbrs;
+    if (on_point[k]) return;
     if (lists.first[k + 1] - lists.first[k] != 2 || nbrs.size() <= 2) return;  // not on one boundary
     const uint32_t b1 = lists.pull[lists.first[k]], b2 = lists.pull[lists.first[k] + 1];
     std::array<int64_t, 3> out{}, tangent = diff(b2, b1);
@@ -424,6 +427,22 @@ std::vector<int64_t> place(const Complex& cx, Placement mode, Outline outline, i
     }
   }
 
+  // A boundary node that holds an outline point (§5.8) starts in its slot and keeps to it: the
+  // encoder has said where its outline vertices are, and no push guesses it.
+  std::vector<uint8_t> on_point(movable.size(), 0);
+  if (cx.outline_points().enabled())
+    for (size_t k = 0; k < movable.size(); ++k) {
+      const uint32_t i = movable[k];
+      const CentroidBox* b = cx.outline_points().find(NodeId(i));
+      if (b == nullptr || is_inner(cx, lists, static_cast<uint32_t>(k))) continue;
+      on_point[k] = 1;
+      for (int a = 0; a < 3; ++a) {
+        lowest[3 * k + a] = b->lo[a];
+        highest[3 * k + a] = b->hi[a];
+        p[3 * i + a] = b->lo[a] + (b->hi[a] - b->lo[a]) / 2;
+      }
+    }
+
   std::vector<Coord> next(3 * movable.size());
   std::vector<int16_t> unit(3 * movable.size());
   const int rounds = taubin_rounds(movable.size());
@@ -450,7 +469,7 @@ std::vector<int64_t> place(const Complex& cx, Placement mode, Outline outline, i
       });
     }
   }
-  if (outline != Outline::kKept) push_boundary(cx, position_bits, lists, p);
+  if (outline != Outline::kKept) push_boundary(cx, position_bits, lists, on_point, p);
   if (taubin) taubin->assign(p.begin(), p.end());
   if (mode == Placement::kThinPlate && !movable.empty()) {
     // The bending may move a node a quarter of its range either way from where Taubin's steps

@@ -9,6 +9,7 @@
 #include <cstdint>
 
 #include "codec/centroid.h"
+#include "codec/outline_points.h"
 #include "complex/complex.h"
 #include "entropy/binarization.h"
 #include "entropy/bit_model.h"
@@ -228,6 +229,7 @@ struct SplitModels {
   ConnectivityModels connectivity;
   OrientationModels orientation;
   CentroidModels centroid;
+  OutlinePointModels outline;
 };
 
 /// Predicted orientation of the triangle (a, b, c) (positions in 2x grid units) from the

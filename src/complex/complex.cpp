@@ -15,6 +15,7 @@ void Complex::reset(const Box& root, uint32_t count, const std::vector<uint64_t>
   centroids_.clear();
   wide_centroids_.clear();
   has_centroids_ = wide_ = false;
+  outline_points_.clear();
   stride_ = root_sums.size();
   edges_ = 0;
   // A centre coordinate in 2x units is lo + hi <= 2 * the root's extent (at most 2^31).

@@ -64,6 +64,12 @@ struct SplitDecisions {
   CentroidBox centroid1, centroid2;  // the children's centroid intervals (streams with centroids)
   // The encoder's truth for the centroids: per axis, the sum of 2q + 1 over each child's vertices.
   std::array<uint64_t, 3> position_sum1{}, position_sum2{};
+  // Outline points (streams with outline_bits, docs/FORMAT.md §5.8): whether each child holds
+  // one, and its slot; the encoder's truth, the children's outline vertices and their 2q + 1 sums.
+  bool outline1 = false, outline2 = false;
+  CentroidBox outline_point1, outline_point2;
+  uint32_t outline_count1 = 0, outline_count2 = 0;
+  std::array<uint64_t, 3> outline_sum1{}, outline_sum2{};
 
   void reset(size_t nbr_count, size_t tri_count) {
     // resize() then a fill: assign() was an out-of-line call each, on every split.
@@ -80,6 +86,54 @@ struct SplitDecisions {
   }
 };
 
+/// Where the mean of a node's outline vertices lies (docs/FORMAT.md §5.8), for the nodes known
+/// to hold any: few, the cells along an open boundary, so they are kept apart from the nodes.
+class OutlinePoints {
+ public:
+  bool enabled() const { return enabled_; }
+  /// From now on, with `root` holding outline vertices somewhere in `range`.
+  void enable(NodeId root, const CentroidBox& range) {
+    enabled_ = true;
+    set(root, range);
+  }
+  void clear() {
+    enabled_ = false;
+    slot_.clear();
+    points_.clear();
+  }
+  /// The node's interval, or null when it holds no outline vertex (or is not known to).
+  const CentroidBox* find(NodeId id) const {
+    return id.value < slot_.size() && slot_[id.value] != 0 ? &points_[slot_[id.value] - 1] : nullptr;
+  }
+  void set(NodeId id, const CentroidBox& b) {
+    if (id.value >= slot_.size()) slot_.resize(size_t{id.value} + 1, 0);
+    if (slot_[id.value] == 0) {
+      points_.push_back(b);
+      slot_[id.value] = static_cast<uint32_t>(points_.size());
+    } else {
+      points_[slot_[id.value] - 1] = b;
+    }
+  }
+  void erase(NodeId id) {
+    if (id.value < slot_.size()) slot_[id.value] = 0;  // its entry is left unused
+  }
+  /// After the node's box shrank to `box`: the interval kept to the box's grid points on axis
+  /// `a` (the mean of grid points in it cannot lie outside them). An empty intersection, which
+  /// only corrupt data gives, keeps the nearer bound.
+  void keep_in_box(NodeId id, const Box& box, int a) {
+    if (id.value >= slot_.size() || slot_[id.value] == 0) return;
+    CentroidBox& b = points_[slot_[id.value] - 1];
+    const int64_t first = (2 * int64_t{box.lo[a]} + 1) * kCentroidScale, last = (2 * int64_t{box.hi[a]} - 1) * kCentroidScale;
+    b.lo[a] = std::clamp(b.lo[a], first, last);
+    b.hi[a] = std::clamp(b.hi[a], b.lo[a], last);
+  }
+
+ private:
+  bool enabled_ = false;
+  std::vector<uint32_t> slot_;       // per node: 1 + its entry in points_, 0 for none
+  std::vector<CentroidBox> points_;  // grows by the nodes that ever held outline vertices
+};
+
 class Complex {
  public:
   /// Starts from the root cell holding all `count` vertices (no node if count == 0), whose
@@ -93,6 +147,8 @@ class Complex {
   /// centroids, the centroid interval `centroid`.
   NodeId add_root(const Box& box, uint32_t count, const CentroidBox& centroid);
   bool has_centroids() const { return has_centroids_; }
+  OutlinePoints& outline_points() { return outline_points_; }
+  const OutlinePoints& outline_points() const { return outline_points_; }
   [[gnu::always_inline]] CentroidBox centroid(NodeId id) const {
     if (wide_) [[unlikely]]
       return wide_centroids_[id.value];
@@ -250,6 +306,7 @@ class Complex {
     }
   }
   bool has_centroids_ = false;
+  OutlinePoints outline_points_;
   size_t stride_ = 0;
   std::vector<NodeId> fans_;  // scratch of apply_split
 };

@@ -131,6 +131,8 @@ Status StreamParams::validate() const {
   if (centroid_threshold == 1 || centroid_threshold > (uint32_t{1} << 28))
     return {StatusCode::kInvalidArgument,
             "centroid threshold must be 0 (off) or in [2, 2^28], got " + std::to_string(centroid_threshold)};
+  if (outline_bits < 0 || outline_bits > 8)
+    return {StatusCode::kInvalidArgument, "outline bits must be in [0, 8], got " + std::to_string(outline_bits)};
   if (centroid_bits < 1 || centroid_bits > 8)
     return {StatusCode::kInvalidArgument, "centroid bits must be in [1, 8], got " + std::to_string(centroid_bits)};
   if (position_bits < 1 || position_bits > kMaxPositionBits)

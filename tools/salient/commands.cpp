@@ -104,6 +104,7 @@ Status run_encode(const EncodeArgs& args) {
   Expected<Outline> outline = parse_outline(args.outline);
   if (!outline) return outline.status();
   params.outline = *outline;
+  params.outline_bits = args.outline_bits;
   params.order_gain = args.order_gain;
   params.order_step = args.order_step;
   Expected<int> reach = parse_order_reach(args.order_reach);
@@ -399,6 +400,7 @@ Status run_rd(const RdArgs& args) {
   Expected<Outline> outline = parse_outline(args.outline);
   if (!outline) return outline.status();
   options.params.outline = *outline;
+  options.params.outline_bits = args.outline_bits;
   options.params.order_gain = args.order_gain;
   options.params.order_step = args.order_step;
   Expected<int> reach = parse_order_reach(args.order_reach);

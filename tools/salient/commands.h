@@ -54,6 +54,7 @@ struct EncodeArgs {
   int centroid_bits = StreamParams{}.centroid_bits;                  // --centroid-bits
   std::string placement = "auto";                                    // --placement
   std::string outline = "auto";                                      // --outline
+  int outline_bits = StreamParams{}.outline_bits;                    // --outline-bits
   int order_gain = StreamParams{}.order_gain;                        // --order-gain
   int order_step = StreamParams{}.order_step;                        // --order-step
   std::string order_reach = "auto";                                  // --order-reach
@@ -129,6 +130,7 @@ struct RdArgs {
   int centroid_bits = StreamParams{}.centroid_bits;  // --centroid-bits
   std::string placement = "auto";                    // --placement
   std::string outline = "auto";                      // --outline
+  int outline_bits = StreamParams{}.outline_bits;    // --outline-bits
   int order_gain = StreamParams{}.order_gain;        // --order-gain
   int order_step = StreamParams{}.order_step;        // --order-step
   std::string order_reach = "auto";                  // --order-reach
