@@ -23,24 +23,12 @@ StreamParams centroid_params(uint32_t threshold, int bits, SplitMode split = Spl
   return p;
 }
 
-/// The input's grid points, quantized here from the header's grid (FORMAT §2), not by the codec.
-std::vector<std::array<int64_t, 3>> input_grid(const Mesh& m, const StreamHeader& h) {
-  const double cells = std::ldexp(1.0, h.params.position_bits);
-  std::vector<std::array<int64_t, 3>> q(m.positions.size());
-  for (size_t v = 0; v < q.size(); ++v)
-    for (int a = 0; a < 3; ++a) {
-      const double g = std::floor((m.positions[v][a] - h.origin[a]) * cells / h.cube_size);
-      q[v][a] = static_cast<int64_t>(std::clamp(g, 0.0, cells - 1));
-    }
-  return q;
-}
-
 /// After every event: each node's interval holds the mean of its input vertices' 2q + 1 (times
 /// 256, §6.1), and a child just coded (count >= T, not a unit box) is within one slot.
 void expect_centroids_hold(const Mesh& mesh, const StreamParams& params) {
   codec::KdEncoder kd;
   ASSERT_TRUE(kd.prepare(mesh, params));
-  const auto q = input_grid(mesh, kd.header());
+  const auto q = testing::input_grid(mesh, kd.header());
   entropy::RangeEncoder sink;
   std::vector<uint32_t> counts;
   size_t coded = 0;

@@ -124,4 +124,16 @@ inline StreamParams bits_params(int bits) {
   return p;
 }
 
+/// The input's grid points, quantized here from the header's grid (FORMAT §2), not by the codec.
+inline std::vector<std::array<int64_t, 3>> input_grid(const Mesh& m, const StreamHeader& h) {
+  const double cells = std::ldexp(1.0, h.params.position_bits);
+  std::vector<std::array<int64_t, 3>> q(m.positions.size());
+  for (size_t v = 0; v < q.size(); ++v)
+    for (int a = 0; a < 3; ++a) {
+      const double g = std::floor((m.positions[v][a] - h.origin[a]) * cells / h.cube_size);
+      q[v][a] = static_cast<int64_t>(std::clamp(g, 0.0, cells - 1));
+    }
+  return q;
+}
+
 }  // namespace salient::testing

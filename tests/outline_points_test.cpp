@@ -32,23 +32,11 @@ std::vector<uint8_t> outline_vertices(const Mesh& m) {
   return on;
 }
 
-/// The input's grid points, quantized here from the header's grid (FORMAT §2), not by the codec.
-std::vector<std::array<int64_t, 3>> input_grid(const Mesh& m, const StreamHeader& h) {
-  const double cells = std::ldexp(1.0, h.params.position_bits);
-  std::vector<std::array<int64_t, 3>> q(m.positions.size());
-  for (size_t v = 0; v < q.size(); ++v)
-    for (int a = 0; a < 3; ++a) {
-      const double g = std::floor((m.positions[v][a] - h.origin[a]) * cells / h.cube_size);
-      q[v][a] = static_cast<int64_t>(std::clamp(g, 0.0, cells - 1));
-    }
-  return q;
-}
-
 void expect_points_hold(const Mesh& mesh, const StreamParams& params) {
   codec::KdEncoder kd;
   ASSERT_TRUE(kd.prepare(mesh, params));
   ASSERT_GT(kd.header().params.outline_bits, 0);
-  const auto q = input_grid(mesh, kd.header());
+  const auto q = testing::input_grid(mesh, kd.header());
   const std::vector<uint8_t> on = outline_vertices(mesh);
   entropy::RangeEncoder sink;
   size_t narrowed = 0;
