@@ -119,5 +119,17 @@ TEST(OutlinePoints, LosslessPrefixesAndByteAtATime) {
   EXPECT_FALSE(bad.validate());
 }
 
+TEST(OutlinePoints, AHeaderWithTooManyBitsIsCorrupt) {
+  // Middle cuts, largest first, T = 16: magic, version, position_bits, split, order, T, K,
+  // placement, outline, then outline_bits at byte 13 (FORMAT §2).
+  Expected<EncodeResult> enc = encode(testing::grid_mesh(12, 12), testing::bits_params(10));
+  ASSERT_TRUE(enc) << enc.status().to_string();
+  std::vector<uint8_t> bad = enc->bytes;
+  ASSERT_NE(bad[12], 0) << "no outline";
+  ASSERT_EQ(bad[13], StreamParams{}.outline_bits);
+  bad[13] = 9;
+  EXPECT_EQ(decode(bad).status().code(), StatusCode::kCorruptData);
+}
+
 }  // namespace
 }  // namespace salient
