@@ -6,7 +6,7 @@
 // pushed out by a guess (§6.1.2), swirl_colorgradient's outline came out rounded and flared
 // (Hausdorff 20 times the simplifier's at 2 bpv). With an oracle that gave each such node the
 // mean of its outline vertices to 3 bits per axis of its cell, its SSIM at 2 / 4 bpv went from
-// 0.946 / 0.968 to 0.964 / 0.975, and RMS fell by a third (docs/RESULTS.md §4). Here the encoder
+// 0.946 / 0.968 to 0.964 / 0.975, and RMS fell by 16–51% (docs/RESULTS.md §4). Here the encoder
 // codes that mean for the children that hold outline vertices: a flag per child (only below a
 // node that holds some), then a slot per axis predicted from the parent's point.
 #pragma once
