@@ -118,6 +118,39 @@ TEST_P(GoldenStream, TodaysEncoderReproducesTheCurrentVersion) {
 
 INSTANTIATE_TEST_SUITE_P(All, GoldenStream, ::testing::ValuesIn(kGolden), golden_name);
 
+/// The open sheet of tests/data/README.md (made there by awk, read here as its OFF file reads):
+/// a 12 × 12 grid at heights (i × j) mod 5, two triangles a square. Its outline gives the stream
+/// outline points (docs/FORMAT.md §5.8), which the closed painted sample has none of.
+Mesh sheet_source() {
+  constexpr uint32_t n = 12;
+  Mesh m;
+  for (uint32_t j = 0; j < n; ++j)
+    for (uint32_t i = 0; i < n; ++i) m.positions.push_back({double(i), double(j), double((i * j) % 5)});
+  for (uint32_t j = 0; j + 1 < n; ++j)
+    for (uint32_t i = 0; i + 1 < n; ++i) {
+      const uint32_t v = j * n + i;
+      m.triangles.push_back({v, v + 1, v + n + 1});
+      m.triangles.push_back({v, v + n + 1, v + n});
+    }
+  return m;
+}
+
+TEST(GoldenStreams, TheOpenSheetOfTheCurrentVersionDecodesAndIsReproduced) {
+  const Golden sheet{"sheet144_v14.spm", 14, SplitMode::kMiddle};
+  ASSERT_EQ(sheet.version, bitstream::kFormatVersion) << "a new version needs a new sheet stream (tests/data/README.md)";
+  const std::vector<uint8_t> bytes = read_golden(sheet);
+  Expected<StreamHeader> h = read_header(bytes);
+  ASSERT_TRUE(h) << h.status().to_string();
+  EXPECT_GT(h->params.outline_bits, 0);
+  Expected<DecodeResult> dec = decode(bytes);
+  ASSERT_TRUE(dec) << dec.status().to_string();
+  testing::expect_decodes_to(sheet_source(), *dec);
+  Expected<EncodeResult> enc = encode(sheet_source(), testing::bits_params(10));  // `--qp 10`
+  ASSERT_TRUE(enc) << enc.status().to_string();
+  EXPECT_TRUE(enc->bytes == bytes)
+      << "the encoder's bytes changed: a format change needs a new format_version and golden streams";
+}
+
 TEST(GoldenStreams, EveryVersionUpToTheCurrentHasBothSplitModes) {
   for (uint16_t v = 3; v <= bitstream::kFormatVersion; ++v)
     for (SplitMode s : {SplitMode::kMiddle, SplitMode::kData}) {

@@ -3,8 +3,9 @@
 #   bash tests/data/make_golden.sh COMMIT VERSION
 # builds the salient CLI of COMMIT in a temporary worktree, and with it encodes the painted
 # sample (asked for 300 vertices) with --split middle and --split data into
-# tests/data/painted300_vVERSION_{middle,data}.spm. Then add the two lines to kGolden in
-# tests/golden_stream_test.cpp.
+# tests/data/painted300_vVERSION_{middle,data}.spm, and an open 12 x 12 sheet with --qp 10 into
+# tests/data/sheet144_vVERSION.spm. Then add the two painted lines to kGolden in
+# tests/golden_stream_test.cpp, and name the new sheet in its open-sheet test (the old one goes).
 set -euo pipefail
 commit=${1:?usage: make_golden.sh COMMIT VERSION}
 version=${2:?usage: make_golden.sh COMMIT VERSION}
@@ -20,4 +21,10 @@ salient=$tmp/build/tools/salient/salient
 for split in middle data; do
   "$salient" encode -q -i "$tmp/painted300.ply" -o "$repo/tests/data/painted300_v${version}_${split}.spm" --split "$split"
 done
-ls -l "$repo"/tests/data/painted300_v"${version}"_*.spm
+# The open sheet (from version 14): outline points, which the closed painted sample has none of.
+awk 'BEGIN { n = 12; print "OFF"; print n * n, 2 * (n - 1) * (n - 1), 0
+  for (j = 0; j < n; ++j) for (i = 0; i < n; ++i) print i, j, (i * j) % 5
+  for (j = 0; j + 1 < n; ++j) for (i = 0; i + 1 < n; ++i) { v = j * n + i; print 3, v, v + 1, v + n + 1; print 3, v, v + n + 1, v + n } }' \
+  >"$tmp/sheet.off"
+"$salient" encode -q -i "$tmp/sheet.off" -o "$repo/tests/data/sheet144_v${version}.spm" --qp 10
+ls -l "$repo"/tests/data/painted300_v"${version}"_*.spm "$repo/tests/data/sheet144_v${version}.spm"
