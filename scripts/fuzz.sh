@@ -41,11 +41,8 @@ done
 printf 'COFF\n6 2 0\n0 0 0 9 9 9\n1 0 0 9 9 9\n9 9 9 255 0 0\n0 1 0 9 9 9\n8 8 8 255 0 0\n1 1 0 9 9 9\n3 0 1 3\n3 1 5 3\n' \
   >"$SEEDS/loose.off"
 "$SALIENT" encode "$SEEDS/loose.off" -o "$SEEDS/decode/loose.middle.spm" --qp 8 -q
-# An open sheet, whose stream carries outline points (docs/FORMAT.md §5.8): a 12 x 12 grid.
-awk 'BEGIN { n = 12; print "OFF"; print n * n, 2 * (n - 1) * (n - 1), 0
-  for (j = 0; j < n; ++j) for (i = 0; i < n; ++i) print i, j, (i * j) % 5
-  for (j = 0; j + 1 < n; ++j) for (i = 0; i + 1 < n; ++i) { v = j * n + i; print 3, v, v + 1, v + n + 1; print 3, v, v + n + 1, v + n } }' \
-  >"$SEEDS/sheet.off"
+# An open sheet, whose stream carries outline points (docs/FORMAT.md §5.8).
+bash tests/data/make_sheet.sh >"$SEEDS/sheet.off"
 "$SALIENT" encode "$SEEDS/sheet.off" -o "$SEEDS/decode/sheet.middle.spm" --qp 8 -q
 for kind in painted scalar sphere; do
   for f in "$SEEDS/$kind.ply" "$SEEDS/$kind.ascii.ply"; do

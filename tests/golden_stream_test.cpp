@@ -118,7 +118,7 @@ TEST_P(GoldenStream, TodaysEncoderReproducesTheCurrentVersion) {
 
 INSTANTIATE_TEST_SUITE_P(All, GoldenStream, ::testing::ValuesIn(kGolden), golden_name);
 
-/// The open sheet of tests/data/README.md (made there by awk, read here as its OFF file reads):
+/// The open sheet of tests/data/make_sheet.sh, as its OFF file reads:
 /// a 12 × 12 grid at heights (i × j) mod 5, two triangles a square. Its outline gives the stream
 /// outline points (docs/FORMAT.md §5.8), which the closed painted sample has none of.
 Mesh sheet_source() {

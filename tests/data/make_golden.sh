@@ -22,9 +22,6 @@ for split in middle data; do
   "$salient" encode -q -i "$tmp/painted300.ply" -o "$repo/tests/data/painted300_v${version}_${split}.spm" --split "$split"
 done
 # The open sheet (from version 14): outline points, which the closed painted sample has none of.
-awk 'BEGIN { n = 12; print "OFF"; print n * n, 2 * (n - 1) * (n - 1), 0
-  for (j = 0; j < n; ++j) for (i = 0; i < n; ++i) print i, j, (i * j) % 5
-  for (j = 0; j + 1 < n; ++j) for (i = 0; i + 1 < n; ++i) { v = j * n + i; print 3, v, v + 1, v + n + 1; print 3, v, v + n + 1, v + n } }' \
-  >"$tmp/sheet.off"
+bash "$repo/tests/data/make_sheet.sh" >"$tmp/sheet.off"
 "$salient" encode -q -i "$tmp/sheet.off" -o "$repo/tests/data/sheet144_v${version}.spm" --qp 10
 ls -l "$repo"/tests/data/painted300_v"${version}"_*.spm "$repo/tests/data/sheet144_v${version}.spm"
