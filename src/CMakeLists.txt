@@ -15,6 +15,7 @@ add_library(salient_decoder
   codec/split_models.cpp
   codec/decoder.cpp
   codec/isolated_tree.cpp
+  codec/drawn_means.cpp
   codec/lod_mesh.cpp
   codec/placement.cpp
   properties/property_types.cpp

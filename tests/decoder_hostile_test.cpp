@@ -21,7 +21,7 @@ TEST(DecoderHostile, HeaderErrorsAreDistinct) {
   std::vector<uint8_t> bad = good;
   bad[0] = 'X';
   EXPECT_EQ(decode(bad).status().code(), StatusCode::kCorruptData);
-  for (uint8_t version : {13, 15}) {  // the version before this one (14) and the next
+  for (uint8_t version : {14, 16}) {  // the version before this one (15) and the next
     bad = good;
     bad[4] = version;
     EXPECT_EQ(decode(bad).status().code(), StatusCode::kUnsupportedVersion) << int{version};
@@ -37,14 +37,14 @@ TEST(DecoderHostile, HeaderErrorsAreDistinct) {
 
 TEST(DecoderHostile, HugeCountsAreRefusedBeforeAllocating) {
   std::vector<uint8_t> s = sample_stream();
-  // vertex_count is the varint at offset 13 (after magic, format_version, position_bits, split
+  // vertex_count is the varint at offset 14 (after magic, format_version, position_bits, split
   // and order of a middle-cut stream, the one-byte centroid_threshold and centroid_bits of the
-  // default, placement and outline); make it 2^35 with a longer varint.
+  // default, placement, outline and drawn_means); make it 2^35 with a longer varint.
   ASSERT_GT(StreamParams{}.centroid_threshold, 0u);
   ASSERT_LT(StreamParams{}.centroid_threshold, 128u);
-  std::vector<uint8_t> bad(s.begin(), s.begin() + 13);
+  std::vector<uint8_t> bad(s.begin(), s.begin() + 14);
   for (uint8_t b : {0x80, 0x80, 0x80, 0x80, 0x80, 0x01}) bad.push_back(b);
-  size_t pos = 13;
+  size_t pos = 14;
   while (s[pos] & 0x80) ++pos;
   bad.insert(bad.end(), s.begin() + static_cast<long>(pos) + 1, s.end());
   EXPECT_EQ(decode(bad).status().code(), StatusCode::kLimitExceeded);

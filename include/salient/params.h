@@ -45,6 +45,14 @@ enum class Outline : uint8_t { kKept = 0, kPushed = 1, kThin = 2, kAuto = 255 };
 Expected<Outline> parse_outline(const std::string& name);
 const char* outline_name(Outline outline);
 
+/// What property values a level draws at its nodes (docs/FORMAT.md §6.3): each cell's means
+/// (kCell), or those moved along the neighbourhood's gradient to where the node is drawn
+/// (kAtPlace). kAuto is the encoder's choice (the one nearer its vertices' values at the drawn
+/// places, on two of its own levels), never in a stream.
+enum class DrawnMeans : uint8_t { kCell = 0, kAtPlace = 1, kAuto = 255 };
+Expected<DrawnMeans> parse_drawn_means(const std::string& name);
+const char* drawn_means_name(DrawnMeans drawn);
+
 /// The order a split mode takes unless told otherwise: data-driven with data-driven cuts.
 inline RefinementOrder default_order(SplitMode split) {
   return split == SplitMode::kData ? RefinementOrder::kData : RefinementOrder::kLargest;
@@ -125,6 +133,7 @@ struct StreamParams {
   // input's outline gets the mean of those coded to 2^outline_bits slots per axis of its box,
   // where the level of detail draws it (docs/FORMAT.md §5.8). 0 = off.
   int outline_bits = 3;  // 0..8
+  DrawnMeans drawn_means = DrawnMeans::kAuto;
   PropertyParams properties;
 
   Status validate() const;

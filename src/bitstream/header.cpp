@@ -181,6 +181,12 @@ Expected<StreamHeader> parse_header(std::span<const uint8_t> bytes, const Decode
     if (!r.u8(bits)) return r.status();
     h.params.outline_bits = bits;
   }
+  uint8_t drawn = 0;
+  if (!r.u8(drawn)) return r.status();
+  if (drawn > static_cast<uint8_t>(DrawnMeans::kAtPlace))
+    return Status(StatusCode::kUnsupportedVersion, "unknown drawn means " + std::to_string(drawn),
+                  static_cast<int64_t>(r.position()) - 1);
+  h.params.drawn_means = static_cast<DrawnMeans>(drawn);
   if (Status s = h.params.validate(); !s) return Status(StatusCode::kCorruptData, s.message(), 6);
   if (!r.varint(h.vertex_count) || !r.varint(h.triangle_count) || !r.varint(h.isolated_count)) return r.status();
   if (h.vertex_count > limits.max_vertices)
@@ -236,6 +242,7 @@ std::vector<uint8_t> write_header(const StreamHeader& h) {
   w.u8(static_cast<uint8_t>(h.params.placement));
   w.u8(static_cast<uint8_t>(h.params.outline));
   if (h.params.outline != Outline::kKept) w.u8(static_cast<uint8_t>(h.params.outline_bits));
+  w.u8(static_cast<uint8_t>(h.params.drawn_means));
   w.varint(h.vertex_count);
   w.varint(h.triangle_count);
   w.varint(h.isolated_count);

@@ -103,8 +103,11 @@ Status KdEncoder::prepare(const Mesh& mesh, const StreamParams& params, const En
   header_ = StreamHeader{};
   header_.format_version = bitstream::kFormatVersion;
   header_.params = params;
-  next_placement_check_ = params.placement == Placement::kAuto ? first_placement_level(n) : UINT64_MAX;
+  next_placement_check_ = params.placement == Placement::kAuto || params.drawn_means == DrawnMeans::kAuto
+                              ? first_placement_level(n)
+                              : UINT64_MAX;
   placement_error_ = {};
+  means_error_ = {};
   header_.vertex_count = n;
 
   // Quantization over the bounding cube (docs/FORMAT.md §2, origin and cube_size): grid point q

@@ -63,11 +63,15 @@ class KdEncoder {
   Expected<size_t> drive_property(const DriveTerm& t) const;  // the coded property a term names
   Status prepare_order(const EncoderOptions& options);
   void derive_truth(NodeId c, NodeId c2, uint32_t begin, uint32_t end);
-  /// Placement::kAuto (placement_choice.cpp): draws the current level both ways (§6.1) and adds,
-  /// for each, the squared distances of its nodes from their vertices' centroids.
+  /// Placement::kAuto or DrawnMeans::kAuto (placement_choice.cpp): draws the current level both
+  /// ways (§6.1) and adds, for each, the squared distances of its nodes from their vertices'
+  /// centroids, and with each the squared errors of both kinds of drawn means (§6.3).
   void measure_placement();
-  /// Once the walk has ended, puts the placement that measured nearer into the header.
+  /// Once the walk has ended, puts the placement and the drawn means that measured nearer into
+  /// the header.
   void choose_placement();
+  /// For measure_placement: adds to means_error_[k] the errors of a level drawn at `placed`.
+  void measure_drawn_means(const std::vector<int64_t>& placed, std::array<double, 2>& error) const;
   /// The node count of the first level measure_placement draws, for n vertices.
   static uint64_t first_placement_level(uint64_t n);
   /// Marks the input vertices that lie on an edge of one face alone, the outline, in on_outline_
@@ -101,6 +105,7 @@ class KdEncoder {
   ConnectivityScratch scratch_;
   std::vector<std::pair<uint64_t, uint32_t>> tri_keys_;  // sorted (x, y) -> index in the parent's tris
   std::array<double, 2> placement_error_{};           // Taubin, thin-plate (measure_placement)
+  std::array<std::array<double, 2>, 2> means_error_{};  // per placement: cell, at place
   uint64_t next_placement_check_ = UINT64_MAX;        // node count of the next measure
 };
 

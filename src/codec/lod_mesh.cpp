@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "codec/drawn_means.h"
 #include "codec/placement.h"
 #include "properties/property.h"
 
@@ -43,6 +44,8 @@ LodSource::LodSource(const Complex& cx, const StreamHeader& header)
       const double count = cx.cell(id).count;
       for (size_t j = 0; j < comps; ++j) means[i * comps + j] = static_cast<double>(cx.sums(id)[k + j]) / count;
     }
+    if (header.params.drawn_means == DrawnMeans::kAtPlace && !placed_.empty())
+      draw_means_at_place(cx, placed_, comps, means);
     properties::property_type(p.kind)->dequantize(p, means, attributes_);
     k += comps;
   }

@@ -1,13 +1,18 @@
-// The encoder's choice of placement (Placement::kAuto, docs/FORMAT.md §6.1.1). Thin-plate
+// The encoder's choices of placement (Placement::kAuto, docs/FORMAT.md §6.1.1) and of the drawn
+// means (DrawnMeans::kAuto, §6.3). Thin-plate
 // bending draws smooth, densely sampled surfaces nearer their vertices than Taubin's smoothing
 // (swirl_colorgradient, frag_115), and coarse levels of small or thin shapes farther
 // (monkey2, colored_airplane's wings): docs/RESULTS.md §4. The encoder knows where each node's
 // vertices are, so it draws two of its levels both ways and keeps the nearer: one header byte.
+// Means moved to the drawn place are nearer the input's values on smooth fields (swirl, the
+// airplane's colormap, the heat field) and farther on noisy or sharp ones (frag_115's scan,
+// monkey2's painted regions): the same two levels tell which, one more byte.
 #include <algorithm>
 #include <array>
 #include <cstdint>
 #include <vector>
 
+#include "codec/drawn_means.h"
 #include "codec/kd_encoder.h"
 #include "codec/placement.h"
 
@@ -47,13 +52,53 @@ void KdEncoder::measure_placement() {
       }
     }
     placement_error_[k] += error;
+    if (header_.params.drawn_means == DrawnMeans::kAuto) measure_drawn_means(*drawn[k], means_error_[k]);
+  }
+}
+
+void KdEncoder::measure_drawn_means(const std::vector<int64_t>& placed, std::array<double, 2>& error) const {
+  const size_t nodes = cx_.node_count(), comps = stride_;
+  if (comps == 0) return;
+  // What the level should show at a node's drawn place: the values of the node's vertex nearest
+  // to it (a vertex of the isolated tree before its root has no node yet).
+  std::vector<double> nearest(nodes, -1);
+  std::vector<uint32_t> at(nodes, 0);
+  for (size_t v = 0; v < qpos_.size(); ++v) {
+    const uint32_t c = vnode_[v].value;
+    if (c >= nodes) continue;
+    double d = 0;
+    for (int a = 0; a < 3; ++a) {
+      const double x = static_cast<double>((2 * int64_t{qpos_[v][a]} + 1) * kPlacementScale - placed[3 * c + a]);
+      d += x * x;
+    }
+    if (nearest[c] < 0 || d < nearest[c]) nearest[c] = d, at[c] = static_cast<uint32_t>(v);
+  }
+  std::vector<double> cell(nodes * comps);
+  for (size_t c = 0; c < nodes; ++c) {
+    const auto id = NodeId(static_cast<uint32_t>(c));
+    for (size_t j = 0; j < comps; ++j)
+      cell[c * comps + j] = static_cast<double>(cx_.sums(id)[j]) / static_cast<double>(cx_.cell(id).count);
+  }
+  std::vector<double> moved(cell);
+  draw_means_at_place(cx_, placed, comps, moved);
+  for (size_t c = 0; c < nodes; ++c) {
+    if (nearest[c] < 0) continue;
+    for (size_t j = 0; j < comps; ++j) {
+      const double truth = pq_[size_t{at[c]} * comps + j];
+      error[0] += (cell[c * comps + j] - truth) * (cell[c * comps + j] - truth);
+      error[1] += (moved[c * comps + j] - truth) * (moved[c * comps + j] - truth);
+    }
   }
 }
 
 void KdEncoder::choose_placement() {
-  if (header_.params.placement != Placement::kAuto) return;
-  header_.params.placement =
-      placement_error_[1] < placement_error_[0] ? Placement::kThinPlate : Placement::kTaubin;
+  if (header_.params.placement == Placement::kAuto)
+    header_.params.placement =
+        placement_error_[1] < placement_error_[0] ? Placement::kThinPlate : Placement::kTaubin;
+  if (header_.params.drawn_means == DrawnMeans::kAuto) {
+    const auto& error = means_error_[header_.params.placement == Placement::kThinPlate ? 1 : 0];
+    header_.params.drawn_means = error[1] < error[0] ? DrawnMeans::kAtPlace : DrawnMeans::kCell;
+  }
 }
 
 }  // namespace salient::codec

@@ -71,6 +71,22 @@ Expected<Outline> parse_outline(const std::string& name) {
   return Status(StatusCode::kInvalidArgument, "unknown outline '" + name + "' (known: auto, kept, pushed, thin)");
 }
 
+const char* drawn_means_name(DrawnMeans drawn) {
+  switch (drawn) {
+    case DrawnMeans::kCell: return "cell";
+    case DrawnMeans::kAtPlace: return "at-place";
+    case DrawnMeans::kAuto: return "auto";
+  }
+  return "unknown";
+}
+
+Expected<DrawnMeans> parse_drawn_means(const std::string& name) {
+  if (name == "cell") return DrawnMeans::kCell;
+  if (name == "at-place") return DrawnMeans::kAtPlace;
+  if (name == "auto") return DrawnMeans::kAuto;
+  return Status(StatusCode::kInvalidArgument, "unknown drawn means '" + name + "' (known: auto, cell, at-place)");
+}
+
 Expected<int> parse_order_reach(const std::string& text) {
   if (text == "auto") return StreamParams::kOrderReachAuto;
   int value = 0;
@@ -128,6 +144,8 @@ Status StreamParams::validate() const {
     return {StatusCode::kInvalidArgument, "unknown placement " + std::to_string(static_cast<int>(placement))};
   if (outline != Outline::kKept && outline != Outline::kPushed && outline != Outline::kThin && outline != Outline::kAuto)
     return {StatusCode::kInvalidArgument, "unknown outline " + std::to_string(static_cast<int>(outline))};
+  if (drawn_means != DrawnMeans::kCell && drawn_means != DrawnMeans::kAtPlace && drawn_means != DrawnMeans::kAuto)
+    return {StatusCode::kInvalidArgument, "unknown drawn means " + std::to_string(static_cast<int>(drawn_means))};
   if (centroid_threshold == 1 || centroid_threshold > (uint32_t{1} << 28))
     return {StatusCode::kInvalidArgument,
             "centroid threshold must be 0 (off) or in [2, 2^28], got " + std::to_string(centroid_threshold)};

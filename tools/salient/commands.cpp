@@ -104,6 +104,9 @@ Status run_encode(const EncodeArgs& args) {
   Expected<Outline> outline = parse_outline(args.outline);
   if (!outline) return outline.status();
   params.outline = *outline;
+  Expected<DrawnMeans> drawn = parse_drawn_means(args.drawn_means);
+  if (!drawn) return drawn.status();
+  params.drawn_means = *drawn;
   params.outline_bits = args.outline_bits;
   params.order_gain = args.order_gain;
   params.order_step = args.order_step;
@@ -400,6 +403,9 @@ Status run_rd(const RdArgs& args) {
   Expected<Outline> outline = parse_outline(args.outline);
   if (!outline) return outline.status();
   options.params.outline = *outline;
+  Expected<DrawnMeans> drawn = parse_drawn_means(args.drawn_means);
+  if (!drawn) return drawn.status();
+  options.params.drawn_means = *drawn;
   options.params.outline_bits = args.outline_bits;
   options.params.order_gain = args.order_gain;
   options.params.order_step = args.order_step;

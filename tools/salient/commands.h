@@ -53,6 +53,7 @@ struct EncodeArgs {
   uint32_t centroid_threshold = StreamParams{}.centroid_threshold;   // --centroid-threshold
   int centroid_bits = StreamParams{}.centroid_bits;                  // --centroid-bits
   std::string placement = "auto";                                    // --placement
+  std::string drawn_means = "auto";                                  // --drawn-means
   std::string outline = "auto";                                      // --outline
   int outline_bits = StreamParams{}.outline_bits;                    // --outline-bits
   int order_gain = StreamParams{}.order_gain;                        // --order-gain
@@ -129,6 +130,7 @@ struct RdArgs {
   uint32_t centroid_threshold = StreamParams{}.centroid_threshold;  // --centroid-threshold
   int centroid_bits = StreamParams{}.centroid_bits;  // --centroid-bits
   std::string placement = "auto";                    // --placement
+  std::string drawn_means = "auto";                  // --drawn-means
   std::string outline = "auto";                      // --outline
   int outline_bits = StreamParams{}.outline_bits;    // --outline-bits
   int order_gain = StreamParams{}.order_gain;        // --order-gain

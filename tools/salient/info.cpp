@@ -64,6 +64,7 @@ std::vector<Field> header_fields(const StreamHeader& h, size_t file_bytes) {
   f.push_back({"placement", placement_name(h.params.placement)});
   f.push_back({"outline", outline_name(h.params.outline)});
   if (h.params.outline != Outline::kKept) f.push_back({"outline_bits", h.params.outline_bits});
+  f.push_back({"drawn_means", drawn_means_name(h.params.drawn_means)});
   f.push_back({"vertex_count", h.vertex_count});
   f.push_back({"triangle_count", h.triangle_count});
   f.push_back({"isolated_count", h.isolated_count});

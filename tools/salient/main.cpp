@@ -119,6 +119,11 @@ int main(int argc, char** argv) {
                      "edge of one face; thin when an eighth of its vertices are on such edges), kept, pushed (pushed out, "
                      "and refined first: FORMAT §6.1.2, §3.1.1), thin (pushed, and only single vertices refined first)")
       ->capture_default_str();
+  encode->add_option("--drawn-means", enc.drawn_means,
+                     "What property values coarse levels draw: auto (the encoder measures both), cell (each cell's "
+                     "means), at-place (moved along their neighbours' gradient to where the vertex is drawn; FORMAT "
+                     "§6.3)")
+      ->capture_default_str();
   encode->add_option("--outline-bits", enc.outline_bits,
                      "With an outline: bits per axis of the coded mean of a cell's outline vertices (0 = none, "
                      "1..8; FORMAT §5.8)")
@@ -266,6 +271,7 @@ int main(int argc, char** argv) {
   rd->add_option("--placement", rda.placement, "As for encode")->capture_default_str();
   rd->add_option("--outline", rda.outline, "As for encode")->capture_default_str();
   rd->add_option("--outline-bits", rda.outline_bits, "As for encode")->capture_default_str();
+  rd->add_option("--drawn-means", rda.drawn_means, "As for encode")->capture_default_str();
   rd->add_option("--centroid-bits", rda.centroid_bits, "Bits per axis of a coded centroid (1..8), as for encode")
       ->capture_default_str();
   rd->add_option("--order-gain", rda.order_gain, "As for encode")->capture_default_str();
