@@ -1,12 +1,14 @@
 // Means drawn at the node's place (docs/FORMAT.md §6.3): on a colour that varies linearly over
 // the surface, a level's colours with `drawn_means` 1 lie nearer the colour at each vertex's
 // drawn position than the cells' means do; the full decode stays the input; the encoder's
-// choice takes them for such a field; and a header with another value is refused.
+// choice takes them for such a field and not for noise; and a header with another value is
+// refused.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <random>
 #include <vector>
 
 #include "codec_checks.h"
@@ -54,6 +56,19 @@ double ramp_error(const Mesh& level, const Ramp& ramp) {
     }
   }
   return e;
+}
+
+// Colours that do not vary smoothly: each vertex's own draw, uniform in 0..255.
+Mesh painted_with_noise(Mesh m, uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_int_distribution<int> byte(0, 255);
+  const char* names[3] = {"red", "green", "blue"};
+  for (int a = 0; a < 3; ++a) {
+    VertexAttribute c{names[a], ScalarType::kUInt8, {}};
+    for (size_t v = 0; v < m.positions.size(); ++v) c.values.push_back(byte(rng));
+    m.attributes.push_back(std::move(c));
+  }
+  return m;
 }
 
 StreamParams with(DrawnMeans drawn) {
@@ -113,14 +128,23 @@ TEST(DrawnMeans, TheFullStreamIsStillTheInput) {
   }
 }
 
-TEST(DrawnMeans, TheEncoderTakesThemForARampAndNotWithoutProperties) {
-  Expected<EncodeResult> ramp = encode(painted_with_ramp(testing::sphere_mesh(4)), with(DrawnMeans::kAuto));
-  Expected<EncodeResult> bare = encode(testing::sphere_mesh(4), with(DrawnMeans::kAuto));
-  ASSERT_TRUE(ramp && bare);
-  Expected<DecodeResult> a = decode(ramp->bytes), b = decode(bare->bytes);
-  ASSERT_TRUE(a && b);
-  EXPECT_EQ(a->header.params.drawn_means, DrawnMeans::kAtPlace);
-  EXPECT_EQ(b->header.params.drawn_means, DrawnMeans::kCell);
+DrawnMeans chosen_for(const Mesh& m) {
+  Expected<EncodeResult> enc = encode(m, with(DrawnMeans::kAuto));
+  EXPECT_TRUE(enc);
+  if (!enc) return DrawnMeans::kAuto;
+  Expected<DecodeResult> dec = decode(enc->bytes);
+  EXPECT_TRUE(dec);
+  return dec ? dec->header.params.drawn_means : DrawnMeans::kAuto;
+}
+
+TEST(DrawnMeans, TheEncoderTakesThemForARampOnly) {
+  EXPECT_EQ(chosen_for(painted_with_ramp(testing::sphere_mesh(4))), DrawnMeans::kAtPlace);
+  EXPECT_EQ(chosen_for(painted_with_ramp(testing::grid_mesh(40, 40, 0.3))), DrawnMeans::kAtPlace);
+  EXPECT_EQ(chosen_for(testing::sphere_mesh(4)), DrawnMeans::kCell);  // nothing to move
+  for (uint32_t seed : {1u, 2u, 3u}) {
+    EXPECT_EQ(chosen_for(painted_with_noise(testing::sphere_mesh(4), seed)), DrawnMeans::kCell) << seed;
+    EXPECT_EQ(chosen_for(painted_with_noise(testing::grid_mesh(40, 40, 0.3), seed)), DrawnMeans::kCell) << seed;
+  }
 }
 
 TEST(DrawnMeans, AnotherValueInTheHeaderIsRefused) {

@@ -6,7 +6,7 @@
 // vertices are, so it draws two of its levels both ways and keeps the nearer: one header byte.
 // Means moved to the drawn place are nearer the input's values on smooth fields (swirl, the
 // airplane's colormap, the heat field) and farther on noisy or sharp ones (frag_115's scan,
-// monkey2's painted regions): the same two levels tell which, one more byte.
+// monkey2's painted regions, color.ply's strip): the same two levels tell which, one more byte.
 #include <algorithm>
 #include <array>
 #include <cstdint>
@@ -56,23 +56,9 @@ void KdEncoder::measure_placement() {
   }
 }
 
-void KdEncoder::measure_drawn_means(const std::vector<int64_t>& placed, std::array<double, 2>& error) const {
+void KdEncoder::measure_drawn_means(const std::vector<int64_t>& placed, std::array<double, 4>& error) const {
   const size_t nodes = cx_.node_count(), comps = stride_;
   if (comps == 0) return;
-  // What the level should show at a node's drawn place: the values of the node's vertex nearest
-  // to it (a vertex of the isolated tree before its root has no node yet).
-  std::vector<double> nearest(nodes, -1);
-  std::vector<uint32_t> at(nodes, 0);
-  for (size_t v = 0; v < qpos_.size(); ++v) {
-    const uint32_t c = vnode_[v].value;
-    if (c >= nodes) continue;
-    double d = 0;
-    for (int a = 0; a < 3; ++a) {
-      const double x = static_cast<double>((2 * int64_t{qpos_[v][a]} + 1) * kPlacementScale - placed[3 * c + a]);
-      d += x * x;
-    }
-    if (nearest[c] < 0 || d < nearest[c]) nearest[c] = d, at[c] = static_cast<uint32_t>(v);
-  }
   std::vector<double> cell(nodes * comps);
   for (size_t c = 0; c < nodes; ++c) {
     const auto id = NodeId(static_cast<uint32_t>(c));
@@ -81,12 +67,66 @@ void KdEncoder::measure_drawn_means(const std::vector<int64_t>& placed, std::arr
   }
   std::vector<double> moved(cell);
   draw_means_at_place(cx_, placed, comps, moved);
+  // A vertex's offset from its node's drawn place (a vertex of the isolated tree before its root
+  // has no node yet).
+  const auto offset = [&](size_t v, uint32_t c) {
+    std::array<double, 3> d;
+    for (int a = 0; a < 3; ++a)
+      d[a] = static_cast<double>((2 * int64_t{qpos_[v][a]} + 1) * kPlacementScale - placed[3 * c + a]);
+    return d;
+  };
+  // At the nodes: the values of each node's vertex nearest its drawn place.
+  std::vector<double> nearest(nodes, -1);
+  std::vector<uint32_t> at(nodes, 0);
+  for (size_t v = 0; v < qpos_.size(); ++v) {
+    const uint32_t c = vnode_[v].value;
+    if (c >= nodes) continue;
+    const auto d = offset(v, c);
+    const double dd = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+    if (nearest[c] < 0 || dd < nearest[c]) nearest[c] = dd, at[c] = static_cast<uint32_t>(v);
+  }
   for (size_t c = 0; c < nodes; ++c) {
     if (nearest[c] < 0) continue;
     for (size_t j = 0; j < comps; ++j) {
       const double truth = pq_[size_t{at[c]} * comps + j];
       error[0] += (cell[c * comps + j] - truth) * (cell[c * comps + j] - truth);
       error[1] += (moved[c * comps + j] - truth) * (moved[c * comps + j] - truth);
+    }
+  }
+  // Over the vertices: the level as it is drawn, to first order around each node (its value plus
+  // the gradient of the drawn values over its neighbours' drawn places), at each of its vertices.
+  // On a strip of few nodes (color.ply at 2–6 bpv) a value right at the node can be wrong over
+  // the patch it is drawn across.
+  const auto place = [&](NodeId x) {
+    std::array<double, 3> p;
+    for (int a = 0; a < 3; ++a) p[a] = static_cast<double>(placed[3 * x.value + a]);
+    return p;
+  };
+  const std::vector<double>* drawn[2] = {&cell, &moved};
+  std::vector<double> gradient(nodes * comps * 3);
+  NeighbourFit fit;
+  for (int kind = 0; kind < 2; ++kind) {
+    const std::vector<double>& value = *drawn[kind];
+    std::fill(gradient.begin(), gradient.end(), 0.0);
+    for (size_t c = 0; c < nodes; ++c) {
+      const auto id = NodeId(static_cast<uint32_t>(c));
+      if (!fit.fit(cx_, id, place)) continue;
+      const auto& nbrs = cx_.node(id).nbrs;
+      for (size_t j = 0; j < comps; ++j) {
+        const auto dev = [&](size_t k) { return value[nbrs[k].value * comps + j] - value[c * comps + j]; };
+        const std::array<double, 3> g = fit.gradient(dev);
+        std::copy(g.begin(), g.end(), gradient.begin() + static_cast<long>((c * comps + j) * 3));
+      }
+    }
+    for (size_t v = 0; v < qpos_.size(); ++v) {
+      const uint32_t c = vnode_[v].value;
+      if (c >= nodes) continue;
+      const auto d = offset(v, c);
+      for (size_t j = 0; j < comps; ++j) {
+        const double* g = &gradient[(c * comps + j) * 3];
+        const double e = value[c * comps + j] + g[0] * d[0] + g[1] * d[1] + g[2] * d[2] - pq_[v * comps + j];
+        error[2 + kind] += e * e;
+      }
     }
   }
 }
@@ -96,8 +136,11 @@ void KdEncoder::choose_placement() {
     header_.params.placement =
         placement_error_[1] < placement_error_[0] ? Placement::kThinPlate : Placement::kTaubin;
   if (header_.params.drawn_means == DrawnMeans::kAuto) {
+    // Moved only when nearer both at the nodes and over their vertices: each view alone chose
+    // wrongly on one of the shared meshes (docs/RESULTS.md §4).
     const auto& error = means_error_[header_.params.placement == Placement::kThinPlate ? 1 : 0];
-    header_.params.drawn_means = error[1] < error[0] ? DrawnMeans::kAtPlace : DrawnMeans::kCell;
+    header_.params.drawn_means =
+        error[1] < error[0] && error[3] < error[2] ? DrawnMeans::kAtPlace : DrawnMeans::kCell;
   }
 }
 
