@@ -71,8 +71,8 @@ class KdEncoder {
   /// the header.
   void choose_placement();
   /// For measure_placement: adds to `error` the errors of the level drawn at `placed` with either
-  /// kind of drawn means, at the nodes and over their vertices (placement_choice.cpp).
-  void measure_drawn_means(const std::vector<int64_t>& placed, std::array<double, 4>& error) const;
+  /// kind of drawn means, over the nodes' vertices (placement_choice.cpp).
+  void measure_drawn_means(const std::vector<int64_t>& placed, std::array<double, 2>& error) const;
   /// The node count of the first level measure_placement draws, for n vertices.
   static uint64_t first_placement_level(uint64_t n);
   /// Marks the input vertices that lie on an edge of one face alone, the outline, in on_outline_
@@ -106,8 +106,7 @@ class KdEncoder {
   ConnectivityScratch scratch_;
   std::vector<std::pair<uint64_t, uint32_t>> tri_keys_;  // sorted (x, y) -> index in the parent's tris
   std::array<double, 2> placement_error_{};           // Taubin, thin-plate (measure_placement)
-  // Per placement: cell and moved means at the nodes, then over their vertices.
-  std::array<std::array<double, 4>, 2> means_error_{};
+  std::array<std::array<double, 2>, 2> means_error_{};  // per placement: cell, moved means
   uint64_t next_placement_check_ = UINT64_MAX;        // node count of the next measure
 };
 

@@ -9,6 +9,7 @@
 // monkey2's painted regions, color.ply's strip): the same two levels tell which, one more byte.
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -56,7 +57,7 @@ void KdEncoder::measure_placement() {
   }
 }
 
-void KdEncoder::measure_drawn_means(const std::vector<int64_t>& placed, std::array<double, 4>& error) const {
+void KdEncoder::measure_drawn_means(const std::vector<int64_t>& placed, std::array<double, 2>& error) const {
   const size_t nodes = cx_.node_count(), comps = stride_;
   if (comps == 0) return;
   std::vector<double> cell(nodes * comps);
@@ -75,28 +76,12 @@ void KdEncoder::measure_drawn_means(const std::vector<int64_t>& placed, std::arr
       d[a] = static_cast<double>((2 * int64_t{qpos_[v][a]} + 1) * kPlacementScale - placed[3 * c + a]);
     return d;
   };
-  // At the nodes: the values of each node's vertex nearest its drawn place.
-  std::vector<double> nearest(nodes, -1);
-  std::vector<uint32_t> at(nodes, 0);
-  for (size_t v = 0; v < qpos_.size(); ++v) {
-    const uint32_t c = vnode_[v].value;
-    if (c >= nodes) continue;
-    const auto d = offset(v, c);
-    const double dd = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-    if (nearest[c] < 0 || dd < nearest[c]) nearest[c] = dd, at[c] = static_cast<uint32_t>(v);
-  }
-  for (size_t c = 0; c < nodes; ++c) {
-    if (nearest[c] < 0) continue;
-    for (size_t j = 0; j < comps; ++j) {
-      const double truth = pq_[size_t{at[c]} * comps + j];
-      error[0] += (cell[c * comps + j] - truth) * (cell[c * comps + j] - truth);
-      error[1] += (moved[c * comps + j] - truth) * (moved[c * comps + j] - truth);
-    }
-  }
-  // Over the vertices: the level as it is drawn, to first order around each node (its value plus
-  // the gradient of the drawn values over its neighbours' drawn places), at each of its vertices.
-  // On a strip of few nodes (color.ply at 2–6 bpv) a value right at the node can be wrong over
-  // the patch it is drawn across.
+  // The level as it is drawn, to first order around each node (its value plus the gradient of the
+  // drawn values over its neighbours' drawn places), at each of its vertices, against the vertex's
+  // own values: absolute differences, as ΔE and the field error are means of. Squared, the few
+  // large errors at a colour border outweighed swirl's whole gradient; at the node alone (its
+  // vertex nearest its place), a value right at the node can be wrong over the patch it is drawn
+  // across (color.ply's strip of 26–142 nodes at 2–6 bpv): docs/RESULTS.md §4.
   const auto place = [&](NodeId x) {
     std::array<double, 3> p;
     for (int a = 0; a < 3; ++a) p[a] = static_cast<double>(placed[3 * x.value + a]);
@@ -125,22 +110,28 @@ void KdEncoder::measure_drawn_means(const std::vector<int64_t>& placed, std::arr
       for (size_t j = 0; j < comps; ++j) {
         const double* g = &gradient[(c * comps + j) * 3];
         const double e = value[c * comps + j] + g[0] * d[0] + g[1] * d[1] + g[2] * d[2] - pq_[v * comps + j];
-        error[2 + kind] += e * e;
+        error[kind] += std::abs(e);
       }
     }
   }
 }
+
+namespace {
+// The moved means are kept when their error is below kMovedMarginNum / kMovedMarginDen of the
+// cells' means'.
+constexpr double kMovedMarginNum = 49, kMovedMarginDen = 50;
+}  // namespace
 
 void KdEncoder::choose_placement() {
   if (header_.params.placement == Placement::kAuto)
     header_.params.placement =
         placement_error_[1] < placement_error_[0] ? Placement::kThinPlate : Placement::kTaubin;
   if (header_.params.drawn_means == DrawnMeans::kAuto) {
-    // Moved only when nearer both at the nodes and over their vertices: each view alone chose
-    // wrongly on one of the shared meshes (docs/RESULTS.md §4).
+    // Moved only when nearer by a margin: monkey2's painted regions measure within 1% either way,
+    // and lose ΔE with the moved means (docs/RESULTS.md §4).
     const auto& error = means_error_[header_.params.placement == Placement::kThinPlate ? 1 : 0];
     header_.params.drawn_means =
-        error[1] < error[0] && error[3] < error[2] ? DrawnMeans::kAtPlace : DrawnMeans::kCell;
+        error[1] * kMovedMarginDen < error[0] * kMovedMarginNum ? DrawnMeans::kAtPlace : DrawnMeans::kCell;
   }
 }
 
