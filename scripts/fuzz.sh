@@ -44,6 +44,8 @@ printf 'COFF\n6 2 0\n0 0 0 9 9 9\n1 0 0 9 9 9\n9 9 9 255 0 0\n0 1 0 9 9 9\n8 8 8
 # An open sheet, whose stream carries outline points (docs/FORMAT.md §5.8).
 bash tests/data/make_sheet.sh >"$SEEDS/sheet.off"
 "$SALIENT" encode "$SEEDS/sheet.off" -o "$SEEDS/decode/sheet.middle.spm" --qp 8 -q
+# Means drawn at the node's place (docs/FORMAT.md §6.3), which the painted sample's streams do not take.
+"$SALIENT" encode "$SEEDS/painted.ply" -o "$SEEDS/decode/painted.at-place.spm" --drawn-means at-place -q
 for kind in painted scalar sphere; do
   for f in "$SEEDS/$kind.ply" "$SEEDS/$kind.ascii.ply"; do
     { printf '\000'; cat "$f"; } >"$SEEDS/read/$(basename "$f")"

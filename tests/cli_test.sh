@@ -201,6 +201,22 @@ run bad_gain encode "$WORK/painted.ply" -o "$WORK/out/bad_gain.spm" --split data
 expect "--order-gain 0 is an invalid argument, exit 2 (got $rc)" test "$rc" -eq 2
 expect "--order-gain 0: no output file" out_is_empty
 
+# ---- --drawn-means reaches the header and changes the colours of a prefix, not its positions
+run encode_at_place encode "$WORK/painted.ply" -o "$WORK/at_place.spm" --drawn-means at-place
+expect "encode --drawn-means at-place exits 0 (got $rc)" test "$rc" -eq 0
+run encode_cell encode "$WORK/painted.ply" -o "$WORK/cell.spm" --drawn-means cell
+run info_at_place info "$WORK/at_place.spm"
+expect "info shows drawn_means at-place" grep -Eq '^drawn_means +at-place$' "$WORK/info_at_place.out"
+run decode_at_place decode "$WORK/at_place.spm" -o "$WORK/at_place.obj" --bytes 3000
+run decode_cell decode "$WORK/cell.spm" -o "$WORK/cell.obj" --bytes 3000
+expect "an at-place prefix has the cell prefix's positions" \
+  cmp -s <(awk '$1 == "v" {print $2, $3, $4}' "$WORK/at_place.obj") <(awk '$1 == "v" {print $2, $3, $4}' "$WORK/cell.obj")
+expect "an at-place prefix has other colours" \
+  test "$(awk '$1 == "v" {print $5, $6, $7}' "$WORK/at_place.obj" | md5sum)" != "$(awk '$1 == "v" {print $5, $6, $7}' "$WORK/cell.obj" | md5sum)"
+run bad_drawn encode "$WORK/painted.ply" -o "$WORK/out/bad_drawn.spm" --drawn-means nearest
+expect "--drawn-means nearest is an invalid argument, exit 2 (got $rc)" test "$rc" -eq 2
+expect "--drawn-means nearest: no output file" out_is_empty
+
 # ---- convert --drop-unreferenced: only the vertices no face uses go
 printf 'OFF\n5 1 0\n0 0 0\n1 0 0\n9 9 9\n0 1 0\n8 8 8\n3 0 1 3\n' >"$WORK/loose.off"
 run convert_keep convert "$WORK/loose.off" -o "$WORK/loose_kept.ply"
