@@ -47,8 +47,8 @@ const char* outline_name(Outline outline);
 
 /// What property values a level draws at its nodes (docs/FORMAT.md §6.3): each cell's means
 /// (kCell), or those moved along the neighbourhood's gradient to where the node is drawn
-/// (kAtPlace). kAuto is the encoder's choice (the one nearer its vertices' values at the drawn
-/// places, on two of its own levels), never in a stream.
+/// (kAtPlace). kAuto is the encoder's choice (the one whose levels, to first order, lie nearer
+/// the input's values on two of its own levels), never in a stream.
 enum class DrawnMeans : uint8_t { kCell = 0, kAtPlace = 1, kAuto = 255 };
 Expected<DrawnMeans> parse_drawn_means(const std::string& name);
 const char* drawn_means_name(DrawnMeans drawn);

@@ -65,7 +65,7 @@ class KdEncoder {
   void derive_truth(NodeId c, NodeId c2, uint32_t begin, uint32_t end);
   /// Placement::kAuto or DrawnMeans::kAuto (placement_choice.cpp): draws the current level both
   /// ways (§6.1) and adds, for each, the squared distances of its nodes from their vertices'
-  /// centroids, and with each the squared errors of both kinds of drawn means (§6.3).
+  /// centroids, and with each the errors of both kinds of drawn means (§6.3).
   void measure_placement();
   /// Once the walk has ended, puts the placement and the drawn means that measured nearer into
   /// the header.
