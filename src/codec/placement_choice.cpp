@@ -88,31 +88,32 @@ void KdEncoder::measure_drawn_means(const std::vector<int64_t>& placed, std::arr
     return p;
   };
   const std::vector<double>* drawn[2] = {&cell, &moved};
-  std::vector<double> gradient(nodes * comps * 3);
+  std::vector<double> gradient[2];  // per kind, node and component: 3 coordinates
+  for (auto& g : gradient) g.assign(nodes * comps * 3, 0.0);
   NeighbourFit fit;
-  for (int kind = 0; kind < 2; ++kind) {
-    const std::vector<double>& value = *drawn[kind];
-    std::fill(gradient.begin(), gradient.end(), 0.0);
-    for (size_t c = 0; c < nodes; ++c) {
-      const auto id = NodeId(static_cast<uint32_t>(c));
-      if (!fit.fit(cx_, id, place)) continue;
-      const auto& nbrs = cx_.node(id).nbrs;
+  for (size_t c = 0; c < nodes; ++c) {
+    const auto id = NodeId(static_cast<uint32_t>(c));
+    if (!fit.fit(cx_, id, place)) continue;
+    const auto& nbrs = cx_.node(id).nbrs;
+    for (int kind = 0; kind < 2; ++kind) {
+      const std::vector<double>& value = *drawn[kind];
       for (size_t j = 0; j < comps; ++j) {
         const auto dev = [&](size_t k) { return value[nbrs[k].value * comps + j] - value[c * comps + j]; };
         const std::array<double, 3> g = fit.gradient(dev);
-        std::copy(g.begin(), g.end(), gradient.begin() + static_cast<long>((c * comps + j) * 3));
+        std::copy(g.begin(), g.end(), gradient[kind].begin() + static_cast<long>((c * comps + j) * 3));
       }
     }
-    for (size_t v = 0; v < qpos_.size(); ++v) {
-      const uint32_t c = vnode_[v].value;
-      if (c >= nodes) continue;
-      const auto d = offset(v, c);
+  }
+  for (size_t v = 0; v < qpos_.size(); ++v) {
+    const uint32_t c = vnode_[v].value;
+    if (c >= nodes) continue;
+    const auto d = offset(v, c);
+    for (int kind = 0; kind < 2; ++kind)
       for (size_t j = 0; j < comps; ++j) {
-        const double* g = &gradient[(c * comps + j) * 3];
-        const double e = value[c * comps + j] + g[0] * d[0] + g[1] * d[1] + g[2] * d[2] - pq_[v * comps + j];
+        const double* g = &gradient[kind][(c * comps + j) * 3];
+        const double e = (*drawn[kind])[c * comps + j] + g[0] * d[0] + g[1] * d[1] + g[2] * d[2] - pq_[v * comps + j];
         error[kind] += std::abs(e);
       }
-    }
   }
 }
 
