@@ -17,6 +17,7 @@ add_library(salient_decoder
   codec/isolated_tree.cpp
   codec/drawn_means.cpp
   codec/lod_mesh.cpp
+  codec/node_layout.cpp
   codec/placement.cpp
   properties/property_types.cpp
   properties/color.cpp

@@ -84,6 +84,40 @@ TEST(Placement, ThirtyTwoBitCoordinatesDrawTheSameLevelAsSixtyFourBitOnes) {
   EXPECT_GT(*std::max_element(narrow.begin(), narrow.end()), int64_t{1} << 30);
 }
 
+// Large levels are placed with the nodes in the Morton order of their cells (node_layout.h), small
+// ones in their own numbering; each pass is a Jacobi step in integers, so the two must draw the
+// same level, in every mode: the thin plate, the outline's push and points, coded centroids.
+TEST(Placement, TheSpatialOrderOfTheNodesDrawsTheSameLevel) {
+  for (const bool centroids : {true, false}) {
+    StreamParams params = testing::bits_params(10);
+    if (!centroids) params.centroid_threshold = 0;
+    params.outline = Outline::kPushed;  // the height field's border is an open outline
+    Level level(height_field(48), params);
+    const complex::Complex& cx = level.kd.complex();
+    const codec::NodeLayout spatial = codec::node_layout(cx, 10, codec::NodeOrder::kSpatial);
+    std::vector<uint32_t> sorted = spatial.node;
+    std::sort(sorted.begin(), sorted.end());
+    for (uint32_t i = 0; i < sorted.size(); ++i) ASSERT_EQ(sorted[i], i) << "not a permutation";
+    size_t moved = 0;
+    for (uint32_t j = 0; j < spatial.node.size(); ++j) {
+      EXPECT_EQ(spatial.slot[spatial.node[j]], j);
+      moved += spatial.node[j] != j;
+    }
+    EXPECT_GT(moved, cx.node_count() / 2);
+    for (const Placement mode : {Placement::kTaubin, Placement::kThinPlate})
+      for (const Outline outline : {Outline::kKept, Outline::kPushed}) {
+        std::vector<int64_t> taubin_numbered, taubin_spatial;
+        const auto numbered =
+            codec::place_nodes(cx, mode, outline, 10, &taubin_numbered, codec::NodeOrder::kAsNumbered);
+        ASSERT_EQ(numbered.size(), 3 * cx.node_count());
+        EXPECT_EQ(numbered, codec::place_nodes(cx, mode, outline, 10, &taubin_spatial, codec::NodeOrder::kSpatial))
+            << "centroids " << centroids << ", mode " << static_cast<int>(mode) << ", outline "
+            << static_cast<int>(outline);
+        EXPECT_EQ(taubin_numbered, taubin_spatial);
+      }
+  }
+}
+
 TEST(Placement, BringsACoarseLevelCloserToTheSurfaceThanTheCellCentres) {
   Level level(height_field(48));
   const complex::Complex& cx = level.kd.complex();

@@ -12,6 +12,8 @@
 #include <cmath>
 #include <cstdlib>
 
+#include "codec/node_layout.h"
+
 #if SALIENT_PARALLEL_PLACEMENT
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -63,10 +65,11 @@ int64_t floor_div(int64_t a, int64_t b) {  // b > 0
   return q - ((a % b) != 0 && a < 0);
 }
 
-/// The neighbours whose positions pull node `i`: along a boundary (edges of a single triangle)
-/// only the boundary neighbours, so that an open border keeps its curve instead of being drawn
-/// into the surface; elsewhere every neighbour.
-void smoothing_neighbours(const Complex& cx, NodeId i, std::vector<uint32_t>& counts, std::vector<uint32_t>& out) {
+/// The neighbours whose positions pull node `i`, by slot: along a boundary (edges of a single
+/// triangle) only the boundary neighbours, so that an open border keeps its curve instead of
+/// being drawn into the surface; elsewhere every neighbour.
+void smoothing_neighbours(const Complex& cx, const NodeLayout& layout, NodeId i, std::vector<uint32_t>& counts,
+                          std::vector<uint32_t>& out) {
   const auto& nbrs = cx.node(i).nbrs;
   counts.assign(nbrs.size(), 0);
   for (TriId t : cx.node(i).tris)
@@ -76,29 +79,30 @@ void smoothing_neighbours(const Complex& cx, NodeId i, std::vector<uint32_t>& co
   size_t border = 0;
   for (uint32_t c : counts) border += c == 1;
   for (size_t k = 0; k < nbrs.size(); ++k)
-    if (border < 2 || counts[k] == 1) out.push_back(nbrs[k].value);
+    if (border < 2 || counts[k] == 1) out.push_back(layout.slot[nbrs[k].value]);
 }
 
-/// Nodes with their smoothing neighbours: node `nodes[k]` is pulled by `pull[first[k]]` to
-/// `pull[first[k + 1] − 1]`.
+/// Nodes with their smoothing neighbours: node `nodes[k]`, at slot `at[k]`, is pulled by the
+/// slots `pull[first[k]]` to `pull[first[k + 1] − 1]`.
 struct SmoothingLists {
-  std::vector<uint32_t> nodes, first{0}, pull;
+  std::vector<uint32_t> nodes, at, first{0}, pull;
 };
 
-/// The nodes that move (not a unit cell, 1 to kMaxDegree neighbours), with their smoothing
-/// neighbours; `coarse` tells whether any node is not a single grid point.
-SmoothingLists movable_nodes(const Complex& cx, bool& coarse) {
+/// The nodes that move (not a unit cell, 1 to kMaxDegree neighbours), in slot order, with their
+/// smoothing neighbours; `coarse` tells whether any node is not a single grid point.
+SmoothingLists movable_nodes(const Complex& cx, const NodeLayout& layout, bool& coarse) {
   SmoothingLists m;
   std::vector<uint32_t> counts;
   coarse = false;
-  for (size_t i = 0; i < cx.node_count(); ++i) {
-    const auto id = NodeId(static_cast<uint32_t>(i));
+  for (uint32_t j = 0; j < layout.node.size(); ++j) {
+    const auto id = NodeId(layout.node[j]);
     const Node& node = cx.node(id);
-    if (cx.cells()[i].box.is_unit()) continue;
+    if (cx.cells()[id.value].box.is_unit()) continue;
     coarse = true;
     if (node.nbrs.empty() || node.nbrs.size() > kMaxDegree) continue;
     m.nodes.push_back(id.value);
-    smoothing_neighbours(cx, id, counts, m.pull);
+    m.at.push_back(j);
+    smoothing_neighbours(cx, layout, id, counts, m.pull);
     m.first.push_back(static_cast<uint32_t>(m.pull.size()));
   }
   return m;
@@ -119,29 +123,31 @@ struct BendLists {
   SmoothingLists reads;
 };
 
-BendLists bend_lists(const Complex& cx, const SmoothingLists& movable) {
+BendLists bend_lists(const Complex& cx, const NodeLayout& layout, const SmoothingLists& movable) {
   const size_t n = cx.node_count(), m = movable.nodes.size();
   BendLists b;
   for (uint32_t k = 0; k < m; ++k)
     if (is_inner(cx, movable, k)) b.inner.push_back(k);
-  std::vector<uint8_t> read(n, 0);
+  std::vector<uint8_t> read(n, 0);  // by slot
   for (uint32_t k : b.inner) {
-    read[movable.nodes[k]] = 1;
+    read[movable.at[k]] = 1;
     for (uint32_t j = movable.first[k]; j < movable.first[k + 1]; ++j) read[movable.pull[j]] = 1;
   }
   // A movable node's smoothing neighbours are already listed; only the others are found again
   // (smoothing_neighbours took 5% of a prefix's decode when every read node was).
-  std::vector<uint32_t> slot(n, ~uint32_t{0});
-  for (uint32_t k = 0; k < m; ++k) slot[movable.nodes[k]] = k;
+  std::vector<uint32_t> index(n, ~uint32_t{0});  // by slot: the movable node's k
+  for (uint32_t k = 0; k < m; ++k) index[movable.at[k]] = k;
   std::vector<uint32_t> counts;
-  for (uint32_t i = 0; i < n; ++i) {
-    if (!read[i]) continue;
-    b.reads.nodes.push_back(i);
-    if (const uint32_t k = slot[i]; k != ~uint32_t{0})
+  for (uint32_t j = 0; j < n; ++j) {
+    if (!read[j]) continue;
+    const NodeId id(layout.node[j]);
+    b.reads.nodes.push_back(id.value);
+    b.reads.at.push_back(j);
+    if (const uint32_t k = index[j]; k != ~uint32_t{0})
       b.reads.pull.insert(b.reads.pull.end(), movable.pull.begin() + movable.first[k],
                           movable.pull.begin() + movable.first[k + 1]);
-    else if (cx.node(NodeId(i)).nbrs.size() <= kMaxDegree)
-      smoothing_neighbours(cx, NodeId(i), counts, b.reads.pull);
+    else if (cx.node(id).nbrs.size() <= kMaxDegree)
+      smoothing_neighbours(cx, layout, id, counts, b.reads.pull);
     b.reads.first.push_back(static_cast<uint32_t>(b.reads.pull.size()));
   }
   return b;
@@ -173,9 +179,11 @@ constexpr int64_t kThinPlateWindow = 4;  // a node's reach: its range over this,
 int normal_shift(int position_bits) { return std::max(0, position_bits + 9 - kCrossBits); }
 
 /// Each node's normal from its oriented records (kBoth ones count for neither side), from
-/// positions shifted right by `shift`, scaled down to kNormalBits per component; 0 if unknown.
+/// positions `p` by slot shifted right by `shift`, scaled down to kNormalBits per component; 0 if
+/// unknown.
 template <typename Coord>
-std::array<int64_t, 3> node_normal(const Complex& cx, NodeId id, const std::vector<Coord>& p, int shift) {
+std::array<int64_t, 3> node_normal(const Complex& cx, const NodeLayout& layout, NodeId id, const std::vector<Coord>& p,
+                                   int shift) {
   std::array<int64_t, 3> n{};
   const auto& tris = cx.node(id).tris;
   if (tris.size() > kMaxNormalTris) return n;
@@ -183,10 +191,13 @@ std::array<int64_t, 3> node_normal(const Complex& cx, NodeId id, const std::vect
     const Tri& r = cx.tri(t);
     if (r.orient != kSame && r.orient != kFlipped) continue;
     std::array<int64_t, 3> u, v;
+    const Coord* c0 = &p[3 * size_t{layout.slot[r.v[0].value]}];
+    const Coord* c1 = &p[3 * size_t{layout.slot[r.v[1].value]}];
+    const Coord* c2 = &p[3 * size_t{layout.slot[r.v[2].value]}];
     for (int a = 0; a < 3; ++a) {
-      const int64_t o = p[3 * r.v[0].value + a] >> shift;
-      u[a] = (p[3 * r.v[1].value + a] >> shift) - o;
-      v[a] = (p[3 * r.v[2].value + a] >> shift) - o;
+      const int64_t o = c0[a] >> shift;
+      u[a] = (c1[a] >> shift) - o;
+      v[a] = (c2[a] >> shift) - o;
     }
     const int64_t sign = r.orient == kSame ? 1 : -1;
     n[0] += sign * (u[1] * v[2] - u[2] * v[1]);
@@ -199,11 +210,12 @@ std::array<int64_t, 3> node_normal(const Complex& cx, NodeId id, const std::vect
   return n;
 }
 
-/// The thin-plate pass over `p` (§6.1.1), in the movable nodes' bounds; nodes on a boundary
-/// keep their Taubin positions (their curve is not a surface to bend).
+/// The thin-plate pass over `p` (§6.1.1, by slot), in the movable nodes' bounds; nodes on a
+/// boundary keep their Taubin positions (their curve is not a surface to bend).
 template <typename Coord>
-void thin_plate(const Complex& cx, int position_bits, const SmoothingLists& movable, const BendLists& bend,
-                const std::vector<Coord>& lowest, const std::vector<Coord>& highest, std::vector<Coord>& p) {
+void thin_plate(const Complex& cx, const NodeLayout& layout, int position_bits, const SmoothingLists& movable,
+                const BendLists& bend, const std::vector<Coord>& lowest, const std::vector<Coord>& highest,
+                std::vector<Coord>& p) {
   const size_t n = cx.node_count(), m = movable.nodes.size();
   const int steps = thin_plate_steps(m);
   const std::vector<uint32_t>& inner = bend.inner;
@@ -222,7 +234,7 @@ void thin_plate(const Complex& cx, int position_bits, const SmoothingLists& mova
   };
   for (int step = 0; step < steps; ++step) {
     for_each_node(inner.size(), [&](size_t x) {  // Nesterov's extrapolation, (q − q_prev) × step / (step + 3)
-      const uint32_t k = inner[x], i = movable.nodes[k];
+      const uint32_t k = inner[x], i = movable.at[k];
       for (int a = 0; a < 3; ++a) {
         const int64_t q = p[3 * i + a];
         p[3 * i + a] =
@@ -233,16 +245,16 @@ void thin_plate(const Complex& cx, int position_bits, const SmoothingLists& mova
     if (step % kNormalEvery == 0)
       for_each_node(inner.size(), [&](size_t x) {
         const uint32_t k = inner[x];
-        const auto v = node_normal(cx, NodeId(movable.nodes[k]), p, shift);
+        const auto v = node_normal(cx, layout, NodeId(movable.nodes[k]), p, shift);
         for (int a = 0; a < 3; ++a) normal[3 * k + a] = v[a];
       });
     for_each_node(bend.reads.nodes.size(), [&](size_t r) {
-      const uint32_t i = bend.reads.nodes[r];
+      const uint32_t i = bend.reads.at[r];
       const auto l = laplacian(p, i, bend.reads, static_cast<uint32_t>(r));
       for (int a = 0; a < 3; ++a) lap[3 * i + a] = l[a];
     });
     for_each_node(inner.size(), [&](size_t x) {
-      const uint32_t k = inner[x], i = movable.nodes[k];
+      const uint32_t k = inner[x], i = movable.at[k];
       std::array<int64_t, 3> d = laplacian(lap, i, movable, k);
       for (int a = 0; a < 3; ++a) d[a] = -d[a] / 4;
       const Coord* nv = &normal[3 * k];
@@ -300,7 +312,7 @@ void shrink(std::array<int64_t, 3>& v, int bits) {
 
 /// The push of §6.1.2 for the boundary nodes without an outline point (`on_point`, by movable index).
 template <typename Coord>
-void push_boundary(const Complex& cx, int position_bits, const SmoothingLists& lists,
+void push_boundary(const Complex& cx, const NodeLayout& layout, int position_bits, const SmoothingLists& lists,
                    const std::vector<uint8_t>& on_point, std::vector<Coord>& p) {
   const std::vector<Coord> from(p);
   const int sh = std::max(0, position_bits + 10 - kPushBits);  // p < 2^(B + 10)
@@ -313,14 +325,14 @@ void push_boundary(const Complex& cx, int position_bits, const SmoothingLists& l
     return static_cast<int64_t>(isqrt(static_cast<uint64_t>(d[0] * d[0] + d[1] * d[1] + d[2] * d[2])));
   };
   for_each_node(lists.nodes.size(), [&](size_t k) {
-    const uint32_t i = lists.nodes[k];
-    const auto& nbrs = cx.node(NodeId(i)).nbrs;
+    const uint32_t node = lists.nodes[k], i = lists.at[k];
+    const auto& nbrs = cx.node(NodeId(node)).nbrs;
     if (on_point[k]) return;
     if (lists.first[k + 1] - lists.first[k] != 2 || nbrs.size() <= 2) return;  // not on one boundary
     const uint32_t b1 = lists.pull[lists.first[k]], b2 = lists.pull[lists.first[k] + 1];
     std::array<int64_t, 3> out{}, tangent = diff(b2, b1);
     for (NodeId x : nbrs) {
-      const auto d = diff(i, x.value);
+      const auto d = diff(i, layout.slot[x.value]);
       for (int a = 0; a < 3; ++a) out[a] += d[a];
     }
     shrink(out, kDirectionBits);
@@ -331,7 +343,7 @@ void push_boundary(const Complex& cx, int position_bits, const SmoothingLists& l
       for (int a = 0; a < 3; ++a) out[a] = out[a] * tt - tangent[a] * ot;
     shrink(out, kDirectionBits);
     const int64_t norm = length(out);
-    const uint32_t n = cx.cells()[i].count;
+    const uint32_t n = cx.cells()[node].count;
     if (norm == 0 || n < 2) return;
     const int64_t root = static_cast<int64_t>(isqrt(uint64_t{n} << 16));  // 256 √n
     const int64_t spacing = (length(diff(b1, i)) + length(diff(b2, i))) / 2;
@@ -339,7 +351,7 @@ void push_boundary(const Complex& cx, int position_bits, const SmoothingLists& l
     // Within the cell's box, not the centroid's interval (format 12): the outline lies at the
     // patch's edge, outside the slot of its centroid, and a node held in its slot stayed inside
     // (swirl_colorgradient at 2 bpv: SSIM 0.932, 0.944 clamped to the box; docs/RESULTS.md §4).
-    const Box& box = cx.cells()[i].box;
+    const Box& box = cx.cells()[node].box;
     for (int a = 0; a < 3; ++a)
       p[3 * i + a] = std::clamp<int64_t>(int64_t{from[3 * i + a]} + (reach * out[a] / norm) * (int64_t{1} << sh),
                                          (2 * int64_t{box.lo[a]} + 1) * kPlacementScale,
@@ -372,14 +384,14 @@ int64_t rounded_shift(int64_t x, int bits) { return (x + (int64_t{1} << (bits - 
 /// nodes of fewer than kDampedCount vertices, nodes on a boundary and where the normal is
 /// unknown (their steps stay whole).
 template <typename Coord>
-void unit_normals(const Complex& cx, int position_bits, const SmoothingLists& lists, const std::vector<Coord>& p,
-                  std::vector<int16_t>& unit) {
+void unit_normals(const Complex& cx, const NodeLayout& layout, int position_bits, const SmoothingLists& lists,
+                  const std::vector<Coord>& p, std::vector<int16_t>& unit) {
   const int shift = normal_shift(position_bits);
   for_each_node(lists.nodes.size(), [&](size_t k) {
     const NodeId id(lists.nodes[k]);
     std::array<int64_t, 3> n{};
     if (cx.cells()[id.value].count >= kDampedCount && is_inner(cx, lists, static_cast<uint32_t>(k)))
-      n = node_normal(cx, id, p, shift);
+      n = node_normal(cx, layout, id, p, shift);
     const auto length = static_cast<int64_t>(isqrt(static_cast<uint64_t>(n[0] * n[0] + n[1] * n[1] + n[2] * n[2])));
     for (int a = 0; a < 3; ++a)
       unit[3 * k + a] = static_cast<int16_t>(length == 0 ? 0 : n[a] * (int64_t{1} << kUnitBits) / length);
@@ -399,23 +411,26 @@ void damp_tangent(const int16_t* u, std::array<int64_t, 3>& step) {
 /// place_nodes() with the positions, bounds and Laplacians kept as `Coord`; every sum, product
 /// and step is computed in int64_t, so the result does not depend on it.
 template <typename Coord>
-std::vector<int64_t> place(const Complex& cx, Placement mode, Outline outline, int position_bits,
-                           const SmoothingLists& lists, std::vector<int64_t>* taubin) {
+std::vector<int64_t> place(const Complex& cx, const NodeLayout& layout, Placement mode, Outline outline,
+                           int position_bits, const SmoothingLists& lists, std::vector<int64_t>* taubin) {
   const size_t n = cx.node_count();
   const std::vector<uint32_t>& movable = lists.nodes;
+  const std::vector<uint32_t>& at = lists.at;
   const std::vector<uint32_t>& first = lists.first;
   const std::vector<uint32_t>& pull = lists.pull;
   const bool centroids = cx.has_centroids();
   // Where each movable node may go: its centroid's interval, or the grid points of its cell
   // (grid point g is at 2g + 1 in 2x units: a cell [lo, hi) holds 2 lo + 1 .. 2 hi − 1).
+  // Positions by slot (node_layout.h).
   std::vector<Coord> p(3 * n), lowest(3 * movable.size()), highest(3 * movable.size());
   for (size_t i = 0; i < n; ++i) {
+    Coord* q = &p[3 * size_t{layout.slot[i]}];
     if (!centroids) {
-      for (int a = 0; a < 3; ++a) p[3 * i + a] = cx.cells()[i].box.center2(a) * kPlacementScale;
+      for (int a = 0; a < 3; ++a) q[a] = cx.cells()[i].box.center2(a) * kPlacementScale;
       continue;
     }
     const CentroidBox b = cx.centroid(NodeId(static_cast<uint32_t>(i)));
-    for (int a = 0; a < 3; ++a) p[3 * i + a] = b.lo[a] + (b.hi[a] - b.lo[a]) / 2;
+    for (int a = 0; a < 3; ++a) q[a] = b.lo[a] + (b.hi[a] - b.lo[a]) / 2;
   }
   for (size_t k = 0; k < movable.size(); ++k) {
     const uint32_t i = movable[k];
@@ -439,7 +454,7 @@ std::vector<int64_t> place(const Complex& cx, Placement mode, Outline outline, i
       for (int a = 0; a < 3; ++a) {
         lowest[3 * k + a] = b->lo[a];
         highest[3 * k + a] = b->hi[a];
-        p[3 * i + a] = b->lo[a] + (b->hi[a] - b->lo[a]) / 2;
+        p[3 * at[k] + a] = b->lo[a] + (b->hi[a] - b->lo[a]) / 2;
       }
     }
 
@@ -447,13 +462,13 @@ std::vector<int64_t> place(const Complex& cx, Placement mode, Outline outline, i
   std::vector<int16_t> unit(3 * movable.size());
   const int rounds = taubin_rounds(movable.size());
   for (int round = 0; round < rounds; ++round) {
-    if (round % kNormalEvery == 0) unit_normals(cx, position_bits, lists, p, unit);
+    if (round % kNormalEvery == 0) unit_normals(cx, layout, position_bits, lists, p, unit);
     for (const auto& fraction : kSteps) {
       // Plain copies: clang before 16 cannot capture a structured binding in a lambda.
       const int64_t num = fraction[0], den = fraction[1];
       // Jacobi steps: every node moves from the positions of the step before.
       for_each_node(movable.size(), [&](size_t k) {
-        const uint32_t i = movable[k];
+        const uint32_t i = at[k];
         std::array<int64_t, 3> sum{};
         for (uint32_t m = first[k]; m < first[k + 1]; ++m)
           for (int a = 0; a < 3; ++a) sum[a] += p[3 * pull[m] + a];
@@ -465,12 +480,18 @@ std::vector<int64_t> place(const Complex& cx, Placement mode, Outline outline, i
           next[3 * k + a] = std::clamp<int64_t>(p[3 * i + a] + step[a], lowest[3 * k + a], highest[3 * k + a]);
       });
       for_each_node(movable.size(), [&](size_t k) {
-        for (int a = 0; a < 3; ++a) p[3 * movable[k] + a] = next[3 * k + a];
+        for (int a = 0; a < 3; ++a) p[3 * at[k] + a] = next[3 * k + a];
       });
     }
   }
-  if (outline != Outline::kKept) push_boundary(cx, position_bits, lists, on_point, p);
-  if (taubin) taubin->assign(p.begin(), p.end());
+  // Back to the nodes' own numbering.
+  auto by_node = [&](std::vector<int64_t>& out) {
+    out.resize(3 * n);
+    for (size_t i = 0; i < n; ++i)
+      for (int a = 0; a < 3; ++a) out[3 * i + a] = p[3 * size_t{layout.slot[i]} + a];
+  };
+  if (outline != Outline::kKept) push_boundary(cx, layout, position_bits, lists, on_point, p);
+  if (taubin) by_node(*taubin);
   if (mode == Placement::kThinPlate && !movable.empty()) {
     // The bending may move a node a quarter of its range either way from where Taubin's steps
     // left it: unbounded, it pushed a few coarse nodes of frag_115 to their cells' corners
@@ -478,13 +499,15 @@ std::vector<int64_t> place(const Complex& cx, Placement mode, Outline outline, i
     for (size_t k = 0; k < movable.size(); ++k)
       for (int a = 0; a < 3; ++a) {
         const int64_t reach = (highest[3 * k + a] - lowest[3 * k + a]) / kThinPlateWindow;
-        const int64_t from = p[3 * movable[k] + a];
+        const int64_t from = p[3 * at[k] + a];
         lowest[3 * k + a] = std::max<int64_t>(lowest[3 * k + a], from - reach);
         highest[3 * k + a] = std::min<int64_t>(highest[3 * k + a], from + reach);
       }
-    thin_plate(cx, position_bits, lists, bend_lists(cx, lists), lowest, highest, p);
+    thin_plate(cx, layout, position_bits, lists, bend_lists(cx, layout, lists), lowest, highest, p);
   }
-  return std::vector<int64_t>(p.begin(), p.end());
+  std::vector<int64_t> placed;
+  by_node(placed);
+  return placed;
 }
 
 // Coordinates in these units are below 2^(B + 9) (§6.1), and so are the Laplacians and bounds:
@@ -496,14 +519,16 @@ constexpr int kInt32PositionBits = 22;
 }  // namespace
 
 std::vector<int64_t> place_nodes(const Complex& cx, Placement mode, Outline outline, int position_bits,
-                                 std::vector<int64_t>* taubin) {
+                                 std::vector<int64_t>* taubin, NodeOrder order) {
   bool coarse = false;
-  const SmoothingLists movable = movable_nodes(cx, coarse);
+  const NodeLayout layout = node_layout(cx, position_bits, order);
+  const SmoothingLists movable = movable_nodes(cx, layout, coarse);
   // With coded centroids (§5.7) a node starts at the middle of its centroid's interval and stays
   // in it, even without neighbours to pull it.
   if (movable.nodes.empty() && !(cx.has_centroids() && coarse)) return {};
-  return position_bits <= kInt32PositionBits ? place<int32_t>(cx, mode, outline, position_bits, movable, taubin)
-                                             : place<int64_t>(cx, mode, outline, position_bits, movable, taubin);
+  return position_bits <= kInt32PositionBits
+             ? place<int32_t>(cx, layout, mode, outline, position_bits, movable, taubin)
+             : place<int64_t>(cx, layout, mode, outline, position_bits, movable, taubin);
 }
 
 }  // namespace salient::codec

@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "codec/node_layout.h"
 #include "complex/complex.h"
 #include "salient/params.h"
 
@@ -29,8 +30,9 @@ static_assert(kPlacementScale == complex::kCentroidScale, "centroid intervals ar
 /// pass of §6.1.1, for a grid of `position_bits`). Empty when every node is a unit cell (then
 /// every node sits at its centre, which is exact). `taubin`, if given, receives the placement
 /// before the thin-plate pass (the encoder's choice compares both without smoothing twice).
+/// `order` is how the passes keep the nodes (node_layout.h): the result is the same.
 std::vector<int64_t> place_nodes(const complex::Complex& cx, Placement mode, Outline outline, int position_bits,
-                                 std::vector<int64_t>* taubin = nullptr);
+                                 std::vector<int64_t>* taubin = nullptr, NodeOrder order = NodeOrder::kAuto);
 
 /// Taubin's round count for a level of `moving` moving nodes (§6.1):
 /// min(40, max(8, 2^22 / moving)), 0 without moving nodes.

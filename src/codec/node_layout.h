@@ -1,0 +1,31 @@
+// The order in which placement (docs/FORMAT.md §6.1) keeps the nodes' coordinates.
+//
+// Each of placement's passes reads the positions of every node's neighbours. In the decoder's
+// numbering a split's second child takes the next free id, so neighbours lie anywhere in the
+// arrays: on a level of a million nodes nearly every such read missed the caches. Slots in the
+// Morton order of the cells' centres keep neighbours near each other. Every pass is a Jacobi
+// step in integers, so no order changes what is drawn, only how fast.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "complex/complex.h"
+
+namespace salient::codec {
+
+/// Node i's coordinates are at `slot[i]`; slot j holds node `node[j]`.
+struct NodeLayout {
+  std::vector<uint32_t> node, slot;
+};
+
+/// kAuto: the Morton order from kSpatialLayoutNodes nodes on, below it the ids as they are (the
+/// arrays stay in the caches). Tests force either.
+enum class NodeOrder : uint8_t { kAuto, kAsNumbered, kSpatial };
+
+inline constexpr size_t kSpatialLayoutNodes = size_t{1} << 15;
+
+/// The layout of `cx`'s nodes, for a grid of `position_bits`.
+NodeLayout node_layout(const complex::Complex& cx, int position_bits, NodeOrder order = NodeOrder::kAuto);
+
+}  // namespace salient::codec
