@@ -108,6 +108,11 @@ describe('viewer', { skip }, () => {
       `first at ${Math.round(list[0].ms)} ms (${list[0].bytes} bytes, ${Math.round(list[0].ms - list[0].firstChunkMs)} ms after the first chunk)`);
     const ply = Buffer.from(await page.evaluate(() => window.salientPly(0)), 'base64');
     assert.ok(ply.equals(Buffer.from(nativePly())), 'final mesh = salient decode');
+    // A level drawn on the way is that prefix's level as the CLI decodes it.
+    const middle = Math.floor(list.length / 2);
+    assert.ok(list[middle].bytes < total);
+    const interim = Buffer.from(await page.evaluate((i) => window.salientPly(0, i), middle), 'base64');
+    assert.ok(interim.equals(Buffer.from(nativePly(list[middle].bytes))), `level ${middle} = salient decode --bytes ${list[middle].bytes}`);
     // Decoding never runs on the page's thread: its share of every update is swapping arrays.
     // (Long tasks are reported, not asserted: software WebGL's draws of a large level are some.)
     const mainMs = list.map((e) => e.mainMs);

@@ -6,8 +6,8 @@
 // URL parameters: src, src2 (.spm or .drc), budget (bytes), bpv (target bits per vertex).
 // For tests: window.salientEvents gets {pane, bytes, vertices, faces, ms, mainMs} per displayed
 // update (mainMs: the page's thread's time for it),
-// window.salientDone becomes true once every pane is complete, window.salientPly(pane) gives the
-// shown level's PLY bytes (base64), as `salient decode` writes them.
+// window.salientDone becomes true once every pane is complete, window.salientPly(pane, index)
+// gives a level's PLY bytes (base64; the shown one by default), as `salient decode` writes them.
 import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 import { SPMLoader, setLevel } from '../src/SPMLoader.js';
@@ -195,9 +195,9 @@ window.salientCapture = () => {
     levels: panes.map((p) => ({ vertices: p.levels[p.shown]?.level.vertices ?? 0, bytes: p.levels[p.shown]?.level.bytes ?? 0 })) };
 };
 
-window.salientPly = (pane = 0) => {
+window.salientPly = (pane = 0, index = panes[pane].shown) => {
   const p = panes[pane];
-  const bytes = toPLY(p.levels[p.shown].level);
+  const bytes = toPLY(p.levels[index].level);
   let s = '';
   for (let i = 0; i < bytes.length; i += 0x8000) s += String.fromCharCode(...bytes.subarray(i, i + 0x8000));
   return btoa(s);
