@@ -6,6 +6,12 @@ namespace salient::codec {
 
 namespace {
 
+#ifdef __EMSCRIPTEN__
+constexpr bool kWasm = true;
+#else
+constexpr bool kWasm = false;
+#endif
+
 // Bits per axis of the Morton key: 2^30 key cells, about one per node of the largest levels.
 constexpr int kMortonAxisBits = 10;
 
@@ -26,7 +32,7 @@ NodeLayout node_layout(const complex::Complex& cx, int position_bits, NodeOrder 
   NodeLayout l;
   l.node.resize(n);
   l.slot.resize(n);
-  if (order == NodeOrder::kAsNumbered || (order == NodeOrder::kAuto && n < kSpatialLayoutNodes)) {
+  if (order == NodeOrder::kAsNumbered || (order == NodeOrder::kAuto && (kWasm || n < kSpatialLayoutNodes))) {
     for (uint32_t i = 0; i < n; ++i) l.node[i] = l.slot[i] = i;
     return l;
   }
@@ -54,6 +60,7 @@ NodeLayout node_layout(const complex::Complex& cx, int position_bits, NodeOrder 
     l.node[j] = static_cast<uint32_t>(keys[j]);
     l.slot[l.node[j]] = j;
   }
+  l.numbered = false;
   return l;
 }
 

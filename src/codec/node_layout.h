@@ -14,9 +14,12 @@
 
 namespace salient::codec {
 
-/// Node i's coordinates are at `slot[i]`; slot j holds node `node[j]`.
+/// Node i's coordinates are at `slot[i]`; slot j holds node `node[j]`. `numbered`: slot[i] = i
+/// (the hottest loops then skip the lookup: it cost the WebAssembly decoder 4% of a level).
 struct NodeLayout {
   std::vector<uint32_t> node, slot;
+  bool numbered = true;
+  uint32_t at(uint32_t i) const { return numbered ? i : slot[i]; }
 };
 
 /// kAuto: the Morton order from kSpatialLayoutNodes nodes on, below it the ids as they are (the

@@ -79,7 +79,7 @@ void smoothing_neighbours(const Complex& cx, const NodeLayout& layout, NodeId i,
   size_t border = 0;
   for (uint32_t c : counts) border += c == 1;
   for (size_t k = 0; k < nbrs.size(); ++k)
-    if (border < 2 || counts[k] == 1) out.push_back(layout.slot[nbrs[k].value]);
+    if (border < 2 || counts[k] == 1) out.push_back(layout.at(nbrs[k].value));
 }
 
 /// Nodes with their smoothing neighbours: node `nodes[k]`, at slot `at[k]`, is pulled by the
@@ -191,9 +191,9 @@ std::array<int64_t, 3> node_normal(const Complex& cx, const NodeLayout& layout, 
     const Tri& r = cx.tri(t);
     if (r.orient != kSame && r.orient != kFlipped) continue;
     std::array<int64_t, 3> u, v;
-    const Coord* c0 = &p[3 * size_t{layout.slot[r.v[0].value]}];
-    const Coord* c1 = &p[3 * size_t{layout.slot[r.v[1].value]}];
-    const Coord* c2 = &p[3 * size_t{layout.slot[r.v[2].value]}];
+    const Coord* c0 = &p[3 * size_t{layout.at(r.v[0].value)}];
+    const Coord* c1 = &p[3 * size_t{layout.at(r.v[1].value)}];
+    const Coord* c2 = &p[3 * size_t{layout.at(r.v[2].value)}];
     for (int a = 0; a < 3; ++a) {
       const int64_t o = c0[a] >> shift;
       u[a] = (c1[a] >> shift) - o;
@@ -332,7 +332,7 @@ void push_boundary(const Complex& cx, const NodeLayout& layout, int position_bit
     const uint32_t b1 = lists.pull[lists.first[k]], b2 = lists.pull[lists.first[k] + 1];
     std::array<int64_t, 3> out{}, tangent = diff(b2, b1);
     for (NodeId x : nbrs) {
-      const auto d = diff(i, layout.slot[x.value]);
+      const auto d = diff(i, layout.at(x.value));
       for (int a = 0; a < 3; ++a) out[a] += d[a];
     }
     shrink(out, kDirectionBits);
@@ -424,7 +424,7 @@ std::vector<int64_t> place(const Complex& cx, const NodeLayout& layout, Placemen
   // Positions by slot (node_layout.h).
   std::vector<Coord> p(3 * n), lowest(3 * movable.size()), highest(3 * movable.size());
   for (size_t i = 0; i < n; ++i) {
-    Coord* q = &p[3 * size_t{layout.slot[i]}];
+    Coord* q = &p[3 * size_t{layout.at(static_cast<uint32_t>(i))}];
     if (!centroids) {
       for (int a = 0; a < 3; ++a) q[a] = cx.cells()[i].box.center2(a) * kPlacementScale;
       continue;
@@ -488,7 +488,7 @@ std::vector<int64_t> place(const Complex& cx, const NodeLayout& layout, Placemen
   auto by_node = [&](std::vector<int64_t>& out) {
     out.resize(3 * n);
     for (size_t i = 0; i < n; ++i)
-      for (int a = 0; a < 3; ++a) out[3 * i + a] = p[3 * size_t{layout.slot[i]} + a];
+      for (int a = 0; a < 3; ++a) out[3 * i + a] = p[3 * size_t{layout.at(static_cast<uint32_t>(i))} + a];
   };
   if (outline != Outline::kKept) push_boundary(cx, layout, position_bits, lists, on_point, p);
   if (taubin) by_node(*taubin);
