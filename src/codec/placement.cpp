@@ -82,10 +82,11 @@ void smoothing_neighbours(const Complex& cx, const NodeLayout& layout, NodeId i,
     if (border < 2 || counts[k] == 1) out.push_back(layout.at(nbrs[k].value));
 }
 
-/// Nodes with their smoothing neighbours: node `nodes[k]`, at slot `at[k]`, is pulled by the
-/// slots `pull[first[k]]` to `pull[first[k + 1] − 1]`.
+/// Nodes with their smoothing neighbours: node `nodes[k]`, at slot `slots()[k]`, is pulled by
+/// the slots `pull[first[k]]` to `pull[first[k + 1] − 1]`.
 struct SmoothingLists {
-  std::vector<uint32_t> nodes, at, first{0}, pull;
+  std::vector<uint32_t> nodes, at, first{0}, pull;  // `at` stays empty in a numbered layout
+  const std::vector<uint32_t>& slots() const { return at.empty() ? nodes : at; }
 };
 
 /// The nodes that move (not a unit cell, 1 to kMaxDegree neighbours), in slot order, with their
@@ -101,7 +102,7 @@ SmoothingLists movable_nodes(const Complex& cx, const NodeLayout& layout, bool& 
     coarse = true;
     if (node.nbrs.empty() || node.nbrs.size() > kMaxDegree) continue;
     m.nodes.push_back(id.value);
-    m.at.push_back(j);
+    if (!layout.numbered) m.at.push_back(j);
     smoothing_neighbours(cx, layout, id, counts, m.pull);
     m.first.push_back(static_cast<uint32_t>(m.pull.size()));
   }
@@ -128,21 +129,22 @@ BendLists bend_lists(const Complex& cx, const NodeLayout& layout, const Smoothin
   BendLists b;
   for (uint32_t k = 0; k < m; ++k)
     if (is_inner(cx, movable, k)) b.inner.push_back(k);
+  const std::vector<uint32_t>& at = movable.slots();
   std::vector<uint8_t> read(n, 0);  // by slot
   for (uint32_t k : b.inner) {
-    read[movable.at[k]] = 1;
+    read[at[k]] = 1;
     for (uint32_t j = movable.first[k]; j < movable.first[k + 1]; ++j) read[movable.pull[j]] = 1;
   }
   // A movable node's smoothing neighbours are already listed; only the others are found again
   // (smoothing_neighbours took 5% of a prefix's decode when every read node was).
   std::vector<uint32_t> index(n, ~uint32_t{0});  // by slot: the movable node's k
-  for (uint32_t k = 0; k < m; ++k) index[movable.at[k]] = k;
+  for (uint32_t k = 0; k < m; ++k) index[at[k]] = k;
   std::vector<uint32_t> counts;
   for (uint32_t j = 0; j < n; ++j) {
     if (!read[j]) continue;
     const NodeId id(layout.node[j]);
     b.reads.nodes.push_back(id.value);
-    b.reads.at.push_back(j);
+    if (!layout.numbered) b.reads.at.push_back(j);
     if (const uint32_t k = index[j]; k != ~uint32_t{0})
       b.reads.pull.insert(b.reads.pull.end(), movable.pull.begin() + movable.first[k],
                           movable.pull.begin() + movable.first[k + 1]);
@@ -217,6 +219,8 @@ void thin_plate(const Complex& cx, const NodeLayout& layout, int position_bits, 
                 const BendLists& bend, const std::vector<Coord>& lowest, const std::vector<Coord>& highest,
                 std::vector<Coord>& p) {
   const size_t n = cx.node_count(), m = movable.nodes.size();
+  const std::vector<uint32_t>& at = movable.slots();
+  const std::vector<uint32_t>& read_at = bend.reads.slots();
   const int steps = thin_plate_steps(m);
   const std::vector<uint32_t>& inner = bend.inner;
   const int shift = normal_shift(position_bits);
@@ -234,7 +238,7 @@ void thin_plate(const Complex& cx, const NodeLayout& layout, int position_bits, 
   };
   for (int step = 0; step < steps; ++step) {
     for_each_node(inner.size(), [&](size_t x) {  // Nesterov's extrapolation, (q − q_prev) × step / (step + 3)
-      const uint32_t k = inner[x], i = movable.at[k];
+      const uint32_t k = inner[x], i = at[k];
       for (int a = 0; a < 3; ++a) {
         const int64_t q = p[3 * i + a];
         p[3 * i + a] =
@@ -249,12 +253,12 @@ void thin_plate(const Complex& cx, const NodeLayout& layout, int position_bits, 
         for (int a = 0; a < 3; ++a) normal[3 * k + a] = v[a];
       });
     for_each_node(bend.reads.nodes.size(), [&](size_t r) {
-      const uint32_t i = bend.reads.at[r];
+      const uint32_t i = read_at[r];
       const auto l = laplacian(p, i, bend.reads, static_cast<uint32_t>(r));
       for (int a = 0; a < 3; ++a) lap[3 * i + a] = l[a];
     });
     for_each_node(inner.size(), [&](size_t x) {
-      const uint32_t k = inner[x], i = movable.at[k];
+      const uint32_t k = inner[x], i = at[k];
       std::array<int64_t, 3> d = laplacian(lap, i, movable, k);
       for (int a = 0; a < 3; ++a) d[a] = -d[a] / 4;
       const Coord* nv = &normal[3 * k];
@@ -315,6 +319,7 @@ template <typename Coord>
 void push_boundary(const Complex& cx, const NodeLayout& layout, int position_bits, const SmoothingLists& lists,
                    const std::vector<uint8_t>& on_point, std::vector<Coord>& p) {
   const std::vector<Coord> from(p);
+  const std::vector<uint32_t>& at = lists.slots();
   const int sh = std::max(0, position_bits + 10 - kPushBits);  // p < 2^(B + 10)
   auto diff = [&](uint32_t x, uint32_t y) {
     std::array<int64_t, 3> d;
@@ -325,7 +330,7 @@ void push_boundary(const Complex& cx, const NodeLayout& layout, int position_bit
     return static_cast<int64_t>(isqrt(static_cast<uint64_t>(d[0] * d[0] + d[1] * d[1] + d[2] * d[2])));
   };
   for_each_node(lists.nodes.size(), [&](size_t k) {
-    const uint32_t node = lists.nodes[k], i = lists.at[k];
+    const uint32_t node = lists.nodes[k], i = at[k];
     const auto& nbrs = cx.node(NodeId(node)).nbrs;
     if (on_point[k]) return;
     if (lists.first[k + 1] - lists.first[k] != 2 || nbrs.size() <= 2) return;  // not on one boundary
@@ -415,7 +420,7 @@ std::vector<int64_t> place(const Complex& cx, const NodeLayout& layout, Placemen
                            int position_bits, const SmoothingLists& lists, std::vector<int64_t>* taubin) {
   const size_t n = cx.node_count();
   const std::vector<uint32_t>& movable = lists.nodes;
-  const std::vector<uint32_t>& at = lists.at;
+  const std::vector<uint32_t>& at = lists.slots();
   const std::vector<uint32_t>& first = lists.first;
   const std::vector<uint32_t>& pull = lists.pull;
   const bool centroids = cx.has_centroids();
