@@ -95,6 +95,8 @@ TEST(Placement, TheSpatialOrderOfTheNodesDrawsTheSameLevel) {
     Level level(height_field(48), params);
     const complex::Complex& cx = level.kd.complex();
     const codec::NodeLayout spatial = codec::node_layout(cx, 10, codec::NodeOrder::kSpatial);
+    ASSERT_FALSE(spatial.numbered);
+    ASSERT_EQ(spatial.count, cx.node_count());
     std::vector<uint32_t> sorted = spatial.node;
     std::sort(sorted.begin(), sorted.end());
     for (uint32_t i = 0; i < sorted.size(); ++i) ASSERT_EQ(sorted[i], i) << "not a permutation";

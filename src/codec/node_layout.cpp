@@ -6,13 +6,15 @@ namespace salient::codec {
 
 namespace {
 
+// In WebAssembly the Morton order gained nothing, and its lookups cost more than that
+// (docs/RESULTS.md §2): the WebAssembly decoder keeps the numbering unless asked.
 #ifdef __EMSCRIPTEN__
 constexpr bool kWasm = true;
 #else
 constexpr bool kWasm = false;
 #endif
 
-// Bits per axis of the Morton key: 2^30 key cells, about one per node of the largest levels.
+// Bits per axis of the Morton key: 2^30 key cells, a few nodes each on a surface of a million.
 constexpr int kMortonAxisBits = 10;
 
 /// The bits of `v` (below 2^kMortonAxisBits) spread to every third place.
@@ -30,14 +32,13 @@ uint64_t spread3(uint64_t v) {
 NodeLayout node_layout(const complex::Complex& cx, int position_bits, NodeOrder order) {
   const size_t n = cx.node_count();
   NodeLayout l;
+  l.count = n;
+  if (order == NodeOrder::kAsNumbered || (order == NodeOrder::kAuto && (kWasm || n < kSpatialLayoutNodes))) return l;
+  l.numbered = false;
   l.node.resize(n);
   l.slot.resize(n);
-  if (order == NodeOrder::kAsNumbered || (order == NodeOrder::kAuto && (kWasm || n < kSpatialLayoutNodes))) {
-    for (uint32_t i = 0; i < n; ++i) l.node[i] = l.slot[i] = i;
-    return l;
-  }
-  // The key above the node id, sorted by three counting passes of kMortonAxisBits bits each (a
-  // comparison sort of a million keys took as long as a Taubin round).
+  // The key above the node id, sorted in linear time by three counting passes of
+  // kMortonAxisBits bits each.
   const int down = std::max(0, position_bits + 1 - kMortonAxisBits);  // center2 < 2^(B + 1)
   std::vector<uint64_t> keys(n), sorted(n);
   for (uint32_t i = 0; i < n; ++i) {
@@ -60,7 +61,6 @@ NodeLayout node_layout(const complex::Complex& cx, int position_bits, NodeOrder 
     l.node[j] = static_cast<uint32_t>(keys[j]);
     l.slot[l.node[j]] = j;
   }
-  l.numbered = false;
   return l;
 }
 

@@ -14,12 +14,15 @@
 
 namespace salient::codec {
 
-/// Node i's coordinates are at `slot[i]`; slot j holds node `node[j]`. `numbered`: slot[i] = i
-/// (the hottest loops then skip the lookup: it cost the WebAssembly decoder 4% of a level).
+/// Node i's coordinates are at slot `at(i)`; slot j holds node `node_at(j)`, for `count` nodes.
+/// A numbered layout (slot i holds node i) keeps no tables: the hottest loops then skip the
+/// lookups, which cost the WebAssembly decoder 4–6% of a level (docs/RESULTS.md §2).
 struct NodeLayout {
-  std::vector<uint32_t> node, slot;
+  size_t count = 0;
   bool numbered = true;
+  std::vector<uint32_t> node, slot;  // empty when numbered
   uint32_t at(uint32_t i) const { return numbered ? i : slot[i]; }
+  uint32_t node_at(uint32_t j) const { return numbered ? j : node[j]; }
 };
 
 /// kAuto: the Morton order from kSpatialLayoutNodes nodes on, below it the ids as they are (the

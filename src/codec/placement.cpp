@@ -95,8 +95,8 @@ SmoothingLists movable_nodes(const Complex& cx, const NodeLayout& layout, bool& 
   SmoothingLists m;
   std::vector<uint32_t> counts;
   coarse = false;
-  for (uint32_t j = 0; j < layout.node.size(); ++j) {
-    const auto id = NodeId(layout.node[j]);
+  for (uint32_t j = 0; j < layout.count; ++j) {
+    const auto id = NodeId(layout.node_at(j));
     const Node& node = cx.node(id);
     if (cx.cells()[id.value].box.is_unit()) continue;
     coarse = true;
@@ -142,7 +142,7 @@ BendLists bend_lists(const Complex& cx, const NodeLayout& layout, const Smoothin
   std::vector<uint32_t> counts;
   for (uint32_t j = 0; j < n; ++j) {
     if (!read[j]) continue;
-    const NodeId id(layout.node[j]);
+    const NodeId id(layout.node_at(j));
     b.reads.nodes.push_back(id.value);
     if (!layout.numbered) b.reads.at.push_back(j);
     if (const uint32_t k = index[j]; k != ~uint32_t{0})
