@@ -7,6 +7,8 @@
 #include <cmath>
 #include <span>
 
+#include <tbb/parallel_sort.h>
+
 #include "bitstream/header.h"
 #include "codec/event.h"
 #include "codec/isolated_tree.h"
@@ -150,7 +152,9 @@ Status KdEncoder::prepare(const Mesh& mesh, const StreamParams& params, const En
       std::rotate(t.begin(), std::min_element(t.begin(), t.end()), t.end());
       canon.push_back({t, f});
     }
-    std::sort(canon.begin(), canon.end());
+    // The encoder's sorts run on the cores (TBB): each orders by a total order (here the face's
+    // index breaks ties), so they give what std::sort gives; 5% of the 1M sphere's encode time.
+    tbb::parallel_sort(canon.begin(), canon.end());
     std::vector<std::array<uint32_t, 3>> unordered;
     for (size_t i = 0; i < canon.size(); ++i) {
       if (i > 0 && canon[i].first == canon[i - 1].first) continue;
@@ -160,7 +164,7 @@ Status KdEncoder::prepare(const Mesh& mesh, const StreamParams& params, const En
       unordered.push_back(u);
     }
     dropped_ = mesh.triangles.size() - tris_.size();
-    std::sort(unordered.begin(), unordered.end());
+    tbb::parallel_sort(unordered.begin(), unordered.end());
     header_.triangle_count = std::unique(unordered.begin(), unordered.end()) - unordered.begin();
   }
   // Curvature first, while little else is allocated: its temporaries are freed before the walk's
@@ -264,7 +268,7 @@ void KdEncoder::renumber_spatially() {
       for (int a = 0; a < 3; ++a) k = (k << 1) | ((qpos_[v][a] >> shift >> b) & 1u);
     key[v] = {k, v};
   }
-  std::sort(key.begin(), key.end());  // ties in input order
+  tbb::parallel_sort(key.begin(), key.end());  // ties in input order
   internal_of_.resize(n);
   std::vector<std::array<uint32_t, 3>> moved(n);
   for (uint32_t i = 0; i < n; ++i) {
@@ -274,9 +278,11 @@ void KdEncoder::renumber_spatially() {
   qpos_ = std::move(moved);
   for (Triangle& t : tris_)
     for (uint32_t& v : t) v = internal_of_[v];
-  // And the faces by their first corner, so that a vertex's faces are near its neighbours'.
-  std::sort(tris_.begin(), tris_.end(), [](const Triangle& a, const Triangle& b) {
-    return std::min({a[0], a[1], a[2]}) < std::min({b[0], b[1], b[2]});
+  // And the faces by their first corner, so that a vertex's faces are near its neighbours' (then
+  // by their corners: a total order, for the parallel sort).
+  tbb::parallel_sort(tris_.begin(), tris_.end(), [](const Triangle& a, const Triangle& b) {
+    const uint32_t ma = std::min({a[0], a[1], a[2]}), mb = std::min({b[0], b[1], b[2]});
+    return ma != mb ? ma < mb : a < b;
   });
   if (!curvature_.empty()) {
     std::vector<float> c(n);
