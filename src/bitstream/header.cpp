@@ -14,6 +14,19 @@ Status bad(const ByteReader& r, const std::string& why) {
   return Status(StatusCode::kCorruptData, "property descriptor: " + why, static_cast<int64_t>(r.position()));
 }
 
+/// A u8 header field naming one of `E`'s values up to `last`; a larger one is a newer format's
+/// (`unsupported version`, at the field's offset).
+template <typename E>
+Status read_choice(ByteReader& r, E last, const char* what, E& out) {
+  uint8_t v = 0;
+  if (!r.u8(v)) return r.status();
+  if (v > static_cast<uint8_t>(last))
+    return Status(StatusCode::kUnsupportedVersion, std::string("unknown ") + what + " " + std::to_string(v),
+                  static_cast<int64_t>(r.position()) - 1);
+  out = static_cast<E>(v);
+  return {};
+}
+
 /// One property descriptor (docs/FORMAT.md §2.1), every field checked.
 Expected<PropertyDescriptor> parse_property(ByteReader& r, uint64_t vertex_count, uint64_t isolated_count,
                                             RefinementOrder order) {
@@ -138,12 +151,7 @@ Expected<StreamHeader> parse_header(std::span<const uint8_t> bytes, const Decode
       return Status(StatusCode::kCorruptData, "data_share out of range", static_cast<int64_t>(r.position()));
     h.params.data_share = static_cast<uint32_t>(share);
   }
-  uint8_t order = 0;
-  if (!r.u8(order)) return r.status();
-  if (order > static_cast<uint8_t>(RefinementOrder::kData))
-    return Status(StatusCode::kUnsupportedVersion, "unknown refinement order " + std::to_string(order),
-                  static_cast<int64_t>(r.position()) - 1);
-  h.params.order = static_cast<RefinementOrder>(order);
+  if (Status s = read_choice(r, RefinementOrder::kData, "refinement order", h.params.order); !s) return s;
   if (h.params.order == RefinementOrder::kData) {
     uint8_t gain = 0, step = 0, bend = 0, reach = 0;
     if (!r.u8(gain) || !r.u8(step) || !r.u8(bend) || !r.u8(reach)) return r.status();
@@ -163,30 +171,15 @@ Expected<StreamHeader> parse_header(std::span<const uint8_t> bytes, const Decode
     if (!r.u8(bits)) return r.status();
     h.params.centroid_bits = bits;
   }
-  uint8_t placement = 0;
-  if (!r.u8(placement)) return r.status();
-  if (placement > static_cast<uint8_t>(Placement::kThinPlate))
-    return Status(StatusCode::kUnsupportedVersion, "unknown placement " + std::to_string(placement),
-                  static_cast<int64_t>(r.position()) - 1);
-  h.params.placement = static_cast<Placement>(placement);
-  uint8_t outline = 0;
-  if (!r.u8(outline)) return r.status();
-  if (outline > static_cast<uint8_t>(Outline::kThin))
-    return Status(StatusCode::kUnsupportedVersion, "unknown outline " + std::to_string(outline),
-                  static_cast<int64_t>(r.position()) - 1);
-  h.params.outline = static_cast<Outline>(outline);
+  if (Status s = read_choice(r, Placement::kThinPlate, "placement", h.params.placement); !s) return s;
+  if (Status s = read_choice(r, Outline::kThin, "outline", h.params.outline); !s) return s;
   h.params.outline_bits = 0;
   if (h.params.outline != Outline::kKept) {
     uint8_t bits = 0;
     if (!r.u8(bits)) return r.status();
     h.params.outline_bits = bits;
   }
-  uint8_t drawn = 0;
-  if (!r.u8(drawn)) return r.status();
-  if (drawn > static_cast<uint8_t>(DrawnMeans::kAtPlace))
-    return Status(StatusCode::kUnsupportedVersion, "unknown drawn means " + std::to_string(drawn),
-                  static_cast<int64_t>(r.position()) - 1);
-  h.params.drawn_means = static_cast<DrawnMeans>(drawn);
+  if (Status s = read_choice(r, DrawnMeans::kAtPlace, "drawn means", h.params.drawn_means); !s) return s;
   if (Status s = h.params.validate(); !s) return Status(StatusCode::kCorruptData, s.message(), 6);
   if (!r.varint(h.vertex_count) || !r.varint(h.triangle_count) || !r.varint(h.isolated_count)) return r.status();
   if (h.vertex_count > limits.max_vertices)
