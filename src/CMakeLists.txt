@@ -16,6 +16,7 @@ add_library(salient_decoder
   codec/decoder.cpp
   codec/isolated_tree.cpp
   codec/drawn_means.cpp
+  codec/level_flips.cpp
   codec/lod_mesh.cpp
   codec/node_layout.cpp
   codec/placement.cpp

@@ -3,6 +3,7 @@
 
 #include <random>
 
+#include "bitstream/header.h"
 #include "salient/decoder.h"
 #include "salient/encoder.h"
 #include "test_meshes.h"
@@ -21,10 +22,11 @@ TEST(DecoderHostile, HeaderErrorsAreDistinct) {
   std::vector<uint8_t> bad = good;
   bad[0] = 'X';
   EXPECT_EQ(decode(bad).status().code(), StatusCode::kCorruptData);
-  for (uint8_t version : {14, 16}) {  // the version before this one (15) and the next
+  // The version before this one and the next.
+  for (const int version : {bitstream::kFormatVersion - 1, bitstream::kFormatVersion + 1}) {
     bad = good;
-    bad[4] = version;
-    EXPECT_EQ(decode(bad).status().code(), StatusCode::kUnsupportedVersion) << int{version};
+    bad[4] = static_cast<uint8_t>(version);
+    EXPECT_EQ(decode(bad).status().code(), StatusCode::kUnsupportedVersion) << version;
   }
   EXPECT_EQ(decode(std::span(good).first(5)).status().code(), StatusCode::kTruncated);
   bad = good;

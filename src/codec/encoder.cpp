@@ -586,6 +586,9 @@ Mesh KdEncoder::image_mesh() const {
   });
   kept.insert(kept.end(), drawn.begin(), drawn.end());
   std::sort(kept.begin(), kept.end());
+  source.flip_edges(kept);  // as the decoder draws a coarse level (§6.4)
+  for (Triangle& t : kept) std::rotate(t.begin(), std::min_element(t.begin(), t.end()), t.end());
+  std::sort(kept.begin(), kept.end());
   m.triangles = std::move(kept);
   return m;
 }

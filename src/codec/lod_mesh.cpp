@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "codec/drawn_means.h"
+#include "codec/level_flips.h"
 #include "codec/placement.h"
 #include "properties/property.h"
 
@@ -36,6 +37,13 @@ LodSource::LodSource(const Complex& cx, const StreamHeader& header)
     });
   // Each vertex carries its cell's averages: the count-weighted means of the input values.
   size_t k = 0;
+  bool coarse = !placed_.empty();  // some node is not a unit cell (§6.4)
+  for (size_t i = 0; i < cx.node_count() && !coarse; ++i) coarse = !cx.cell(NodeId(static_cast<uint32_t>(i))).box.is_unit();
+  coarse_ = coarse;
+  for (const PropertyDescriptor& p : header.properties)
+    if (p.kind != PropertyKind::kNormal) flip_components_ += p.components();
+  if (coarse) flip_data_.resize(cx.node_count() * flip_components_);
+  size_t flip_first = 0;  // the property's first component among flip_data_'s
   for (const PropertyDescriptor& p : header.properties) {
     const size_t comps = p.components();
     std::vector<double> means(cx.node_count() * comps);
@@ -44,11 +52,44 @@ LodSource::LodSource(const Complex& cx, const StreamHeader& header)
       const double count = cx.cell(id).count;
       for (size_t j = 0; j < comps; ++j) means[i * comps + j] = static_cast<double>(cx.sums(id)[k + j]) / count;
     }
+    if (coarse && p.kind != PropertyKind::kNormal) {
+      // The cells' means, scaled by 2^bits so that every component spans about [0, 1] (§6.4);
+      // not the drawn means, which the encoder's reconstruction does not know before it has
+      // chosen them.
+      for (size_t j = 0; j < comps; ++j) {
+        const double scale = 1.0 / static_cast<double>(uint64_t{1} << p.bits[j]);
+        for (size_t i = 0; i < cx.node_count(); ++i)
+          flip_data_[i * flip_components_ + flip_first + j] = means[i * comps + j] * scale;
+      }
+      flip_first += comps;
+    }
     if (header.params.drawn_means == DrawnMeans::kAtPlace && !placed_.empty())
       draw_means_at_place(cx, placed_, comps, means);
     properties::property_type(p.kind)->dequantize(p, means, attributes_);
     k += comps;
   }
+  if (coarse) {
+    std::vector<Triangle> drawn(triangles_);
+    size_t cursor = 0;
+    triangles(cursor, drawn);
+    for (Triangle& t : drawn) std::rotate(t.begin(), std::min_element(t.begin(), t.end()), t.end());
+    std::sort(drawn.begin(), drawn.end());
+    flip_edges(drawn);
+    flipped_ = std::move(drawn);
+  }
+}
+
+void LodSource::flip_edges(std::vector<Triangle>& sorted) const {
+  if (!coarse_) return;
+  std::vector<uint8_t> coarse(cx_.node_count());
+  for (size_t i = 0; i < coarse.size(); ++i) coarse[i] = !cx_.cell(NodeId(static_cast<uint32_t>(i))).box.is_unit();
+  if (!placed_.empty()) return flip_level_edges(sorted, placed_, coarse, flip_data_, flip_components_);
+  // No node moved (§6.1): every one is drawn at its centre.
+  std::vector<int64_t> centres(3 * cx_.node_count());
+  for (size_t i = 0; i < cx_.node_count(); ++i)
+    for (int a = 0; a < 3; ++a)
+      centres[3 * i + a] = cx_.cell(NodeId(static_cast<uint32_t>(i))).box.center2(a) * kPlacementScale;
+  flip_level_edges(sorted, centres, coarse, flip_data_, flip_components_);
 }
 
 void LodSource::positions(size_t first, std::span<Position> out) const {
@@ -64,6 +105,13 @@ void LodSource::positions(size_t first, std::span<Position> out) const {
 }
 
 size_t LodSource::triangles(size_t& cursor, std::span<Triangle> out) const {
+  if (!flipped_.empty()) {
+    const size_t first = std::min(cursor, flipped_.size());
+    const size_t n = std::min(out.size(), flipped_.size() - first);
+    std::copy_n(flipped_.begin() + static_cast<std::ptrdiff_t>(first), n, out.begin());
+    cursor = first + n;
+    return n;
+  }
   const BigVector<Tri>& tris = cx_.tris();
   size_t n = 0;
   for (; cursor < tris.size(); ++cursor) {

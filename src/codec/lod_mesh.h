@@ -17,7 +17,8 @@ using namespace complex;
 /// The level of detail of `cx` as a MeshSource, read straight from the complex: one vertex per
 /// node, placed inside its cell (placement.h) in world coordinates; every triangle record once per
 /// orientation it carries (kSame as stored, then kFlipped), except a coarse kBoth record, drawn once
-/// (one_sided_pairs). Valid while `cx` and `header` live unchanged.
+/// (one_sided_pairs); on a coarse level, those triangles sorted and their diagonals flipped
+/// (level_flips.h). Valid while `cx` and `header` live unchanged.
 class LodSource final : public MeshSource {
  public:
   /// Computes the attributes (the cells' property means) and counts the triangles.
@@ -27,11 +28,17 @@ class LodSource final : public MeshSource {
   size_t triangle_count() const override { return triangles_; }
   const std::vector<VertexAttribute>& attributes() const override { return attributes_; }
   void positions(size_t first, std::span<Position> out) const override;
-  /// `cursor` counts triangle records; a record drawn in both orientations fills two places.
+  /// `cursor` counts triangle records (a record drawn in both orientations fills two places), or
+  /// on a coarse level the flipped triangles.
   size_t triangles(size_t& cursor, std::span<Triangle> out) const override;
 
   /// Gives the attributes away (for lod_mesh, which builds its Mesh from this source).
   std::vector<VertexAttribute> take_attributes() { return std::move(attributes_); }
+
+  /// Flips the diagonals of a coarse level's drawn triangles, each rotated to start at its
+  /// smallest index and sorted, as the decoder draws them (docs/FORMAT.md §6.4); nothing on a
+  /// level of unit cells. The encoder's reconstruction (image_mesh) calls it on its own list.
+  void flip_edges(std::vector<Triangle>& sorted) const;
 
  private:
   const Complex& cx_;
@@ -41,6 +48,10 @@ class LodSource final : public MeshSource {
   std::vector<int64_t> placed_;  // place_nodes(), empty when every node sits at its centre
   std::vector<size_t> pair_records_;  // the coarse kBoth records, ascending
   std::vector<Triangle> pair_drawn_;  // the one orientation each of them is drawn in
+  std::vector<double> flip_data_;     // the colour and scalar values flip_edges weighs, per node
+  size_t flip_components_ = 0;
+  bool coarse_ = false;            // some node is not a unit cell
+  std::vector<Triangle> flipped_;  // a coarse level's triangles after flip_edges, else empty
 };
 
 /// Coarse levels draw a triangle that carries both orientations once (docs/FORMAT.md §6.2): a

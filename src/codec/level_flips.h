@@ -1,0 +1,33 @@
+// Edge flips of a coarse level (docs/FORMAT.md §6.4), shared by the decoder (LodSource) and the
+// encoder's reconstruction (image_mesh).
+//
+// A coarse level's triangles are the input's faces whose corners fell into three different
+// cells: a vertex clustering, whose diagonals run wherever the input's happened to, so flat-shaded
+// levels show folds and saw-toothed colour borders that a simplifier's edge collapses never
+// make. Each flip swaps the diagonal of two triangles for the other one where that bends the
+// surface less and breaks the colours' linear interpolation less (a data-dependent
+// triangulation: Dyn, Levin and Rippa 1990). The nodes and their values stay; no bits are spent.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "salient/mesh.h"
+
+namespace salient::codec {
+
+/// How many times the flips sweep a level's triangles at most (§6.4).
+inline constexpr int kFlipSweeps = 4;
+
+/// Flips the diagonals of `triangles` in place as §6.4 says. `triangles` are the level's drawn
+/// triangles, each rotated to start at its smallest index and sorted; `placed` holds three
+/// coordinates per node in placement units (placement.h); `coarse[u]` is 1 when node u is not a
+/// unit cell (a flip needs one among its four nodes, so the input's own faces between grid points
+/// stay); `data` holds `components` values per node, each scaled to about [0, 1] (none:
+/// geometry alone).
+void flip_level_edges(std::vector<Triangle>& triangles, std::span<const int64_t> placed,
+                      std::span<const uint8_t> coarse, std::span<const double> data, size_t components);
+
+}  // namespace salient::codec
