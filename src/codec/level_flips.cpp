@@ -1,5 +1,6 @@
 #include "codec/level_flips.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 
@@ -25,74 +26,121 @@ constexpr double kDataWeight = 0.5;
 // differ in their last bits, and a flip and its reverse must not both win.
 constexpr double kMinGain = 1.0 / (1 << 30);
 
+constexpr uint32_t kNone = UINT32_MAX;     // no single neighbour across an edge
+constexpr uint32_t kUnknown = UINT32_MAX - 1;  // not looked up yet
+
+// A triangle's unit normal (0 when it has no area) and each data component's gradient over its
+// plane, kept per slot so that an edge's cost reads them rather than computing them again.
+struct Facet {
+  Vec normal{};
+  std::vector<Vec>::iterator grad;  // comps_ entries
+};
+
 class Flipper {
  public:
   Flipper(std::vector<Triangle>& tris, std::span<const int64_t> placed, std::span<const uint8_t> coarse,
           std::span<const double> data, size_t components)
-      : tris_(tris), coarse_(coarse), data_(data), comps_(components), at_(coarse.size()) {
+      : tris_(tris), coarse_(coarse), data_(data), comps_(components), at_(coarse.size()),
+        flipped_in_(coarse.size(), -1) {
     pos_.resize(coarse.size());
     for (size_t u = 0; u < pos_.size(); ++u)
       for (int a = 0; a < 3; ++a) pos_[u][a] = static_cast<double>(placed[3 * u + a]);
-    normal_.resize(tris.size());
-    grad_.resize(tris.size() * comps_);
     double total = 0;
     for (uint32_t f = 0; f < tris.size(); ++f) {
       for (uint32_t u : tris[f]) at_[u].push_back(f);
       for (int k = 0; k < 3; ++k) total += length(tris[f][k], tris[f][(k + 1) % 3]);
-      describe(f);
     }
     mean_length_ = tris.empty() ? 0 : total / (3.0 * static_cast<double>(tris.size()));
+    per_length_ = mean_length_ > 0 ? 1.0 / mean_length_ : 0;
+    opp_.assign(tris.size(), {kUnknown, kUnknown, kUnknown});
+    described_.assign(tris.size(), 0);
+    normal_.resize(tris.size());
+    grad_.resize((tris.size() + 2) * comps_);  // the last two: a flip's candidates
   }
 
-  // One sweep over the triangles' edges; returns how many it flipped.
-  size_t sweep() {
+  // Sweep `s` over the triangles' edges (§6.4); returns how many it flipped. After the first,
+  // a sweep looks only at edges with an end that a flip has touched since the sweep before
+  // began: elsewhere nothing has changed, and the answer would be the same.
+  size_t sweep(int s) {
     if (!(mean_length_ > 0)) return 0;
     size_t flips = 0;
     for (uint32_t f1 = 0; f1 < tris_.size(); ++f1)
       for (int k = 0; k < 3; ++k) {
         const uint32_t u = tris_[f1][k], v = tris_[f1][(k + 1) % 3];
-        if (u < v && try_flip(f1, u, v)) ++flips;
+        if (u >= v || !(coarse_[u] || coarse_[v])) continue;
+        if (s > 0 && flipped_in_[u] < s - 1 && flipped_in_[v] < s - 1) continue;
+        if (across(f1, k) == kNone) continue;
+        if (try_flip(f1, k, s)) ++flips;
       }
     return flips;
   }
 
  private:
-  // The edge u -> v of f1 against the other diagonal of f1 and its neighbour across it.
-  bool try_flip(uint32_t f1, uint32_t u, uint32_t v) {
-    uint32_t f2 = 0;
-    if (!manifold(u, v, nullptr, &f2)) return false;
-    const uint32_t x = third(f1, u, v), y = third(f2, u, v);
-    if (x == y || joined(x, y)) return false;
-    if (!(coarse_[u] || coarse_[v] || coarse_[x] || coarse_[y])) return false;
+  // The edge from corner k of f1 to the next, against the other diagonal of f1 and its
+  // neighbour f2 across it: f1 = (u, v, x), f2 = (v, u, y) become (x, u, y) and (y, v, x).
+  bool try_flip(uint32_t f1, int k, int s) {
+    const uint32_t f2 = across(f1, k);
+    const uint32_t u = tris_[f1][k], v = tris_[f1][(k + 1) % 3], x = tris_[f1][(k + 2) % 3];
+    const int k2 = corner(f2, v);  // f2's edge v -> u
+    const uint32_t y = tris_[f2][(k2 + 2) % 3];
+    if (x == y) return false;
+    const Triangle t1 = {x, u, y}, t2 = {y, v, x};
     const Vec n = add(face_cross(tris_[f1]), face_cross(tris_[f2]));
-    const Vec m1 = face_cross({x, u, y}), m2 = face_cross({y, v, x});
+    const Vec m1 = face_cross(t1), m2 = face_cross(t2);
     if (!(dot(m1, m2) > 0) || !(dot(add(m1, m2), n) > 0)) return false;  // no fold, no turn
 
-    const double before = cost(u, v) + ring_cost(u, v, x, y);
-    const Triangle t1 = tris_[f1], t2 = tris_[f2];
-    apply(f1, f2, {x, u, y}, {y, v, x}, u, v, x, y);
-    if (cost(x, y) + ring_cost(u, v, x, y) < before - kMinGain) return true;
-    apply(f1, f2, t1, t2, x, y, u, v);
-    return false;
-  }
+    // The four outer edges keep their neighbours across them; f1's and f2's places there go to
+    // the new triangles: {v, x} and {y, v} to t2, {x, u} and {u, y} to t1.
+    const Facet old1 = facet(f1), old2 = facet(f2);
+    const Facet new1{describe(t1, grad(spare(0))), grad(spare(0))}, new2{describe(t2, grad(spare(1))), grad(spare(1))};
+    const std::array<uint32_t, 4> outer = {across(f1, (k + 1) % 3), across(f1, (k + 2) % 3), across(f2, (k2 + 1) % 3),
+                                           across(f2, (k2 + 2) % 3)};
+    const std::array<std::array<uint32_t, 2>, 4> ring = {{{v, x}, {x, u}, {u, y}, {y, v}}};
+    const std::array<const Facet*, 4> was = {&old1, &old1, &old2, &old2}, will = {&new2, &new1, &new1, &new2};
+    double ring_before = 0, ring_after = 0;
+    for (int e = 0; e < 4; ++e) {
+      if (outer[e] == kNone) continue;
+      const Facet other = facet(outer[e]);
+      const double len = length(ring[e][0], ring[e][1]);
+      ring_before += cost(len, *was[e], other);
+      ring_after += cost(len, *will[e], other);
+    }
+    const double before = cost(length(u, v), old1, old2) + ring_before;
+    const double after = cost(length(x, y), new1, new2) + ring_after;
+    if (!(after < before - kMinGain) || joined(x, y)) return false;
 
-  // The four outer edges of the quad u, y, v, x.
-  double ring_cost(uint32_t u, uint32_t v, uint32_t x, uint32_t y) const {
-    return cost(v, x) + cost(x, u) + cost(u, y) + cost(y, v);
-  }
-
-  // Replaces f1 and f2 by t1 and t2: `lose_a` leaves f2, `lose_b` leaves f1, `gain_a` joins f2
-  // and `gain_b` joins f1 (a flip one way, or its undoing with the roles swapped).
-  void apply(uint32_t f1, uint32_t f2, const Triangle& t1, const Triangle& t2, uint32_t lose_a, uint32_t lose_b,
-             uint32_t gain_a, uint32_t gain_b) {
     tris_[f1] = t1;
     tris_[f2] = t2;
-    erase(at_[lose_a], f2);
-    erase(at_[lose_b], f1);
-    at_[gain_a].push_back(f2);
-    at_[gain_b].push_back(f1);
-    describe(f1);
-    describe(f2);
+    opp_[f1] = {outer[1], outer[2], f2};
+    opp_[f2] = {outer[3], outer[0], f1};
+    repoint(outer[0], f1, f2);  // {v, x} now borders f2
+    repoint(outer[2], f2, f1);  // {u, y} now borders f1
+    erase(at_[u], f2);
+    erase(at_[v], f1);
+    at_[x].push_back(f2);
+    at_[y].push_back(f1);
+    normal_[f1] = new1.normal;
+    normal_[f2] = new2.normal;
+    std::copy_n(new1.grad, comps_, grad(f1));
+    std::copy_n(new2.grad, comps_, grad(f2));
+    described_[f1] = described_[f2] = 1;
+    for (uint32_t w : {u, v, x, y}) flipped_in_[w] = s;
+    return true;
+  }
+
+  // Slot f's neighbour across its edge k (corner k to k + 1), looked up the first time.
+  uint32_t across(uint32_t f, int k) {
+    uint32_t& g = opp_[f][k];
+    if (g == kUnknown) g = twin(tris_[f][k], tris_[f][(k + 1) % 3]);
+    return g;
+  }
+
+  // A neighbour whose edge bordered `from` now borders `to` (an edge not looked up yet is found
+  // again from the slots at its ends when it is).
+  void repoint(uint32_t f, uint32_t from, uint32_t to) {
+    if (f == kNone) return;
+    for (uint32_t& g : opp_[f])
+      if (g == from) g = to;
   }
 
   static void erase(SmallVector<uint32_t, 8>& list, uint32_t f) {
@@ -104,22 +152,21 @@ class Flipper {
       }
   }
 
-  // Whether exactly one triangle runs a -> b and one b -> a (their indices in *ab and *ba).
-  bool manifold(uint32_t a, uint32_t b, uint32_t* ab, uint32_t* ba) const {
+  int corner(uint32_t f, uint32_t a) const { return tris_[f][0] == a ? 0 : (tris_[f][1] == a ? 1 : 2); }
+
+  // The slot that runs b -> a when exactly one runs a -> b and one b -> a, else kNone.
+  uint32_t twin(uint32_t a, uint32_t b) const {
     int forward = 0, backward = 0;
+    uint32_t found = kNone;
     for (uint32_t f : at_[a]) {
-      const Triangle& t = tris_[f];
-      const int k = t[0] == a ? 0 : (t[1] == a ? 1 : 2);
-      if (t[(k + 1) % 3] == b) {
-        ++forward;
-        if (ab) *ab = f;
-      }
-      if (t[(k + 2) % 3] == b) {
+      const int k = corner(f, a);
+      if (tris_[f][(k + 1) % 3] == b) ++forward;
+      if (tris_[f][(k + 2) % 3] == b) {
         ++backward;
-        if (ba) *ba = f;
+        found = f;
       }
     }
-    return forward == 1 && backward == 1;
+    return forward == 1 && backward == 1 ? found : kNone;
   }
 
   bool joined(uint32_t a, uint32_t b) const {
@@ -128,22 +175,13 @@ class Flipper {
     return false;
   }
 
-  uint32_t third(uint32_t f, uint32_t a, uint32_t b) const {
-    for (uint32_t w : tris_[f])
-      if (w != a && w != b) return w;
-    return a;
-  }
-
-  // An edge's cost: how much the surface bends across it, and how much the gradients of the
-  // data jump, each times its length; 0 unless two triangles share it, one each way.
-  double cost(uint32_t a, uint32_t b) const {
-    uint32_t f = 0, g = 0;
-    if (!manifold(a, b, &f, &g)) return 0;
-    const double len = length(a, b);
-    double c = len * (1.0 - dot(normal_[f], normal_[g])) / mean_length_;
+  // An edge's cost between the triangles on its two sides: how much the surface bends across
+  // it, and how much the gradients of the data jump, each times its length `len`.
+  double cost(double len, const Facet& f, const Facet& g) const {
+    const double c = len * (1.0 - dot(f.normal, g.normal)) * per_length_;
     double jump = 0;
     for (size_t j = 0; j < comps_; ++j) {
-      const Vec d = sub(grad_[f * comps_ + j], grad_[g * comps_ + j]);
+      const Vec d = sub(f.grad[j], g.grad[j]);
       jump += std::sqrt(dot(d, d));
     }
     return c + kDataWeight * len * jump;
@@ -156,39 +194,52 @@ class Flipper {
 
   Vec face_cross(const Triangle& t) const { return cross(sub(pos_[t[1]], pos_[t[0]]), sub(pos_[t[2]], pos_[t[0]])); }
   static Vec add(const Vec& a, const Vec& b) { return {a[0] + b[0], a[1] + b[1], a[2] + b[2]}; }
+  std::vector<Vec>::iterator grad(size_t f) { return grad_.begin() + static_cast<std::ptrdiff_t>(f * comps_); }
+  size_t spare(int i) const { return tris_.size() + static_cast<size_t>(i); }
 
-  // Triangle f's unit normal (0 when it has no area) and each data component's gradient over
-  // its plane: g with g·e1 = d1 and g·e2 = d2, g = (d1 (e2 × n) + d2 (n × e1)) / n·n.
-  void describe(uint32_t f) {
-    const Triangle& t = tris_[f];
+  // Slot f's normal and gradients, computed the first time a flip looks at it (most slots of a
+  // fine level never are).
+  Facet facet(uint32_t f) {
+    if (!described_[f]) {
+      normal_[f] = describe(tris_[f], grad(f));
+      described_[f] = 1;
+    }
+    return {normal_[f], grad(f)};
+  }
+
+  // Triangle t's unit normal (0 when it has no area), and into `g` each data component's
+  // gradient over its plane: g with g·e1 = d1 and g·e2 = d2, g = (d1 / n·n) (e2 × n) + (d2 / n·n) (n × e1).
+  Vec describe(const Triangle& t, std::vector<Vec>::iterator g) const {
     const Vec e1 = sub(pos_[t[1]], pos_[t[0]]), e2 = sub(pos_[t[2]], pos_[t[0]]);
     const Vec n = cross(e1, e2);
     const double nn = dot(n, n);
     if (!(nn > 0)) {
-      normal_[f] = {0, 0, 0};
-      for (size_t j = 0; j < comps_; ++j) grad_[f * comps_ + j] = {0, 0, 0};
-      return;
+      std::fill_n(g, comps_, Vec{0, 0, 0});
+      return {0, 0, 0};
     }
-    const double len = std::sqrt(nn);
-    normal_[f] = {n[0] / len, n[1] / len, n[2] / len};
+    const double per_nn = 1.0 / nn;
     const Vec a = cross(e2, n), b = cross(n, e1);
     for (size_t j = 0; j < comps_; ++j) {
       const double c0 = data_[t[0] * comps_ + j];
-      const double d1 = data_[t[1] * comps_ + j] - c0, d2 = data_[t[2] * comps_ + j] - c0;
-      grad_[f * comps_ + j] = {(d1 * a[0] + d2 * b[0]) / nn, (d1 * a[1] + d2 * b[1]) / nn,
-                               (d1 * a[2] + d2 * b[2]) / nn};
+      const double d1 = (data_[t[1] * comps_ + j] - c0) * per_nn, d2 = (data_[t[2] * comps_ + j] - c0) * per_nn;
+      g[static_cast<std::ptrdiff_t>(j)] = {d1 * a[0] + d2 * b[0], d1 * a[1] + d2 * b[1], d1 * a[2] + d2 * b[2]};
     }
+    const double per_len = 1.0 / std::sqrt(nn);
+    return {n[0] * per_len, n[1] * per_len, n[2] * per_len};
   }
 
   std::vector<Triangle>& tris_;
   std::span<const uint8_t> coarse_;
   std::span<const double> data_;
   size_t comps_;
-  std::vector<SmallVector<uint32_t, 8>> at_;  // the triangles at each node
+  std::vector<SmallVector<uint32_t, 8>> at_;  // the slots at each node
+  std::vector<int> flipped_in_;               // per node, the last sweep that flipped an edge of it
+  std::vector<std::array<uint32_t, 3>> opp_;  // per slot and edge, the slot across it, kNone or kUnknown
   std::vector<Vec> pos_;
+  std::vector<uint8_t> described_;
   std::vector<Vec> normal_;
-  std::vector<Vec> grad_;  // per triangle and data component
-  double mean_length_ = 0;
+  std::vector<Vec> grad_;  // per slot and data component
+  double mean_length_ = 0, per_length_ = 0;
 };
 
 }  // namespace
@@ -197,7 +248,7 @@ void flip_level_edges(std::vector<Triangle>& triangles, std::span<const int64_t>
                       std::span<const uint8_t> coarse, std::span<const double> data, size_t components) {
   Flipper flipper(triangles, placed, coarse, data, components);
   for (int s = 0; s < kFlipSweeps; ++s)
-    if (flipper.sweep() == 0) break;
+    if (flipper.sweep(s) == 0) break;
 }
 
 }  // namespace salient::codec

@@ -18,15 +18,16 @@
 
 namespace salient::codec {
 
-/// How many times the flips sweep a level's triangles at most (§6.4).
-inline constexpr int kFlipSweeps = 4;
+/// How many times the flips sweep a level's triangles at most (§6.4): a second sweep flips a
+/// sixth as many as the first, a third and fourth changed no measure (docs/RESULTS.md §4).
+inline constexpr int kFlipSweeps = 2;
 
 /// Flips the diagonals of `triangles` in place as §6.4 says. `triangles` are the level's drawn
-/// triangles, each rotated to start at its smallest index and sorted; `placed` holds three
-/// coordinates per node in placement units (placement.h); `coarse[u]` is 1 when node u is not a
-/// unit cell (a flip needs one among its four nodes, so the input's own faces between grid points
-/// stay); `data` holds `components` values per node, each scaled to about [0, 1] (none:
-/// geometry alone).
+/// triangles, each rotated to start at its smallest index and sorted (LodSource::flip_edges
+/// numbers the nodes by their rank first); `placed` holds three coordinates per node in placement
+/// units (placement.h); `coarse[u]` is 1 when node u stands for two vertices or more (only an
+/// edge with such an end flips, so the input's own faces between single vertices stay); `data`
+/// holds `components` values per node, each scaled to about [0, 1] (none: geometry alone).
 void flip_level_edges(std::vector<Triangle>& triangles, std::span<const int64_t> placed,
                       std::span<const uint8_t> coarse, std::span<const double> data, size_t components);
 

@@ -4,6 +4,7 @@
 
 #include "codec/drawn_means.h"
 #include "codec/level_flips.h"
+#include "codec/node_layout.h"
 #include "codec/placement.h"
 #include "properties/property.h"
 
@@ -37,8 +38,9 @@ LodSource::LodSource(const Complex& cx, const StreamHeader& header)
     });
   // Each vertex carries its cell's averages: the count-weighted means of the input values.
   size_t k = 0;
-  bool coarse = !placed_.empty();  // some node is not a unit cell (§6.4)
-  for (size_t i = 0; i < cx.node_count() && !coarse; ++i) coarse = !cx.cell(NodeId(static_cast<uint32_t>(i))).box.is_unit();
+  // A level is flipped when some node stands for two vertices or more (§6.4): never the whole stream.
+  bool coarse = false;
+  for (size_t i = 0; i < cx.node_count() && !coarse; ++i) coarse = cx.cell(NodeId(static_cast<uint32_t>(i))).count >= 2;
   coarse_ = coarse;
   for (const PropertyDescriptor& p : header.properties)
     if (p.kind != PropertyKind::kNormal) flip_components_ += p.components();
@@ -72,24 +74,36 @@ LodSource::LodSource(const Complex& cx, const StreamHeader& header)
     std::vector<Triangle> drawn(triangles_);
     size_t cursor = 0;
     triangles(cursor, drawn);
-    for (Triangle& t : drawn) std::rotate(t.begin(), std::min_element(t.begin(), t.end()), t.end());
-    std::sort(drawn.begin(), drawn.end());
     flip_edges(drawn);
     flipped_ = std::move(drawn);
   }
 }
 
-void LodSource::flip_edges(std::vector<Triangle>& sorted) const {
+void LodSource::flip_edges(std::vector<Triangle>& triangles) const {
   if (!coarse_) return;
-  std::vector<uint8_t> coarse(cx_.node_count());
-  for (size_t i = 0; i < coarse.size(); ++i) coarse[i] = !cx_.cell(NodeId(static_cast<uint32_t>(i))).box.is_unit();
-  if (!placed_.empty()) return flip_level_edges(sorted, placed_, coarse, flip_data_, flip_components_);
-  // No node moved (§6.1): every one is drawn at its centre.
-  std::vector<int64_t> centres(3 * cx_.node_count());
-  for (size_t i = 0; i < cx_.node_count(); ++i)
-    for (int a = 0; a < 3; ++a)
-      centres[3 * i + a] = cx_.cell(NodeId(static_cast<uint32_t>(i))).box.center2(a) * kPlacementScale;
-  flip_level_edges(sorted, centres, coarse, flip_data_, flip_components_);
+  // The nodes by their rank in the Morton order of their cells (§6.4), so that the flips walk
+  // the surface rather than the decoder's numbering and find what they read in the caches.
+  const size_t n = cx_.node_count();
+  const NodeLayout rank = node_layout(cx_, header_.params.position_bits, NodeOrder::kSpatial);
+  std::vector<uint8_t> coarse(n);
+  std::vector<int64_t> placed(3 * n);
+  std::vector<double> data(n * flip_components_);
+  for (uint32_t j = 0; j < n; ++j) {
+    const NodeId id(rank.node_at(j));
+    coarse[j] = cx_.cell(id).count >= 2;
+    for (int a = 0; a < 3; ++a)  // where §6.1 moves no node, every one is drawn at its centre
+      placed[3 * j + a] = placed_.empty() ? cx_.cell(id).box.center2(a) * kPlacementScale : placed_[3 * id.value + a];
+    std::copy_n(flip_data_.begin() + static_cast<std::ptrdiff_t>(id.value * flip_components_), flip_components_,
+                data.begin() + static_cast<std::ptrdiff_t>(j * flip_components_));
+  }
+  for (Triangle& t : triangles) {
+    for (uint32_t& u : t) u = rank.at(u);
+    std::rotate(t.begin(), std::min_element(t.begin(), t.end()), t.end());
+  }
+  std::sort(triangles.begin(), triangles.end());
+  flip_level_edges(triangles, placed, coarse, data, flip_components_);
+  for (Triangle& t : triangles)
+    for (uint32_t& u : t) u = rank.node_at(u);
 }
 
 void LodSource::positions(size_t first, std::span<Position> out) const {

@@ -17,8 +17,8 @@ using namespace complex;
 /// The level of detail of `cx` as a MeshSource, read straight from the complex: one vertex per
 /// node, placed inside its cell (placement.h) in world coordinates; every triangle record once per
 /// orientation it carries (kSame as stored, then kFlipped), except a coarse kBoth record, drawn once
-/// (one_sided_pairs); on a coarse level, those triangles sorted and their diagonals flipped
-/// (level_flips.h). Valid while `cx` and `header` live unchanged.
+/// (one_sided_pairs); on a coarse level, those triangles with their diagonals flipped
+/// (level_flips.h), in the flips' order. Valid while `cx` and `header` live unchanged.
 class LodSource final : public MeshSource {
  public:
   /// Computes the attributes (the cells' property means) and counts the triangles.
@@ -35,10 +35,11 @@ class LodSource final : public MeshSource {
   /// Gives the attributes away (for lod_mesh, which builds its Mesh from this source).
   std::vector<VertexAttribute> take_attributes() { return std::move(attributes_); }
 
-  /// Flips the diagonals of a coarse level's drawn triangles, each rotated to start at its
-  /// smallest index and sorted, as the decoder draws them (docs/FORMAT.md §6.4); nothing on a
-  /// level of unit cells. The encoder's reconstruction (image_mesh) calls it on its own list.
-  void flip_edges(std::vector<Triangle>& sorted) const;
+  /// Flips the diagonals of a coarse level's drawn `triangles` (in any order) as the decoder
+  /// draws them (docs/FORMAT.md §6.4), leaving them in §6.4's order; nothing on a level where
+  /// every node stands for one vertex. The encoder's reconstruction (image_mesh) calls it on its
+  /// own list.
+  void flip_edges(std::vector<Triangle>& triangles) const;
 
  private:
   const Complex& cx_;
@@ -50,7 +51,7 @@ class LodSource final : public MeshSource {
   std::vector<Triangle> pair_drawn_;  // the one orientation each of them is drawn in
   std::vector<double> flip_data_;     // the colour and scalar values flip_edges weighs, per node
   size_t flip_components_ = 0;
-  bool coarse_ = false;            // some node is not a unit cell
+  bool coarse_ = false;            // some node stands for two vertices or more
   std::vector<Triangle> flipped_;  // a coarse level's triangles after flip_edges, else empty
 };
 
