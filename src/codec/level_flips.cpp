@@ -18,10 +18,6 @@ Vec cross(const Vec& a, const Vec& b) {
 }
 double dot(const Vec& a, const Vec& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 
-// The weight of the data's term against the surface's in an edge's cost (§6.4). The levels'
-// rate–quality moved little between 0.3 and 1.5 (docs/RESULTS.md §4).
-constexpr double kDataWeight = 0.5;
-
 // A flip must lower the cost by more than this: sums of the same terms in another order may
 // differ in their last bits, and a flip and its reverse must not both win.
 constexpr double kMinGain = 1.0 / (1 << 30);
@@ -184,7 +180,7 @@ class Flipper {
       const Vec d = sub(f.grad[j], g.grad[j]);
       jump += std::sqrt(dot(d, d));
     }
-    return c + kDataWeight * len * jump;
+    return c + len * jump;
   }
 
   double length(uint32_t a, uint32_t b) const {

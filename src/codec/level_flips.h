@@ -22,12 +22,19 @@ namespace salient::codec {
 /// sixth as many as the first, a third and fourth changed no measure (docs/RESULTS.md §4).
 inline constexpr int kFlipSweeps = 2;
 
+/// The weight of each colour or scalar component's values (over 2^bits) against the surface's
+/// bend in an edge's cost (§6.4). On docs/RESULTS.md §4's levels colours moved little from 1/4
+/// to 3/2; heavier weights help the heat field and cost the shapes of meshes with many scalar
+/// components (colored_airplane's quality, color.ply's normals as scalars).
+inline constexpr double kFlipDataWeight = 0.5;
+
 /// Flips the diagonals of `triangles` in place as §6.4 says. `triangles` are the level's drawn
 /// triangles, each rotated to start at its smallest index and sorted (LodSource::flip_edges
 /// numbers the nodes by their rank first); `placed` holds three coordinates per node in placement
 /// units (placement.h); `coarse[u]` is 1 when node u stands for two vertices or more (only an
 /// edge with such an end flips, so the input's own faces between single vertices stay); `data`
-/// holds `components` values per node, each scaled to about [0, 1] (none: geometry alone).
+/// holds `components` values per node, each scaled by its weight against the surface's term
+/// (none: geometry alone).
 void flip_level_edges(std::vector<Triangle>& triangles, std::span<const int64_t> placed,
                       std::span<const uint8_t> coarse, std::span<const double> data, size_t components);
 

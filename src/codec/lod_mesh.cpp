@@ -55,11 +55,11 @@ LodSource::LodSource(const Complex& cx, const StreamHeader& header)
       for (size_t j = 0; j < comps; ++j) means[i * comps + j] = static_cast<double>(cx.sums(id)[k + j]) / count;
     }
     if (coarse && p.kind != PropertyKind::kNormal) {
-      // The cells' means, scaled by 2^bits so that every component spans about [0, 1] (§6.4);
-      // not the drawn means, which the encoder's reconstruction does not know before it has
-      // chosen them.
+      // The cells' means over 2^bits, so that every component spans about [0, 1], times its
+      // weight against the surface's term (§6.4); not the drawn means, which the encoder's
+      // reconstruction does not know before it has chosen them.
       for (size_t j = 0; j < comps; ++j) {
-        const double scale = 1.0 / static_cast<double>(uint64_t{1} << p.bits[j]);
+        const double scale = kFlipDataWeight / static_cast<double>(uint64_t{1} << p.bits[j]);
         for (size_t i = 0; i < cx.node_count(); ++i)
           flip_data_[i * flip_components_ + flip_first + j] = means[i * comps + j] * scale;
       }
