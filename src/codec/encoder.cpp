@@ -585,7 +585,6 @@ Mesh KdEncoder::image_mesh() const {
       if (!two_sided[i]) visit(faces[i]);
   });
   kept.insert(kept.end(), drawn.begin(), drawn.end());
-  std::sort(kept.begin(), kept.end());
   source.flip_edges(kept);  // as the decoder draws a coarse level (§6.4)
   for (Triangle& t : kept) std::rotate(t.begin(), std::min_element(t.begin(), t.end()), t.end());
   std::sort(kept.begin(), kept.end());

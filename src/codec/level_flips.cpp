@@ -22,6 +22,9 @@ double dot(const Vec& a, const Vec& b) { return a[0] * b[0] + a[1] * b[1] + a[2]
 // differ in their last bits, and a flip and its reverse must not both win.
 constexpr double kMinGain = 1.0 / (1 << 30);
 
+// The most slots a node may lie on and still take part in a flip (§6.4).
+constexpr size_t kMaxFan = 256;
+
 constexpr uint32_t kNone = UINT32_MAX;     // no single neighbour across an edge
 constexpr uint32_t kUnknown = UINT32_MAX - 1;  // not looked up yet
 
@@ -63,7 +66,7 @@ class Flipper {
     for (uint32_t f1 = 0; f1 < tris_.size(); ++f1)
       for (int k = 0; k < 3; ++k) {
         const uint32_t u = tris_[f1][k], v = tris_[f1][(k + 1) % 3];
-        if (u >= v || !(coarse_[u] || coarse_[v])) continue;
+        if (u >= v || !(coarse_[u] || coarse_[v]) || crowded(u) || crowded(v)) continue;
         if (s > 0 && flipped_in_[u] < s - 1 && flipped_in_[v] < s - 1) continue;
         if (across(f1, k) == kNone) continue;
         if (try_flip(f1, k, s)) ++flips;
@@ -79,7 +82,7 @@ class Flipper {
     const uint32_t u = tris_[f1][k], v = tris_[f1][(k + 1) % 3], x = tris_[f1][(k + 2) % 3];
     const int k2 = corner(f2, v);  // f2's edge v -> u
     const uint32_t y = tris_[f2][(k2 + 2) % 3];
-    if (x == y) return false;
+    if (x == y || crowded(x) || crowded(y)) return false;
     const Triangle t1 = {x, u, y}, t2 = {y, v, x};
     const Vec n = add(face_cross(tris_[f1]), face_cross(tris_[f2]));
     const Vec m1 = face_cross(t1), m2 = face_cross(t2);
@@ -147,6 +150,10 @@ class Flipper {
         return;
       }
   }
+
+  // A node on more than kMaxFan slots takes part in no flip: every look-up scans a node's
+  // slots, and a hostile stream can make a level of one node on all of them.
+  bool crowded(uint32_t a) const { return at_[a].size() > kMaxFan; }
 
   int corner(uint32_t f, uint32_t a) const { return tris_[f][0] == a ? 0 : (tris_[f][1] == a ? 1 : 2); }
 
