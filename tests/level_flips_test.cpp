@@ -1,7 +1,7 @@
 // Flipped diagonals of coarse levels (docs/FORMAT.md §6.4): on a grid of squares whose
 // diagonals were drawn at random, the flips choose the diagonal that keeps the surface (or the
 // values' linear interpolation) straight, keep every edge between two triangles that run it
-// opposite ways, and leave the faces between unit cells alone.
+// opposite ways, and leave the faces away from coarse nodes (the input's own) alone.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -105,7 +105,7 @@ TEST(LevelFlips, OnAPlaneTheValuesChoose) {
   EXPECT_GE(anti_diagonals(tris), kSquares * 9 / 10);
 }
 
-TEST(LevelFlips, TheFacesOfUnitCellsStay) {
+TEST(LevelFlips, OnlyEdgesAtCoarseNodesFlip) {
   const std::vector<int64_t> p = grid_positions([](int i, int j) { return (i + j) * (i + j) / 8.0; });
   std::vector<uint8_t> coarse(kSide * kSide, 0);
   std::vector<Triangle> tris = random_diagonals(5);

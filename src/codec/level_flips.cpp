@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <memory>
 
 #include "core/small_vector.h"
 
@@ -32,7 +33,7 @@ constexpr uint32_t kUnknown = UINT32_MAX - 1;  // not looked up yet
 // plane, kept per slot so that an edge's cost reads them rather than computing them again.
 struct Facet {
   Vec normal{};
-  std::vector<Vec>::iterator grad;  // comps_ entries
+  Vec* grad;  // comps_ entries
 };
 
 class Flipper {
@@ -52,9 +53,11 @@ class Flipper {
     mean_length_ = tris.empty() ? 0 : total / (3.0 * static_cast<double>(tris.size()));
     per_length_ = mean_length_ > 0 ? 1.0 / mean_length_ : 0;
     opp_.assign(tris.size(), {kUnknown, kUnknown, kUnknown});
+    // Left uninitialised: a slot is written when it is first described, and fresh pages cost
+    // about 3 ms a megabyte on these machines (a level of 250k triangles with colours: 24 MB).
     described_.assign(tris.size(), 0);
-    normal_.resize(tris.size());
-    grad_.resize((tris.size() + 2) * comps_);  // the last two: a flip's candidates
+    normal_.reset(new Vec[tris.size()]);
+    grad_.reset(new Vec[(tris.size() + 2) * comps_]);  // the last two: a flip's candidates
   }
 
   // Sweep `s` over the triangles' edges (§6.4); returns how many it flipped. After the first,
@@ -182,12 +185,12 @@ class Flipper {
   // it, and how much the gradients of the data jump, each times its length `len`.
   double cost(double len, const Facet& f, const Facet& g) const {
     const double c = len * (1.0 - dot(f.normal, g.normal)) * per_length_;
-    double jump = 0;
+    double jump = 0;  // squared, over every component: one square root an edge
     for (size_t j = 0; j < comps_; ++j) {
       const Vec d = sub(f.grad[j], g.grad[j]);
-      jump += std::sqrt(dot(d, d));
+      jump += dot(d, d);
     }
-    return c + len * jump;
+    return comps_ ? c + len * std::sqrt(jump) : c;
   }
 
   double length(uint32_t a, uint32_t b) const {
@@ -197,7 +200,7 @@ class Flipper {
 
   Vec face_cross(const Triangle& t) const { return cross(sub(pos_[t[1]], pos_[t[0]]), sub(pos_[t[2]], pos_[t[0]])); }
   static Vec add(const Vec& a, const Vec& b) { return {a[0] + b[0], a[1] + b[1], a[2] + b[2]}; }
-  std::vector<Vec>::iterator grad(size_t f) { return grad_.begin() + static_cast<std::ptrdiff_t>(f * comps_); }
+  Vec* grad(size_t f) { return grad_.get() + f * comps_; }
   size_t spare(int i) const { return tris_.size() + static_cast<size_t>(i); }
 
   // Slot f's normal and gradients, computed the first time a flip looks at it (most slots of a
@@ -212,7 +215,7 @@ class Flipper {
 
   // Triangle t's unit normal (0 when it has no area), and into `g` each data component's
   // gradient over its plane: g with g·e1 = d1 and g·e2 = d2, g = (d1 / n·n) (e2 × n) + (d2 / n·n) (n × e1).
-  Vec describe(const Triangle& t, std::vector<Vec>::iterator g) const {
+  Vec describe(const Triangle& t, Vec* g) const {
     const Vec e1 = sub(pos_[t[1]], pos_[t[0]]), e2 = sub(pos_[t[2]], pos_[t[0]]);
     const Vec n = cross(e1, e2);
     const double nn = dot(n, n);
@@ -220,14 +223,13 @@ class Flipper {
       std::fill_n(g, comps_, Vec{0, 0, 0});
       return {0, 0, 0};
     }
-    const double per_nn = 1.0 / nn;
+    const double per_len = 1.0 / std::sqrt(nn), per_nn = per_len * per_len;
     const Vec a = cross(e2, n), b = cross(n, e1);
     for (size_t j = 0; j < comps_; ++j) {
       const double c0 = data_[t[0] * comps_ + j];
       const double d1 = (data_[t[1] * comps_ + j] - c0) * per_nn, d2 = (data_[t[2] * comps_ + j] - c0) * per_nn;
-      g[static_cast<std::ptrdiff_t>(j)] = {d1 * a[0] + d2 * b[0], d1 * a[1] + d2 * b[1], d1 * a[2] + d2 * b[2]};
+      g[j] = {d1 * a[0] + d2 * b[0], d1 * a[1] + d2 * b[1], d1 * a[2] + d2 * b[2]};
     }
-    const double per_len = 1.0 / std::sqrt(nn);
     return {n[0] * per_len, n[1] * per_len, n[2] * per_len};
   }
 
@@ -240,8 +242,8 @@ class Flipper {
   std::vector<std::array<uint32_t, 3>> opp_;  // per slot and edge, the slot across it, kNone or kUnknown
   std::vector<Vec> pos_;
   std::vector<uint8_t> described_;
-  std::vector<Vec> normal_;
-  std::vector<Vec> grad_;  // per slot and data component
+  std::unique_ptr<Vec[]> normal_;
+  std::unique_ptr<Vec[]> grad_;  // per slot and data component
   double mean_length_ = 0, per_length_ = 0;
 };
 

@@ -22,6 +22,11 @@ namespace salient::codec {
 /// sixth as many as the first, a third and fourth changed no measure (docs/RESULTS.md §4).
 inline constexpr int kFlipSweeps = 2;
 
+/// An edge flips only when one of its ends stands for this many vertices or more (§6.4). With 2
+/// the levels of docs/RESULTS.md §4 had ΔE ×0.985 instead of ×0.989 and the same SSIM, and drawing
+/// the 150k painted sample's 105 KB prefix took ×1.21 of the CPU time without flips, not ×1.07.
+inline constexpr uint32_t kFlipMinCount = 4;
+
 /// The weight of each colour or scalar component's values (over 2^bits) against the surface's
 /// bend in an edge's cost (§6.4). On docs/RESULTS.md §4's levels colours moved little from 1/4
 /// to 3/2; heavier weights help the heat field and cost the shapes of meshes with many scalar
@@ -31,8 +36,8 @@ inline constexpr double kFlipDataWeight = 0.5;
 /// Flips the diagonals of `triangles` in place as §6.4 says. `triangles` are the level's drawn
 /// triangles, each rotated to start at its smallest index and sorted (LodSource::flip_edges
 /// numbers the nodes by their rank first); `placed` holds three coordinates per node in placement
-/// units (placement.h); `coarse[u]` is 1 when node u stands for two vertices or more (only an
-/// edge with such an end flips, so the input's own faces between single vertices stay); `data`
+/// units (placement.h); `coarse[u]` is 1 when node u stands for kFlipMinCount vertices or more
+/// (only an edge with such an end flips, so the input's own faces between single vertices stay); `data`
 /// holds `components` values per node, each scaled by its weight against the surface's term
 /// (none: geometry alone).
 void flip_level_edges(std::vector<Triangle>& triangles, std::span<const int64_t> placed,

@@ -38,9 +38,11 @@ LodSource::LodSource(const Complex& cx, const StreamHeader& header)
     });
   // Each vertex carries its cell's averages: the count-weighted means of the input values.
   size_t k = 0;
-  // A level is flipped when some node stands for two vertices or more (§6.4): never the whole stream.
+  // A level is flipped when some node stands for kFlipMinCount vertices or more (§6.4): never
+  // the whole stream.
   bool coarse = false;
-  for (size_t i = 0; i < cx.node_count() && !coarse; ++i) coarse = cx.cell(NodeId(static_cast<uint32_t>(i))).count >= 2;
+  for (size_t i = 0; i < cx.node_count() && !coarse; ++i)
+    coarse = cx.cell(NodeId(static_cast<uint32_t>(i))).count >= kFlipMinCount;
   coarse_ = coarse;
   for (const PropertyDescriptor& p : header.properties)
     if (p.kind != PropertyKind::kNormal) flip_components_ += p.components();
@@ -90,17 +92,25 @@ void LodSource::flip_edges(std::vector<Triangle>& triangles) const {
   std::vector<double> data(n * flip_components_);
   for (uint32_t j = 0; j < n; ++j) {
     const NodeId id(rank.node_at(j));
-    coarse[j] = cx_.cell(id).count >= 2;
+    coarse[j] = cx_.cell(id).count >= kFlipMinCount;
     for (int a = 0; a < 3; ++a)  // where §6.1 moves no node, every one is drawn at its centre
       placed[3 * j + a] = placed_.empty() ? cx_.cell(id).box.center2(a) * kPlacementScale : placed_[3 * id.value + a];
     std::copy_n(flip_data_.begin() + static_cast<std::ptrdiff_t>(id.value * flip_components_), flip_components_,
                 data.begin() + static_cast<std::ptrdiff_t>(j * flip_components_));
   }
+  // Sorted by a counting sort on the first rank, then each node's few in place.
+  std::vector<uint32_t> start(n + 1, 0);
   for (Triangle& t : triangles) {
     for (uint32_t& u : t) u = rank.at(u);
     std::rotate(t.begin(), std::min_element(t.begin(), t.end()), t.end());
+    ++start[t[0] + 1];
   }
-  std::sort(triangles.begin(), triangles.end());
+  for (size_t j = 0; j < n; ++j) start[j + 1] += start[j];
+  std::vector<Triangle> sorted(triangles.size());
+  for (const Triangle& t : triangles) sorted[start[t[0]]++] = t;
+  for (size_t j = 0, first = 0; j < n; first = start[j++])
+    std::sort(sorted.begin() + static_cast<std::ptrdiff_t>(first), sorted.begin() + static_cast<std::ptrdiff_t>(start[j]));
+  triangles.swap(sorted);
   flip_level_edges(triangles, placed, coarse, data, flip_components_);
   for (Triangle& t : triangles)
     for (uint32_t& u : t) u = rank.node_at(u);

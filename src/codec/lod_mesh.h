@@ -36,8 +36,8 @@ class LodSource final : public MeshSource {
   std::vector<VertexAttribute> take_attributes() { return std::move(attributes_); }
 
   /// Flips the diagonals of a coarse level's drawn `triangles` (in any order) as the decoder
-  /// draws them (docs/FORMAT.md §6.4), leaving them in §6.4's order; nothing on a level where
-  /// every node stands for one vertex. The encoder's reconstruction (image_mesh) calls it on its
+  /// draws them (docs/FORMAT.md §6.4), leaving them in §6.4's order; nothing on a level without
+  /// a node of kFlipMinCount vertices. The encoder's reconstruction (image_mesh) calls it on its
   /// own list.
   void flip_edges(std::vector<Triangle>& triangles) const;
 
@@ -51,7 +51,7 @@ class LodSource final : public MeshSource {
   std::vector<Triangle> pair_drawn_;  // the one orientation each of them is drawn in
   std::vector<double> flip_data_;     // the colour and scalar values flip_edges weighs, per node
   size_t flip_components_ = 0;
-  bool coarse_ = false;            // some node stands for two vertices or more
+  bool coarse_ = false;            // some node stands for kFlipMinCount vertices or more
   std::vector<Triangle> flipped_;  // a coarse level's triangles after flip_edges, else empty
 };
 
