@@ -119,7 +119,9 @@ TEST(LevelFlips, OnlyEdgesAtCoarseNodesFlip) {
   for (size_t f = 0; f < tris.size(); ++f)
     if (tris[f] != before[f]) {
       ++changed;
-      const auto near = [](uint32_t u) { return std::abs(int(u / kSide) - 5) <= 1 && std::abs(int(u % kSide) - 5) <= 1; };
+      const auto near = [](uint32_t u) {
+        return std::abs(int(u / kSide) - 5) <= 1 && std::abs(int(u % kSide) - 5) <= 1;
+      };
       EXPECT_TRUE(near(tris[f][0]) && near(tris[f][1]) && near(tris[f][2]));
     }
   EXPECT_GT(changed, 0u);

@@ -50,8 +50,8 @@ class Flipper {
       for (uint32_t u : tris[f]) at_[u].push_back(f);
       for (int k = 0; k < 3; ++k) total += length(tris[f][k], tris[f][(k + 1) % 3]);
     }
-    mean_length_ = tris.empty() ? 0 : total / (3.0 * static_cast<double>(tris.size()));
-    per_length_ = mean_length_ > 0 ? 1.0 / mean_length_ : 0;
+    const double mean_length = tris.empty() ? 0 : total / (3.0 * static_cast<double>(tris.size()));
+    per_length_ = mean_length > 0 ? 1.0 / mean_length : 0;
     opp_.assign(tris.size(), {kUnknown, kUnknown, kUnknown});
     // Left uninitialised: a slot is written when it is first described, and fresh pages cost
     // about 3 ms a megabyte on these machines (a level of 250k triangles with colours: 24 MB).
@@ -64,7 +64,7 @@ class Flipper {
   // a sweep looks only at edges with an end that a flip has touched since the sweep before
   // began: elsewhere nothing has changed, and the answer would be the same.
   size_t sweep(int s) {
-    if (!(mean_length_ > 0)) return 0;
+    if (!(per_length_ > 0)) return 0;  // §6.4: nothing flips unless the mean length is above 0
     size_t flips = 0;
     for (uint32_t f1 = 0; f1 < tris_.size(); ++f1)
       for (int k = 0; k < 3; ++k) {
@@ -244,7 +244,7 @@ class Flipper {
   std::vector<uint8_t> described_;
   std::unique_ptr<Vec[]> normal_;
   std::unique_ptr<Vec[]> grad_;  // per slot and data component
-  double mean_length_ = 0, per_length_ = 0;
+  double per_length_ = 0;  // 1 / the mean edge length, 0 when that is not above 0
 };
 
 }  // namespace

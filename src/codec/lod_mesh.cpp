@@ -40,13 +40,11 @@ LodSource::LodSource(const Complex& cx, const StreamHeader& header)
   size_t k = 0;
   // A level is flipped when some node stands for kFlipMinCount vertices or more (§6.4): never
   // the whole stream.
-  bool coarse = false;
-  for (size_t i = 0; i < cx.node_count() && !coarse; ++i)
-    coarse = cx.cell(NodeId(static_cast<uint32_t>(i))).count >= kFlipMinCount;
-  coarse_ = coarse;
+  for (size_t i = 0; i < cx.node_count() && !coarse_; ++i)
+    coarse_ = cx.cell(NodeId(static_cast<uint32_t>(i))).count >= kFlipMinCount;
   for (const PropertyDescriptor& p : header.properties)
     if (p.kind != PropertyKind::kNormal) flip_components_ += p.components();
-  if (coarse) flip_data_.resize(cx.node_count() * flip_components_);
+  if (coarse_) flip_data_.resize(cx.node_count() * flip_components_);
   size_t flip_first = 0;  // the property's first component among flip_data_'s
   for (const PropertyDescriptor& p : header.properties) {
     const size_t comps = p.components();
@@ -56,7 +54,7 @@ LodSource::LodSource(const Complex& cx, const StreamHeader& header)
       const double count = cx.cell(id).count;
       for (size_t j = 0; j < comps; ++j) means[i * comps + j] = static_cast<double>(cx.sums(id)[k + j]) / count;
     }
-    if (coarse && p.kind != PropertyKind::kNormal) {
+    if (coarse_ && p.kind != PropertyKind::kNormal) {
       // The cells' means over 2^bits, so that every component spans about [0, 1], times its
       // weight against the surface's term (§6.4); not the drawn means, which the encoder's
       // reconstruction does not know before it has chosen them.
@@ -72,7 +70,7 @@ LodSource::LodSource(const Complex& cx, const StreamHeader& header)
     properties::property_type(p.kind)->dequantize(p, means, attributes_);
     k += comps;
   }
-  if (coarse) {
+  if (coarse_) {
     std::vector<Triangle> drawn(triangles_);
     size_t cursor = 0;
     triangles(cursor, drawn);
@@ -109,7 +107,8 @@ void LodSource::flip_edges(std::vector<Triangle>& triangles) const {
   std::vector<Triangle> sorted(triangles.size());
   for (const Triangle& t : triangles) sorted[start[t[0]]++] = t;
   for (size_t j = 0, first = 0; j < n; first = start[j++])
-    std::sort(sorted.begin() + static_cast<std::ptrdiff_t>(first), sorted.begin() + static_cast<std::ptrdiff_t>(start[j]));
+    std::sort(sorted.begin() + static_cast<std::ptrdiff_t>(first),
+              sorted.begin() + static_cast<std::ptrdiff_t>(start[j]));
   triangles.swap(sorted);
   flip_level_edges(triangles, placed, coarse, data, flip_components_);
   for (Triangle& t : triangles)
