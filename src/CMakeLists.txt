@@ -60,6 +60,7 @@ add_library(salient_encoder
   core/encoder_options.cpp
   entropy/range_encoder.cpp
   codec/encoder.cpp
+  codec/cut_choice.cpp
   codec/placement_choice.cpp
   kdtree/saliency.cpp
   properties/curvature.cpp

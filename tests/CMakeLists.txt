@@ -45,6 +45,7 @@ salient_test(centroid_test centroid_test.cpp)
 salient_test(outline_points_test outline_points_test.cpp)
 salient_test(drawn_means_test drawn_means_test.cpp)
 salient_test(level_flips_test level_flips_test.cpp)
+salient_test(cut_choice_test cut_choice_test.cpp)
 salient_test(isolated_tree_test isolated_tree_test.cpp)
 # Every output format read back by independent readers (meshio, VTK, the glTF-Validator via npm ci).
 add_test(NAME interop_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/interop/run.sh $<TARGET_FILE:salient>

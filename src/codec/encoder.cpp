@@ -627,15 +627,9 @@ Status verify_stream(const std::vector<uint8_t>& bytes, const KdEncoder& kd) {
   return Status::ok();
 }
 
-}  // namespace codec
-
-Expected<EncodeResult> encode(const Mesh& mesh, const StreamParams& params, const EncoderOptions& options) {
-  SALIENT_RETURN_IF_ERROR(options.validate());
-  codec::KdEncoder kd;
-  SALIENT_RETURN_IF_ERROR(kd.prepare(mesh, params, options));
-  entropy::RangeEncoder enc;
+EncodeResult finish_stream(KdEncoder& kd, entropy::RangeEncoder& enc, uint64_t events) {
   EncodeResult r;
-  r.event_count = kd.run(enc, UINT64_MAX, options.progress);
+  r.event_count = events;
   for (size_t i = 0; i < r.cost.bits.size(); ++i) r.cost.bits[i] = enc.cost()[i];
   for (size_t p = 0; p < kd.header().properties.size(); ++p)
     r.cost.property_bits.push_back(enc.cost()[property_category(p)]);
@@ -645,6 +639,18 @@ Expected<EncodeResult> encode(const Mesh& mesh, const StreamParams& params, cons
   r.bytes = bitstream::write_header(h);
   r.bytes.insert(r.bytes.end(), payload.begin(), payload.end());
   r.dropped_triangles = kd.dropped_triangles();
+  return r;
+}
+
+}  // namespace codec
+
+Expected<EncodeResult> encode(const Mesh& mesh, const StreamParams& params, const EncoderOptions& options) {
+  SALIENT_RETURN_IF_ERROR(options.validate());
+  if (params.split == SplitMode::kData && options.choose_data_cuts) return codec::encode_choosing_cuts(mesh, params, options);
+  codec::KdEncoder kd;
+  SALIENT_RETURN_IF_ERROR(kd.prepare(mesh, params, options));
+  entropy::RangeEncoder enc;
+  EncodeResult r = codec::finish_stream(kd, enc, kd.run(enc, UINT64_MAX, options.progress));
   if (options.verify) SALIENT_RETURN_IF_ERROR(codec::verify_stream(r.bytes, kd));
   return r;
 }

@@ -34,6 +34,10 @@ class KdEncoder {
   const StreamHeader& header() const { return header_; }
   uint64_t dropped_triangles() const { return dropped_; }
   const Complex& complex() const { return cx_; }
+  /// How far the level after the events run so far is from the values that drive the data order
+  /// and cut: over every vertex, the weighted distance of its drive metric from the mean of its
+  /// node's vertices', per vertex (cut_choice.cpp).
+  double drive_dispersion() const;
   /// The node (cell) holding input vertex `v` after the events run so far.
   NodeId vertex_node(uint32_t v) const { return vnode_[internal_of_[v]]; }
 
@@ -109,6 +113,13 @@ class KdEncoder {
   std::array<std::array<double, 2>, 2> means_error_{};  // per placement: cell, moved means
   uint64_t next_placement_check_ = UINT64_MAX;        // node count of the next measure
 };
+
+/// The stream of the events `kd` has run and runs to the end now, with `enc`'s bytes and costs.
+EncodeResult finish_stream(KdEncoder& kd, entropy::RangeEncoder& enc, uint64_t events);
+
+/// EncoderOptions::choose_data_cuts (cut_choice.cpp): the stream of the candidate cut policy
+/// whose levels at 2, 3, 4 and 6 bpv lie nearest the driving values.
+Expected<EncodeResult> encode_choosing_cuts(const Mesh& mesh, const StreamParams& params, const EncoderOptions& options);
 
 /// EncoderOptions::verify: `bytes`, the stream `kd` has just finished, decodes completely to the
 /// encoder's own reconstruction (image_mesh), or kInternal says what differs.

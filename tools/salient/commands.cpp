@@ -135,6 +135,7 @@ Status run_encode(const EncodeArgs& args) {
   if (!drive) return drive.status();
   options.drive = std::move(*drive);
   options.saliency_threshold = args.threshold;
+  options.choose_data_cuts = args.choose_data_cuts;
   SALIENT_RETURN_IF_ERROR(options.validate());
 
   Expected<EncodeResult> result = encode(*mesh, params, options);
@@ -419,6 +420,7 @@ Status run_rd(const RdArgs& args) {
   for (const DriveTerm& term : options.encoder.drive)
     if (term.kind == DriveTerm::Kind::kScalar && options.eval.scalar.empty()) options.eval.scalar = term.name;
   options.encoder.saliency_threshold = args.threshold;
+  options.encoder.choose_data_cuts = args.choose_data_cuts;
   SALIENT_RETURN_IF_ERROR(options.encoder.validate());
   options.eval.samples = args.samples;
   options.reference = !args.no_reference;

@@ -60,6 +60,7 @@ struct EncodeArgs {
   int order_step = StreamParams{}.order_step;                        // --order-step
   std::string order_reach = "auto";                                  // --order-reach
   double threshold = EncoderOptions{}.saliency_threshold;            // --threshold
+  bool choose_data_cuts = true;  // neither --data-share nor --threshold given
   bool quiet = false;             // only errors on stderr, nothing on stdout
   bool json = false;              // summary as one JSON object
 };
@@ -137,6 +138,7 @@ struct RdArgs {
   int order_step = StreamParams{}.order_step;        // --order-step
   std::string order_reach = "auto";                  // --order-reach
   double threshold = EncoderOptions{}.saliency_threshold;  // --threshold
+  bool choose_data_cuts = true;  // neither --data-share nor --threshold given
   uint64_t samples = EvalOptions().samples;          // --samples: area samples per surface
   bool no_draco = false;                             // --no-draco: skip draco_encoder
   bool no_reference = false;                         // --no-reference: no simplifier reference line

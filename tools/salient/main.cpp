@@ -103,7 +103,9 @@ int main(int argc, char** argv) {
                      "(default: color; curvature is computed from the mesh, not stored)");
   encode->add_option("--nmax", enc.nmax, "With --split data: the most voxels per axis (N_max, 2..16)")->capture_default_str();
   encode->add_option("--data-share", enc.data_share,
-                     "With --split data: data-driven cuts only in cells holding at least 1/K of the vertices")
+                     "With --split data: data-driven cuts only in cells holding at least 1/K of the vertices "
+                     "(unless it or --threshold is given, the encoder also tries 4K and no data-driven cut, and keeps "
+                     "the policy whose 2-6 bpv levels lie nearest the driving values)")
       ->capture_default_str();
   encode->add_option("--centroid-threshold", enc.centroid_threshold,
                      "Code the centroid of every cell holding at least this many vertices (0 = off; FORMAT §5.7)")
@@ -298,6 +300,9 @@ int main(int argc, char** argv) {
     const int code = app.exit(e);  // prints help/version (code 0) or the one-line usage error
     return code == 0 ? 0 : kUsageExitCode;
   }
+  // A cut policy the user names is used as named; otherwise the encoder chooses (EncoderOptions).
+  enc.choose_data_cuts = encode->count("--data-share") == 0 && encode->count("--threshold") == 0;
+  rda.choose_data_cuts = rd->count("--data-share") == 0 && rd->count("--threshold") == 0;
 
   try {
     if (encode->parsed()) return report(cli::run_encode(enc));

@@ -1,0 +1,119 @@
+// The encoder's choice of cut policy (EncoderOptions::choose_data_cuts). Data-driven cuts put
+// planes on colour borders (monkey2, swirl, frag_115), but on other meshes the off-centre cells
+// they leave cost the coarse levels more than the borders gain (colored_airplane, b9_training),
+// or deeper cuts do better (color.ply): docs/RESULTS.md §4. The encoder knows each vertex's
+// value, so it runs each policy to the rates a viewer shows first and keeps the nearest. No
+// format change: the policies differ in the header's data_share and in the encoder's threshold.
+#include <array>
+#include <cmath>
+#include <limits>
+#include <memory>
+
+#include "bitstream/header.h"
+#include "codec/kd_encoder.h"
+
+namespace salient::codec {
+
+double KdEncoder::drive_dispersion() const {
+  const size_t terms = static_cast<size_t>(drive_.terms());
+  const auto metric = [&](uint32_t v, size_t t) { return &drive_.metric[(size_t{v} * terms + t) * 3]; };
+  double error = 0;
+  for (uint32_t c = 0; c < cx_.node_count(); ++c) {
+    const uint32_t b = begin_[c], count = cx_.cell(NodeId(c)).count;
+    if (count < 2) continue;  // a single vertex is its own mean
+    for (size_t t = 0; t < terms; ++t) {
+      std::array<double, 3> mean{0, 0, 0};
+      for (uint32_t i = b; i < b + count; ++i)
+        for (int k = 0; k < 3; ++k) mean[k] += metric(perm_[i], t)[k];
+      for (double& m : mean) m /= count;
+      double sum = 0;
+      for (uint32_t i = b; i < b + count; ++i) {
+        const float* x = metric(perm_[i], t);
+        sum += std::sqrt((x[0] - mean[0]) * (x[0] - mean[0]) + (x[1] - mean[1]) * (x[1] - mean[1]) +
+                         (x[2] - mean[2]) * (x[2] - mean[2]));
+      }
+      error += drive_.weights[t] * sum;
+    }
+  }
+  return qpos_.empty() ? 0 : error / static_cast<double>(qpos_.size());
+}
+
+namespace {
+
+// The rates of docs/RESULTS.md §4's levels, where a viewer shows a stream for longest.
+constexpr std::array<double, 4> kProbeRates = {2, 3, 4, 6};
+// Another policy must come 3% nearer than the given one (geometric mean over the probes). The
+// measure ignores where the level draws its vertices and colours; it ranked swirl's policies
+// wrongly by 2.5% (its levels without data cuts measure 0.975 and render ΔE ×1.018), and those of
+// colored_airplane (0.964), b9_training (0.941) and color.ply (0.931) as the renders do.
+constexpr double kMargin = 0.97;
+// Events run between two looks at the byte count (a few bytes at most).
+constexpr uint64_t kChunk = 16;
+
+struct Candidate {
+  StreamParams params;
+  EncoderOptions options;
+  double score = 0;  // sum over the probes of log(dispersion)
+};
+
+// One policy's encoder, run to each probe rate in turn (or to its end).
+struct Run {
+  KdEncoder kd;
+  entropy::RangeEncoder enc;
+  uint64_t events = 0;
+  bool ended = false;
+
+  void run_to(uint64_t payload_bytes) {
+    while (!ended && enc.bytes_so_far() < payload_bytes) {
+      const uint64_t done = kd.run(enc, kChunk);
+      events += done;
+      ended = done < kChunk;
+    }
+  }
+};
+
+// Runs `c` to the probe rates and sets its score; the encoder is left at the last probe.
+Expected<std::unique_ptr<Run>> probe(const Mesh& mesh, Candidate& c) {
+  auto r = std::make_unique<Run>();
+  SALIENT_RETURN_IF_ERROR(r->kd.prepare(mesh, c.params, c.options));
+  const double n = static_cast<double>(r->kd.header().vertex_count);
+  const double header = static_cast<double>(bitstream::write_header(r->kd.header()).size());
+  c.score = 0;
+  for (double rate : kProbeRates) {
+    r->run_to(static_cast<uint64_t>(std::max(0.0, std::ceil(rate * n / 8 - header))));
+    c.score += std::log(r->kd.drive_dispersion() + 1e-9);
+  }
+  return r;
+}
+
+}  // namespace
+
+Expected<EncodeResult> encode_choosing_cuts(const Mesh& mesh, const StreamParams& params, const EncoderOptions& options) {
+  std::array<Candidate, 3> c{Candidate{params, options}, Candidate{params, options}, Candidate{params, options}};
+  c[0].params.data_share = std::min<uint32_t>(params.data_share * 4, 65536);
+  c[1].options.saliency_threshold = std::numeric_limits<double>::infinity();
+  for (Candidate& x : c) {
+    x.options.choose_data_cuts = false;
+    x.options.progress = nullptr;
+  }
+  // The given policy last, so that it goes on to the end if it stays; one encoder at a time.
+  for (int k = 0; k < 2; ++k)
+    if (Expected<std::unique_ptr<Run>> r = probe(mesh, c[k]); !r) return r.status();
+  Expected<std::unique_ptr<Run>> given = probe(mesh, c[2]);
+  if (!given) return given.status();
+  const double bar = c[2].score + static_cast<double>(kProbeRates.size()) * std::log(kMargin);
+  int best = 2;
+  for (int k = 0; k < 2; ++k)
+    if (c[k].score < bar && (best == 2 || c[k].score < c[best].score)) best = k;
+  std::unique_ptr<Run> r = std::move(*given);
+  if (best != 2) {
+    r = std::make_unique<Run>();
+    SALIENT_RETURN_IF_ERROR(r->kd.prepare(mesh, c[best].params, c[best].options));
+  }
+  if (!r->ended) r->events += r->kd.run(r->enc, UINT64_MAX, options.progress);
+  EncodeResult out = finish_stream(r->kd, r->enc, r->events);
+  if (options.verify) SALIENT_RETURN_IF_ERROR(verify_stream(out.bytes, r->kd));
+  return out;
+}
+
+}  // namespace salient::codec
