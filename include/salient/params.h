@@ -159,13 +159,15 @@ struct EncoderOptions {
   // normal, 1% of a scalar's range, 1% of the curvature's robust range).
   std::vector<DriveTerm> drive;
   double saliency_threshold = 2.0;
-  // kData: encode three cut policies far enough to draw their levels at 2, 3, 4 and 6 bits per
+  // kData: encode three cut policies far enough to draw their levels at 2, 3 and 4 bits per
   // vertex, and keep the one whose levels lie nearest the driving values (each vertex's drive
   // metric against its cell's mean): data-driven cuts in cells of at least 1 / data_share of the
   // vertices with saliency_threshold (as given), in cells of 1 / (4 × data_share), or none (the
   // data order alone). Another policy is kept only when it is 3% nearer (geometric mean over the
-  // four levels). Colour borders on one mesh want the cuts, on another the cells they leave
-  // regular (docs/RESULTS.md §4). The CLI sets it unless --data-share or --threshold is given.
+  // three levels). Colour borders on one mesh want the cuts, on another the cells they leave
+  // regular (docs/RESULTS.md §4). Two encoders run side by side while the other two are tried.
+  // Not with a curvature term in `drive` (no level draws curvature).
+  // The CLI sets it unless --data-share or --threshold is given.
   bool choose_data_cuts = false;
   // Decode the finished stream and compare it with the encoder's own reconstruction (positions,
   // attributes, triangles) before returning it; a mismatch is kInternal and no stream is

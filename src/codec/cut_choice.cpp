@@ -9,6 +9,8 @@
 #include <limits>
 #include <memory>
 
+#include <tbb/task_group.h>
+
 #include "bitstream/header.h"
 #include "codec/kd_encoder.h"
 
@@ -40,8 +42,10 @@ double KdEncoder::drive_dispersion() const {
 
 namespace {
 
-// The rates of docs/RESULTS.md §4's levels, where a viewer shows a stream for longest.
-constexpr std::array<double, 4> kProbeRates = {2, 3, 4, 6};
+// Rates of docs/RESULTS.md §4's levels, where a viewer shows a stream for longest. Not 6: on a
+// smooth 1M-vertex painted sample (7.8 bpv in all) the walk to 6 bpv is most of the encode, and
+// without it every shared mesh chooses as with it.
+constexpr std::array<double, 3> kProbeRates = {2, 3, 4};
 // Another policy must come 3% nearer than the given one (geometric mean over the probes). The
 // measure ignores where the level draws its vertices and colours; it ranked swirl's policies
 // wrongly by 2.5% (its levels without data cuts measure 0.975 and render ΔE ×1.018), and those of
@@ -96,9 +100,17 @@ Expected<EncodeResult> encode_choosing_cuts(const Mesh& mesh, const StreamParams
     x.options.choose_data_cuts = false;
     x.options.progress = nullptr;
   }
-  // The given policy last, so that it goes on to the end if it stays; one encoder at a time.
+  // The other two side by side (two encoders' memory at most), then the given policy, so that
+  // it goes on to the end if it stays.
+  std::array<Status, 2> probed;
+  tbb::task_group both;
   for (int k = 0; k < 2; ++k)
-    if (Expected<std::unique_ptr<Run>> r = probe(mesh, c[k]); !r) return r.status();
+    both.run([&, k] {
+      Expected<std::unique_ptr<Run>> r = probe(mesh, c[k]);
+      probed[k] = r ? Status::ok() : r.status();
+    });
+  both.wait();
+  for (const Status& s : probed) SALIENT_RETURN_IF_ERROR(s);
   Expected<std::unique_ptr<Run>> given = probe(mesh, c[2]);
   if (!given) return given.status();
   const double bar = c[2].score + static_cast<double>(kProbeRates.size()) * std::log(kMargin);
@@ -112,6 +124,8 @@ Expected<EncodeResult> encode_choosing_cuts(const Mesh& mesh, const StreamParams
   }
   if (!r->ended) r->events += r->kd.run(r->enc, UINT64_MAX, options.progress);
   EncodeResult out = finish_stream(r->kd, r->enc, r->events);
+  out.data_cuts = std::isfinite(c[best].options.saliency_threshold);
+  out.data_cuts_chosen = true;
   if (options.verify) SALIENT_RETURN_IF_ERROR(verify_stream(out.bytes, r->kd));
   return out;
 }

@@ -646,11 +646,18 @@ EncodeResult finish_stream(KdEncoder& kd, entropy::RangeEncoder& enc, uint64_t e
 
 Expected<EncodeResult> encode(const Mesh& mesh, const StreamParams& params, const EncoderOptions& options) {
   SALIENT_RETURN_IF_ERROR(options.validate());
-  if (params.split == SplitMode::kData && options.choose_data_cuts) return codec::encode_choosing_cuts(mesh, params, options);
+  // A curvature term is not drawn by any level, so the choice has nothing to measure it by; and
+  // each policy would compute the curvature again (bench/data_encode_speed.sh: 3.8× the
+  // middle-cut encode with it).
+  const bool curvature = std::any_of(options.drive.begin(), options.drive.end(),
+                                     [](const DriveTerm& t) { return t.kind == DriveTerm::Kind::kCurvature; });
+  if (params.split == SplitMode::kData && options.choose_data_cuts && !curvature)
+    return codec::encode_choosing_cuts(mesh, params, options);
   codec::KdEncoder kd;
   SALIENT_RETURN_IF_ERROR(kd.prepare(mesh, params, options));
   entropy::RangeEncoder enc;
   EncodeResult r = codec::finish_stream(kd, enc, kd.run(enc, UINT64_MAX, options.progress));
+  r.data_cuts = params.split == SplitMode::kData && std::isfinite(options.saliency_threshold);
   if (options.verify) SALIENT_RETURN_IF_ERROR(codec::verify_stream(r.bytes, kd));
   return r;
 }

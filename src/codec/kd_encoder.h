@@ -114,11 +114,11 @@ class KdEncoder {
   uint64_t next_placement_check_ = UINT64_MAX;        // node count of the next measure
 };
 
-/// The stream of the events `kd` has run and runs to the end now, with `enc`'s bytes and costs.
+/// The stream of the events `kd` has coded into `enc` (all of them): the header, the bytes, the costs.
 EncodeResult finish_stream(KdEncoder& kd, entropy::RangeEncoder& enc, uint64_t events);
 
 /// EncoderOptions::choose_data_cuts (cut_choice.cpp): the stream of the candidate cut policy
-/// whose levels at 2, 3, 4 and 6 bpv lie nearest the driving values.
+/// whose levels at 2, 3 and 4 bpv lie nearest the driving values.
 Expected<EncodeResult> encode_choosing_cuts(const Mesh& mesh, const StreamParams& params, const EncoderOptions& options);
 
 /// EncoderOptions::verify: `bytes`, the stream `kd` has just finished, decodes completely to the

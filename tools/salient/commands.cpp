@@ -169,6 +169,10 @@ Status run_encode(const EncodeArgs& args) {
     j.add("events", result->event_count);
     j.add("dropped_triangles", result->dropped_triangles);
     const StreamHeader header = *read_header(result->bytes);
+    if (params.split == SplitMode::kData) {
+      j.add("data_cuts", result->data_cuts ? fmt::format("1/{}", header.params.data_share) : std::string("none"));
+      j.add("data_cuts_chosen", result->data_cuts_chosen);
+    }
     j.add("isolated_vertices", header.isolated_count);
     for (size_t p = 0; p < header.properties.size(); ++p)
       j.add(header.properties[p].label() + "_bpv", bpv(cost.property_bits[p], vertices));
@@ -181,6 +185,12 @@ Status run_encode(const EncodeArgs& args) {
                bpv(part_bits(cost, CostPart::kConnectivity), vertices),
                bpv(part_bits(cost, CostPart::kOrientation), vertices), args.output);
     const StreamHeader header = *read_header(result->bytes);
+    if (result->data_cuts_chosen)
+      note(fmt::format("{}{}", result->data_cuts ? fmt::format("data-driven cuts in cells of at least 1/{} of the vertices",
+                                                                header.params.data_share)
+                                                  : std::string("no data-driven cut: the data order alone"),
+                       " (the encoder's choice: its 2-4 bpv levels measured nearest the driving values; "
+                       "--data-share or --threshold sets it)"));
     if (header.isolated_count > 0)
       note(fmt::format("{} of {} vertices are used by no face: coded after the surface, in a tree of their own "
                        "(docs/FORMAT.md §3.2)",

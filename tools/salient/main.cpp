@@ -105,7 +105,7 @@ int main(int argc, char** argv) {
   encode->add_option("--data-share", enc.data_share,
                      "With --split data: data-driven cuts only in cells holding at least 1/K of the vertices "
                      "(unless it or --threshold is given, the encoder also tries 4K and no data-driven cut, and keeps "
-                     "the policy whose 2-6 bpv levels lie nearest the driving values)")
+                     "the policy whose 2-4 bpv levels lie nearest the driving values; not with curvature)")
       ->capture_default_str();
   encode->add_option("--centroid-threshold", enc.centroid_threshold,
                      "Code the centroid of every cell holding at least this many vertices (0 = off; FORMAT §5.7)")
