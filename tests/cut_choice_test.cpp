@@ -1,5 +1,6 @@
 // The encoder's choice of cut policy (EncoderOptions::choose_data_cuts, src/codec/cut_choice.cpp):
-// its measure of a level against the input's values, computed here from the mesh alone; the
+// its measures of a level against the input's values and positions, computed here from the mesh
+// alone; the
 // stream it returns is one of the three policies' own streams, byte for byte, and decodes to the
 // input exactly; middle cuts never choose.
 #include <gtest/gtest.h>
@@ -24,7 +25,7 @@ std::vector<uint8_t> encoded(const Mesh& mesh, const StreamParams& params, const
   return r ? r->bytes : std::vector<uint8_t>{};
 }
 
-TEST(CutChoice, TheMeasureIsEachVertexsDistanceFromItsCellsMeanColour) {
+TEST(CutChoice, TheMeasuresAreEachVertexsDistanceFromItsCellsMeanColourAndCentroid) {
   const Mesh mesh = make_sample(SampleKind::kPainted, 600);
   StreamParams params;
   params.position_bits = 10;
@@ -48,13 +49,25 @@ TEST(CutChoice, TheMeasureIsEachVertexsDistanceFromItsCellsMeanColour) {
   ASSERT_GT(expected, 1.0);
   entropy::RangeEncoder enc;
   EXPECT_NEAR(kd.drive_dispersion(), expected, 1e-4 * expected);
+  // And the positions' distance from their centroid in grid units, within the grid's rounding.
+  std::array<double, 3> centroid{0, 0, 0};
+  for (const auto& p : mesh.positions)
+    for (int k = 0; k < 3; ++k) centroid[k] += p[k] / static_cast<double>(mesh.vertex_count());
+  double spread = 0;
+  for (const auto& p : mesh.positions)
+    spread += std::hypot(p[0] - centroid[0], p[1] - centroid[1], p[2] - centroid[2]) / static_cast<double>(mesh.vertex_count());
+  const double units = std::ldexp(1.0, params.position_bits) / kd.header().cube_size;
+  EXPECT_NEAR(kd.position_dispersion(), spread * units, 1.0);
+  ASSERT_GT(spread * units, 50.0);
   // It falls as the cells split, to 0 once every vertex is a cell of its own.
   kd.run(enc, 2000);
   const double some = kd.drive_dispersion();
   EXPECT_LT(some, 0.9 * expected);
   EXPECT_GT(some, 0.0);
+  EXPECT_LT(kd.position_dispersion(), 0.9 * spread * units);
   kd.run(enc, UINT64_MAX);
   EXPECT_EQ(kd.drive_dispersion(), 0.0);
+  EXPECT_EQ(kd.position_dispersion(), 0.0);
 }
 
 TEST(CutChoice, TheStreamIsOneOfThePoliciesAndDecodesExactly) {

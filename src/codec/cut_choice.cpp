@@ -23,19 +23,23 @@ double KdEncoder::drive_dispersion() const {
   for (uint32_t c = 0; c < cx_.node_count(); ++c) {
     const uint32_t b = begin_[c], count = cx_.cell(NodeId(c)).count;
     if (count < 2) continue;  // a single vertex is its own mean
-    for (size_t t = 0; t < terms; ++t) {
-      std::array<double, 3> mean{0, 0, 0};
-      for (uint32_t i = b; i < b + count; ++i)
-        for (int k = 0; k < 3; ++k) mean[k] += metric(perm_[i], t)[k];
-      for (double& m : mean) m /= count;
-      double sum = 0;
-      for (uint32_t i = b; i < b + count; ++i) {
-        const float* x = metric(perm_[i], t);
-        sum += std::sqrt((x[0] - mean[0]) * (x[0] - mean[0]) + (x[1] - mean[1]) * (x[1] - mean[1]) +
-                         (x[2] - mean[2]) * (x[2] - mean[2]));
-      }
-      error += drive_.weights[t] * sum;
-    }
+    for (size_t t = 0; t < terms; ++t)
+      error += drive_.weights[t] * spread(b, count, [&](uint32_t v) {
+                 const float* x = metric(v, t);
+                 return std::array<double, 3>{x[0], x[1], x[2]};
+               });
+  }
+  return qpos_.empty() ? 0 : error / static_cast<double>(qpos_.size());
+}
+
+double KdEncoder::position_dispersion() const {
+  double error = 0;
+  for (uint32_t c = 0; c < cx_.node_count(); ++c) {
+    const uint32_t b = begin_[c], count = cx_.cell(NodeId(c)).count;
+    if (count < 2) continue;
+    error += spread(b, count, [&](uint32_t v) {
+      return std::array<double, 3>{double(qpos_[v][0]), double(qpos_[v][1]), double(qpos_[v][2])};
+    });
   }
   return qpos_.empty() ? 0 : error / static_cast<double>(qpos_.size());
 }
@@ -57,7 +61,7 @@ constexpr uint64_t kChunk = 16;
 struct Candidate {
   StreamParams params;
   EncoderOptions options;
-  double score = 0;  // sum over the probes of log(dispersion)
+  double score = 0;  // sum over the probes of log(drive dispersion) + log(position dispersion)
 };
 
 // One policy's encoder, run to each probe rate in turn (or to its end).
@@ -85,7 +89,7 @@ Expected<std::unique_ptr<Run>> probe(const Mesh& mesh, Candidate& c) {
   c.score = 0;
   for (double rate : kProbeRates) {
     r->run_to(static_cast<uint64_t>(std::max(0.0, std::ceil(rate * n / 8 - header))));
-    c.score += std::log(r->kd.drive_dispersion() + 1e-9);
+    c.score += std::log(r->kd.drive_dispersion() + 1e-9) + std::log(r->kd.position_dispersion() + 1e-9);
   }
   return r;
 }
