@@ -104,28 +104,28 @@ Expected<EncodeResult> encode_choosing_cuts(const Mesh& mesh, const StreamParams
     x.options.choose_data_cuts = false;
     x.options.progress = nullptr;
   }
-  // The other two side by side (two encoders' memory at most), then the given policy, so that
-  // it goes on to the end if it stays.
+  // The other two side by side, then the given policy beside the nearer of them (two encoders'
+  // memory at most); whichever is kept goes on from its last probe to the end.
+  std::array<std::unique_ptr<Run>, 3> run;
   std::array<Status, 2> probed;
   tbb::task_group both;
   for (int k = 0; k < 2; ++k)
     both.run([&, k] {
       Expected<std::unique_ptr<Run>> r = probe(mesh, c[k]);
+      if (r) run[k] = std::move(*r);
       probed[k] = r ? Status::ok() : r.status();
     });
   both.wait();
   for (const Status& s : probed) SALIENT_RETURN_IF_ERROR(s);
+  const int nearer = c[0].score <= c[1].score ? 0 : 1;
+  run[1 - nearer].reset();
   Expected<std::unique_ptr<Run>> given = probe(mesh, c[2]);
   if (!given) return given.status();
+  run[2] = std::move(*given);
   const double bar = c[2].score + static_cast<double>(kProbeRates.size()) * std::log(kMargin);
-  int best = 2;
-  for (int k = 0; k < 2; ++k)
-    if (c[k].score < bar && (best == 2 || c[k].score < c[best].score)) best = k;
-  std::unique_ptr<Run> r = std::move(*given);
-  if (best != 2) {
-    r = std::make_unique<Run>();
-    SALIENT_RETURN_IF_ERROR(r->kd.prepare(mesh, c[best].params, c[best].options));
-  }
+  const int best = c[nearer].score < bar ? nearer : 2;
+  std::unique_ptr<Run> r = std::move(run[best]);
+  for (std::unique_ptr<Run>& other : run) other.reset();
   if (!r->ended) r->events += r->kd.run(r->enc, UINT64_MAX, options.progress);
   EncodeResult out = finish_stream(r->kd, r->enc, r->events);
   out.data_cuts = std::isfinite(c[best].options.saliency_threshold);
