@@ -1,8 +1,7 @@
 // The encoder's choice of cut policy (EncoderOptions::choose_data_cuts, src/codec/cut_choice.cpp):
 // its measures of a level against the input's values and positions, computed here from the mesh
-// alone; the
-// stream it returns is one of the three policies' own streams, byte for byte, and decodes to the
-// input exactly; middle cuts never choose.
+// alone; the stream it returns is one of the three policies' own streams, byte for byte, and
+// decodes to the input exactly; middle cuts and curvature drives never choose.
 #include <gtest/gtest.h>
 
 #include <array>

@@ -160,8 +160,9 @@ struct EncoderOptions {
   std::vector<DriveTerm> drive;
   double saliency_threshold = 2.0;
   // kData: encode three cut policies far enough to draw their levels at 2, 3 and 4 bits per
-  // vertex, and keep the one whose levels lie nearest the driving values (each vertex's drive
-  // metric against its cell's mean): data-driven cuts in cells of at least 1 / data_share of the
+  // vertex, and keep the one whose levels lie nearest the driving values and the input's shape
+  // (the product of two measures over the vertices: each one's drive metric against its cell's
+  // mean, and its position against its cell's centroid): data-driven cuts in cells of at least 1 / data_share of the
   // vertices with saliency_threshold (as given), in cells of 1 / (4 × data_share), or none (the
   // data order alone). Another policy is kept only when it is 3% nearer (geometric mean over the
   // three levels). Colour borders on one mesh want the cuts, on another the cells they leave

@@ -1,9 +1,10 @@
 // The encoder's choice of cut policy (EncoderOptions::choose_data_cuts). Data-driven cuts put
-// planes on colour borders (monkey2, swirl, frag_115), but on other meshes the off-centre cells
-// they leave cost the coarse levels more than the borders gain (colored_airplane, b9_training),
-// or deeper cuts do better (color.ply): docs/RESULTS.md §4. The encoder knows each vertex's
-// value, so it runs each policy to the rates a viewer shows first and keeps the nearest. No
-// format change: the policies differ in the header's data_share and in the encoder's threshold.
+// planes on colour borders, but which policy draws the best coarse levels depends on the mesh:
+// the off-centre cells they leave cost colored_airplane's and b9_training's levels colour and
+// monkey2's its shape, deeper cuts give color.ply colour for shape (docs/RESULTS.md §4). The
+// encoder knows each vertex's value and place, so it runs each policy to the rates a viewer shows
+// first and keeps the nearest. No format change: the policies differ in the header's data_share
+// and in the encoder's threshold.
 #include <array>
 #include <cmath>
 #include <limits>

@@ -648,7 +648,7 @@ Expected<EncodeResult> encode(const Mesh& mesh, const StreamParams& params, cons
   SALIENT_RETURN_IF_ERROR(options.validate());
   // A curvature term is not drawn by any level, so the choice has nothing to measure it by; and
   // each policy would compute the curvature again (bench/data_encode_speed.sh: 3.8× the
-  // middle-cut encode with it).
+  // middle-cut encode when it chose).
   const bool curvature = std::any_of(options.drive.begin(), options.drive.end(),
                                      [](const DriveTerm& t) { return t.kind == DriveTerm::Kind::kCurvature; });
   if (params.split == SplitMode::kData && options.choose_data_cuts && !curvature)

@@ -139,7 +139,7 @@ class KdEncoder {
 EncodeResult finish_stream(KdEncoder& kd, entropy::RangeEncoder& enc, uint64_t events);
 
 /// EncoderOptions::choose_data_cuts (cut_choice.cpp): the stream of the candidate cut policy
-/// whose levels at 2, 3 and 4 bpv lie nearest the driving values.
+/// whose levels at 2, 3 and 4 bpv lie nearest the driving values and the input's shape.
 Expected<EncodeResult> encode_choosing_cuts(const Mesh& mesh, const StreamParams& params, const EncoderOptions& options);
 
 /// EncoderOptions::verify: `bytes`, the stream `kd` has just finished, decodes completely to the
