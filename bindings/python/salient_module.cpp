@@ -149,7 +149,8 @@ Mesh mesh_of(const py::array_t<double, py::array::c_style | py::array::forcecast
 py::bytes encode_py(const py::array_t<double, py::array::c_style | py::array::forcecast>& positions,
                     const py::array_t<int64_t, py::array::c_style | py::array::forcecast>& faces,
                     const std::optional<py::dict>& properties, int position_bits, const std::string& split,
-                    const std::string& color, int normal_bits, int scalar_bits, int nmax, uint32_t data_share) {
+                    const std::string& color, int normal_bits, int scalar_bits, int nmax,
+                    std::optional<uint32_t> data_share) {
   const Mesh mesh = mesh_of(positions, faces, properties.value_or(py::dict()));
   StreamParams params;
   params.position_bits = position_bits;
@@ -158,12 +159,15 @@ py::bytes encode_py(const py::array_t<double, py::array::c_style | py::array::fo
   params.properties.normal_bits = normal_bits;
   params.properties.scalar_bits = scalar_bits;
   params.nmax = nmax;
-  params.data_share = data_share;
+  // As the CLI: without data_share the encoder chooses the cut policy (EncoderOptions).
+  EncoderOptions options;
+  options.choose_data_cuts = !data_share;
+  if (data_share) params.data_share = *data_share;
   if (Status s = params.validate(); !s) raise(s);
   EncodeResult r;
   {
     py::gil_scoped_release unlocked;
-    Expected<EncodeResult> e = encode(mesh, params);
+    Expected<EncodeResult> e = encode(mesh, params, options);
     if (!e) {
       py::gil_scoped_acquire locked;
       raise(e.status());
@@ -205,7 +209,7 @@ PYBIND11_MODULE(salient, m) {
 
   m.def("encode", &encode_py, py::arg("positions"), py::arg("faces"), py::arg("properties") = py::none(),
         py::kw_only(), py::arg("position_bits") = 14, py::arg("split") = "middle", py::arg("color") = "rgb8",
-        py::arg("normal_bits") = 10, py::arg("scalar_bits") = 16, py::arg("nmax") = 8, py::arg("data_share") = 8,
+        py::arg("normal_bits") = 10, py::arg("scalar_bits") = 16, py::arg("nmax") = 8, py::arg("data_share") = py::none(),
         "Encodes a mesh into a .spm stream (bytes). positions (N, 3), faces (M, 3) vertex indices (empty for a "
         "point cloud), properties {name: (N,) array}; the options are those of `salient encode`.");
   m.def("decode", &decode_py, py::arg("data"), py::arg("max_bytes") = py::none(),
