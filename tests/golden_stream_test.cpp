@@ -56,6 +56,8 @@ constexpr Golden kGolden[] = {
     {"painted300_v15_data.spm", 15, SplitMode::kData},
     {"painted300_v16_middle.spm", 16, SplitMode::kMiddle},
     {"painted300_v16_data.spm", 16, SplitMode::kData},
+    {"painted300_v17_middle.spm", 17, SplitMode::kMiddle},
+    {"painted300_v17_data.spm", 17, SplitMode::kData},
 };
 
 void PrintTo(const Golden& g, std::ostream* os) { *os << g.file; }
@@ -140,7 +142,7 @@ Mesh sheet_source() {
 }
 
 TEST(GoldenStreams, TheOpenSheetOfTheCurrentVersionDecodesAndIsReproduced) {
-  const Golden sheet{"sheet144_v16.spm", 16, SplitMode::kMiddle};
+  const Golden sheet{"sheet144_v17.spm", 17, SplitMode::kMiddle};
   ASSERT_EQ(sheet.version, bitstream::kFormatVersion) << "a new version needs a new sheet stream (tests/data/README.md)";
   const std::vector<uint8_t> bytes = read_golden(sheet);
   Expected<StreamHeader> h = read_header(bytes);

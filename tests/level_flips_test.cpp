@@ -1,7 +1,8 @@
 // Flipped diagonals of coarse levels (docs/FORMAT.md §6.4): on a grid of squares whose
 // diagonals were drawn at random, the flips choose the diagonal that keeps the surface (or the
 // values' linear interpolation) straight, keep every edge between two triangles that run it
-// opposite ways, and leave the faces away from coarse nodes (the input's own) alone.
+// opposite ways, and leave the faces away from coarse nodes (the input's own) alone; a coarse
+// triangle wound against the surface around it is turned.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -125,6 +126,35 @@ TEST(LevelFlips, OnlyEdgesAtCoarseNodesFlip) {
       EXPECT_TRUE(near(tris[f][0]) && near(tris[f][1]) && near(tris[f][2]));
     }
   EXPECT_GT(changed, 0u);
+}
+
+// A triangle wound against the surface around it (version 17's last step of §6.4).
+std::vector<Triangle> with_one_reversed(std::vector<Triangle> tris, uint32_t corner) {
+  for (Triangle& t : tris)
+    if (t[0] == corner) {
+      std::swap(t[1], t[2]);
+      break;
+    }
+  return tris;
+}
+
+TEST(LevelFlips, ATriangleWoundAgainstTheSurfaceIsTurnedWithIt) {
+  const std::vector<int64_t> p = grid_positions([](int i, int j) { return std::sin(i / 3.0) + std::cos(j / 4.0); });
+  const std::vector<Triangle> even = random_diagonals(6);
+  std::vector<Triangle> tris = with_one_reversed(even, at(4, 7));
+  ASSERT_NE(tris, even);
+  // Among nodes of fewer than four vertices (the input's own faces) it stays as it is.
+  std::vector<uint8_t> coarse(kSide * kSide, 0);
+  const std::vector<Triangle> before = tris;
+  codec::flip_level_edges(tris, p, coarse, {}, 0);
+  EXPECT_EQ(tris, before);
+  // With a coarse corner it is reversed, and only it: every edge is run both ways again.
+  coarse[at(4, 7)] = 1;
+  codec::flip_level_edges(tris, p, coarse, {}, 0);
+  expect_consistent(tris);
+  size_t differ = 0;
+  for (size_t f = 0; f < tris.size(); ++f) differ += tris[f] != before[f];
+  EXPECT_LE(differ, 7u);  // it, and the flips around the coarse node
 }
 
 }  // namespace

@@ -233,6 +233,36 @@ class Flipper {
     return {n[0] * per_len, n[1] * per_len, n[2] * per_len};
   }
 
+ public:
+  // The last step of §6.4: a slot with a corner of four vertices or more is reversed when its raw
+  // normal points against the sum of the raw normals at two or more of its corners. Clustering
+  // folds a thin part's two sides onto each other and leaves triangles wound against the surface
+  // around them; a viewer that shades both sides with smooth normals draws those dark, and a
+  // renderer that culls back faces drops them (docs/RESULTS.md §4). Returns how many.
+  size_t wind_with_surface() {
+    std::vector<Vec> around(pos_.size(), Vec{0, 0, 0});
+    for (const Triangle& t : tris_) {
+      const Vec n = raw_normal(t);
+      for (uint32_t u : t)
+        for (int a = 0; a < 3; ++a) around[u][a] += n[a];
+    }
+    size_t reversed = 0;
+    for (Triangle& t : tris_) {
+      if (!coarse_[t[0]] && !coarse_[t[1]] && !coarse_[t[2]]) continue;
+      const Vec n = raw_normal(t);
+      int against = 0;
+      for (uint32_t u : t) against += dot(n, around[u]) < 0;
+      if (against >= 2) {
+        std::swap(t[1], t[2]);
+        ++reversed;
+      }
+    }
+    return reversed;
+  }
+
+ private:
+  Vec raw_normal(const Triangle& t) const { return cross(sub(pos_[t[1]], pos_[t[0]]), sub(pos_[t[2]], pos_[t[0]])); }
+
   std::vector<Triangle>& tris_;
   std::span<const uint8_t> coarse_;
   std::span<const double> data_;
@@ -254,6 +284,7 @@ void flip_level_edges(std::vector<Triangle>& triangles, std::span<const int64_t>
   Flipper flipper(triangles, placed, coarse, data, components);
   for (int s = 0; s < kFlipSweeps; ++s)
     if (flipper.sweep(s) == 0) break;
+  flipper.wind_with_surface();
 }
 
 }  // namespace salient::codec

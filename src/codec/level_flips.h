@@ -33,7 +33,8 @@ inline constexpr uint32_t kFlipMinCount = 4;
 /// components (colored_airplane's quality, color.ply's normals as scalars).
 inline constexpr double kFlipDataWeight = 0.5;
 
-/// Flips the diagonals of `triangles` in place as §6.4 says. `triangles` are the level's drawn
+/// Flips the diagonals of `triangles` in place as §6.4 says, then reverses the triangles wound
+/// against the surface around them (§6.4's last step). `triangles` are the level's drawn
 /// triangles, each rotated to start at its smallest index and sorted (LodSource::flip_edges
 /// numbers the nodes by their rank first); `placed` holds three coordinates per node in placement
 /// units (placement.h); `coarse[u]` is 1 when node u stands for kFlipMinCount vertices or more
