@@ -85,6 +85,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   params.properties.color = choice % 2 ? salient::ColorSpace::kRgb8 : salient::ColorSpace::kLuv;
   salient::EncoderOptions options;
   options.verify = true;
+  options.choose_data_cuts = choice % 8 == 7;  // half of the data cuts: the CLI's choice of policy
   const salient::Expected<salient::EncodeResult> enc = salient::encode(*mesh, params, options);
   if (!enc) {
     // A valid mesh always encodes with the middle cut; the data cut may lack a colour to drive it.
