@@ -4,7 +4,7 @@
 # (the scalar-field case's folder, or empty), qp, rates, heat_rates, seconds.
 #
 # rd.csv columns: 1 split, 2 rate_bpv, 3 bytes, 4 vertices, 5 faces, 6 hausdorff, 7 rms,
-# 8 color_dE, 9 psnr, 10 ssim, 11 scalar_err, 12 reference_of.
+# 8 color_dE, 9 psnr, 10 ssim, 11 scalar_err, 12 reference_of, 13 dark_triangles.
 
 # Lee, Lavoué, Dupont 2012 (MEPP2 "Compression Valence", 10-bit positions, colours), as quoted in
 # issue 10 ("The best published progressive colour coder..."), measured there by an independent
@@ -35,7 +35,7 @@ FNR == 1 {
 {
   series = $1 == "simplified" ? "ref_" $12 : $1
   key = k(mesh, series, $2)
-  V[key] = $4; H[key] = $6; DE[key] = $8; S[key] = $10; F[key] = $11; BYTES[key] = $3
+  V[key] = $4; H[key] = $6; DE[key] = $8; S[key] = $10; F[key] = $11; BYTES[key] = $3; D[key] = $13
 }
 
 END {
@@ -86,6 +86,14 @@ END {
         levels++; within += gap <= 0.02; gap_sum += gap
         if (gap > gap_max) { gap_max = gap; gap_where = M[i] " " modes[j] " @ " R[r] }
       }
+  dark_levels = clean_levels = 0; dark["middle"] = dark["data"] = 0
+  for (i = 1; i <= n_mesh; i++)
+    for (j = 1; j <= 2; j++)
+      for (r = 1; r <= n_rate; r++) {
+        d = D[k(M[i], modes[j], R[r])]
+        if (d == "") continue
+        dark_levels++; clean_levels += d + 0 == 0; dark[modes[j]] += d
+      }
   n_heat = split(heat_rates, HR, ",")
   heat_better = heat_rates_measured = 0
   for (r = 1; r <= n_heat && heat != ""; r++) {
@@ -106,6 +114,8 @@ END {
     change_n ? pct(change_sum / change_n) : "–", change_n, yes(change_n > 0 && change_sum / change_n <= -0.15)
   printf "| data against middle: lower ΔE in ≥ 80%% of (mesh, rate) cases | %d of %d (%.0f%%) | %s |\n", \
     lower, cases, cases ? 100 * lower / cases : 0, yes(cases > 0 && lower >= 0.8 * cases)
+  printf "| clean levels (item 4): no triangle wound against the surface around it (dark with smooth normals, culled as a back face) | %d of %d levels; %d such triangles with middle cuts, %d with data cuts | %s |\n", \
+    clean_levels, dark_levels, dark["middle"], dark["data"], yes(dark_levels > 0 && clean_levels == dark_levels)
   if (heat != "")
     printf "| heat field: field error ≥ 15%% lower with `--drive scalar:temperature` at 3 of 4 rates | at %d of %d rates | %s |\n", \
       heat_better, heat_rates_measured, yes(heat_better >= 3)

@@ -243,6 +243,27 @@ TEST(MetricsEval, IdenticalMeshes) {
   EXPECT_EQ(r.views_rendered, 10);
 }
 
+TEST(MetricsEval, DarkTrianglesAreThoseWoundAgainstTheSurfaceAroundThem) {
+  Mesh m = make_sample(SampleKind::kSphere, 1000);
+  EvalOptions o = fast_options();
+  o.views = 0;
+  EXPECT_EQ(eval_ok(m, m, o).dark_triangles, 0u) << "a closed, consistently wound sphere";
+  const Mesh original = m;
+  std::swap(m.triangles[10][1], m.triangles[10][2]);
+  std::swap(m.triangles[500][1], m.triangles[500][2]);
+  const EvalResult r = eval_ok(original, m, o);
+  EXPECT_EQ(r.dark_triangles, 2u);
+  double area = 0, reversed = 0;
+  for (size_t f = 0; f < m.triangles.size(); ++f) {
+    const Triangle& t = m.triangles[f];
+    const double a = metrics::norm(metrics::cross(m.positions[t[1]] - m.positions[t[0]], m.positions[t[2]] - m.positions[t[0]]));
+    area += a;
+    if (f == 10 || f == 500) reversed += a;
+  }
+  EXPECT_NEAR(r.dark_area, reversed / area, 1e-12);
+  EXPECT_EQ(eval_ok(m, original, o).dark_triangles, 0u) << "only the compared mesh is counted";
+}
+
 TEST(MetricsEval, ShiftedPlaneGivesTheShift) {
   const double d = 0.05;
   const Mesh a = plane(10, 0);

@@ -100,17 +100,21 @@ TEST(RdTest, CsvHasOneRowPerSplitAndRate) {
   const auto rows = parse_csv(rd_csv(r));
   ASSERT_EQ(rows.size(), 1 + r.splits.size() * (5 + 4)) << "levels at 4 rates and full, references at 4 rates";
   EXPECT_EQ(rows[0], (std::vector<std::string>{"split", "rate_bpv", "bytes", "vertices", "faces", "hausdorff", "rms",
-                                                "color_dE", "psnr", "ssim", "scalar_err", "reference_of"}));
+                                                "color_dE", "psnr", "ssim", "scalar_err", "reference_of",
+                                                "dark_triangles"}));
   const char* labels[] = {"1", "2", "4", "8", "full"};
   for (size_t s = 0; s < r.splits.size(); ++s)
     for (size_t i = 0; i < 5; ++i) {
       const auto& row = rows[1 + s * 5 + i];
-      ASSERT_EQ(row.size(), 12u);
+      ASSERT_EQ(row.size(), 13u);
       EXPECT_EQ(row[0], split_mode_name(r.splits[s]));
       EXPECT_EQ(row[1], labels[i]);
       for (size_t k = 5; k < 10; ++k) EXPECT_FALSE(row[k].empty()) << "column " << rows[0][k] << " of a coloured mesh";
       EXPECT_EQ(row[10], "") << "no scalar measured";
       EXPECT_EQ(row[11], "") << "a level, not a reference";
+      if (i == 4) {
+        EXPECT_EQ(row[12], "0") << "the full decode has the input's own, consistently wound triangles";
+      }
     }
 }
 

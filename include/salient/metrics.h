@@ -87,6 +87,12 @@ struct EvalResult {
   /// K2 = 0.03, windows inside the image only); 1 for identical images; NaN as psnr.
   double ssim = kNaN;
   int views_rendered = 0;
+  /// Of b's triangles, those whose normal points against the summed (area-weighted) normals of
+  /// b's triangles at two or more of their corners, and their share of b's area: what a viewer
+  /// that shades both sides with smooth normals draws dark, and one that culls back faces drops
+  /// (a triangle wound against the surface around it; the views above render both sides alike).
+  uint64_t dark_triangles = 0;
+  double dark_area = 0;
   std::vector<RgbImage> views_a;  // with keep_images: a's views, in the order of EvalOptions::views
   std::vector<RgbImage> views_b;
 };

@@ -63,6 +63,7 @@ struct RdPoint {
   double psnr = EvalResult::kNaN;  // +inf for identical views
   double ssim = EvalResult::kNaN;
   double scalar_err = EvalResult::kNaN;  // with RdOptions::eval.scalar
+  uint64_t dark_triangles = 0;           // EvalResult's: wound against the surface around them
   RgbImage picture;  // the level rendered from RdOptions::picture_view, for the side-by-side
 };
 

@@ -4,6 +4,8 @@
 #include <limits>
 #include <memory>
 #include <optional>
+#include <tuple>
+#include <utility>
 #include <vector>
 
 #include <fmt/format.h>
@@ -118,6 +120,31 @@ Direction measure(const SurfaceSamples& samples, const Mesh& from, const Fields&
   return d;
 }
 
+// EvalResult::dark_triangles and dark_area of `m`.
+std::pair<uint64_t, double> wound_against_surface(const Mesh& m) {
+  const auto normal = [&](const Triangle& t) {
+    return cross(m.positions[t[1]] - m.positions[t[0]], m.positions[t[2]] - m.positions[t[0]]);
+  };
+  std::vector<Vec3> around(m.positions.size(), Vec3{0, 0, 0});
+  for (const Triangle& t : m.triangles) {
+    const Vec3 n = normal(t);
+    for (uint32_t v : t) around[v] = around[v] + n;
+  }
+  uint64_t dark = 0;
+  double dark_area = 0, area = 0;
+  for (const Triangle& t : m.triangles) {
+    const Vec3 n = normal(t);
+    area += norm(n);
+    int against = 0;
+    for (uint32_t v : t) against += dot(n, around[v]) < 0;
+    if (against >= 2) {
+      ++dark;
+      dark_area += norm(n);
+    }
+  }
+  return {dark, area > 0 ? dark_area / area : 0.0};
+}
+
 Status check_mesh(const Mesh& m, const char* which) {
   Status s = validate(m);
   if (!s) return Status(s.code(), fmt::format("{}: {}", which, s.message()));
@@ -203,6 +230,7 @@ Expected<EvalResult> evaluate(const Mesh& a, const Mesh& b, const EvalOptions& o
                    : mean_difference > 0 ? std::numeric_limits<double>::infinity() : 0.0;
   }
 
+  std::tie(r.dark_triangles, r.dark_area) = wound_against_surface(b);
   if (options.views > 0 && (*scene_a)->has_triangles() && (*scene_b)->has_triangles()) {
     Framing framing;
     framing.radius = 0.5 * r.diagonal;                                 // the sphere around a's box

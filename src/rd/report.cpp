@@ -28,13 +28,14 @@ double bpv_of(const RdResult& r, uint64_t bytes) {
 }  // namespace
 
 std::string rd_csv(const RdResult& result) {
-  std::string s = "split,rate_bpv,bytes,vertices,faces,hausdorff,rms,color_dE,psnr,ssim,scalar_err,reference_of\n";
+  std::string s =
+      "split,rate_bpv,bytes,vertices,faces,hausdorff,rms,color_dE,psnr,ssim,scalar_err,reference_of,dark_triangles\n";
   for (const std::vector<RdPoint>* rows : {&result.points, &result.references})
     for (const RdPoint& p : *rows) {
-      s += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}\n", p.reference ? "simplified" : split_mode_name(p.split),
+      s += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{}\n", p.reference ? "simplified" : split_mode_name(p.split),
                        rd_rate_label(p), p.bytes, p.vertices, p.faces, csv_number(p.hausdorff), csv_number(p.rms),
                        csv_number(p.color_dE), csv_number(p.psnr), csv_number(p.ssim), csv_number(p.scalar_err),
-                       p.reference ? split_mode_name(p.split) : "");
+                       p.reference ? split_mode_name(p.split) : "", p.dark_triangles);
     }
   return s;
 }
@@ -77,6 +78,7 @@ std::string rd_json(const RdResult& result) {
     o["psnr"] = number_or_null(p.psnr);
     o["ssim"] = number_or_null(p.ssim);
     o["scalar_err"] = number_or_null(p.scalar_err);
+    o["dark_triangles"] = p.dark_triangles;
     return o;
   };
   j["scalar"] = result.scalar.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(result.scalar);

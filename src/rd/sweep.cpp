@@ -90,6 +90,7 @@ Status measure(const Mesh& input, const Mesh& level, const EvalOptions& eval, co
   p.color_dE = e->color_dE;
   p.psnr = e->psnr;
   p.ssim = e->ssim;
+  p.dark_triangles = e->dark_triangles;
   p.scalar_err = e->scalar_err;
   Expected<RgbImage> drawn = picture(level, input, ramp, eval.render_colors, options);
   if (!drawn) return drawn.status();

@@ -369,6 +369,8 @@ Status run_eval(const EvalArgs& args) {
     j.add("color_dE_backward", number_or_null(r.color_dE_backward));
     j.add("psnr", number_or_null(r.psnr));
     j.add("ssim", number_or_null(r.ssim));
+    j.add("dark_triangles", r.dark_triangles);
+    j.add("dark_area", r.dark_area);
     j.add("samples", args.samples);
     j.add("seed", args.seed);
     j.add("views", r.views_rendered);
@@ -383,6 +385,10 @@ Status run_eval(const EvalArgs& args) {
                "color_dE {}; {}\n",
                args.lod, args.original, r.hausdorff, r.rms, r.diagonal, r.hausdorff_abs, r.rms_abs,
                std::isnan(r.color_dE) ? std::string("n/a (no colours)") : fmt::format("{:.4g}", r.color_dE), views);
+    if (r.dark_triangles > 0)
+      note(fmt::format("{} of {} triangles ({:.2f}% of the area) are wound against the surface around them: drawn "
+                       "dark with smooth normals, dropped where back faces are culled",
+                       r.dark_triangles, lod->triangles.size(), 100 * r.dark_area));
   }
   return Status::ok();
 }
