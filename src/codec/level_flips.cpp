@@ -238,26 +238,21 @@ class Flipper {
   // normal points against the sum of the raw normals at two or more of its corners. Clustering
   // folds a thin part's two sides onto each other and leaves triangles wound against the surface
   // around them; a viewer that shades both sides with smooth normals draws those dark, and a
-  // renderer that culls back faces drops them (docs/RESULTS.md §4). Returns how many.
-  size_t wind_with_surface() {
+  // renderer that culls back faces drops them (docs/RESULTS.md §4).
+  void wind_with_surface() {
     std::vector<Vec> around(pos_.size(), Vec{0, 0, 0});
     for (const Triangle& t : tris_) {
       const Vec n = raw_normal(t);
       for (uint32_t u : t)
         for (int a = 0; a < 3; ++a) around[u][a] += n[a];
     }
-    size_t reversed = 0;
     for (Triangle& t : tris_) {
       if (!coarse_[t[0]] && !coarse_[t[1]] && !coarse_[t[2]]) continue;
       const Vec n = raw_normal(t);
       int against = 0;
       for (uint32_t u : t) against += dot(n, around[u]) < 0;
-      if (against >= 2) {
-        std::swap(t[1], t[2]);
-        ++reversed;
-      }
+      if (against >= 2) std::swap(t[1], t[2]);
     }
-    return reversed;
   }
 
  private:
