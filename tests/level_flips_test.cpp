@@ -1,7 +1,7 @@
 // Flipped diagonals of coarse levels (docs/FORMAT.md §6.4): on a grid of squares whose
 // diagonals were drawn at random, the flips choose the diagonal that keeps the surface (or the
 // values' linear interpolation) straight, keep every edge between two triangles that run it
-// opposite ways, and leave the faces away from coarse nodes (the input's own) alone; a coarse
+// opposite ways, and leave the faces away from coarse nodes (the input's own) alone; a
 // triangle wound against the surface around it is turned.
 #include <gtest/gtest.h>
 
@@ -79,12 +79,12 @@ constexpr int kSquares = (kSide - 1) * (kSide - 1);
 
 TEST(LevelFlips, TheSurfaceChoosesTheDiagonalAlongWhichItIsStraight) {
   const std::vector<int64_t> p = grid_positions([](int i, int j) { return (i + j) * (i + j) / 8.0; });
-  const std::vector<uint8_t> coarse(kSide * kSide, 1);
+  const std::vector<uint8_t> counts(kSide * kSide, codec::kFlipMinCount);
   for (uint32_t seed : {1u, 2u, 3u}) {
     std::vector<Triangle> tris = random_diagonals(seed);
     const size_t count = tris.size();
     ASSERT_LT(anti_diagonals(tris), kSquares * 3 / 4);
-    codec::flip_level_edges(tris, p, coarse, {}, 0);
+    codec::flip_level_edges(tris, p, counts, {}, 0);
     EXPECT_EQ(tris.size(), count);
     expect_consistent(tris);
     EXPECT_GE(anti_diagonals(tris), kSquares * 9 / 10) << "seed " << seed;
@@ -93,29 +93,29 @@ TEST(LevelFlips, TheSurfaceChoosesTheDiagonalAlongWhichItIsStraight) {
 
 TEST(LevelFlips, OnAPlaneTheValuesChoose) {
   const std::vector<int64_t> p = grid_positions([](int, int) { return 0.0; });
-  const std::vector<uint8_t> coarse(kSide * kSide, 1);
+  const std::vector<uint8_t> counts(kSide * kSide, codec::kFlipMinCount);
   std::vector<double> values;
   for (int i = 0; i < kSide; ++i)
     for (int j = 0; j < kSide; ++j) values.push_back((i + j) * (i + j) / 484.0);
   std::vector<Triangle> tris = random_diagonals(4);
   const std::vector<Triangle> before = tris;
-  codec::flip_level_edges(tris, p, coarse, {}, 0);
+  codec::flip_level_edges(tris, p, counts, {}, 0);
   EXPECT_EQ(tris, before) << "a plane without values has no diagonal to prefer";
-  codec::flip_level_edges(tris, p, coarse, values, 1);
+  codec::flip_level_edges(tris, p, counts, values, 1);
   expect_consistent(tris);
   EXPECT_GE(anti_diagonals(tris), kSquares * 9 / 10);
 }
 
 TEST(LevelFlips, OnlyEdgesAtCoarseNodesFlip) {
   const std::vector<int64_t> p = grid_positions([](int i, int j) { return (i + j) * (i + j) / 8.0; });
-  std::vector<uint8_t> coarse(kSide * kSide, 0);
+  std::vector<uint8_t> counts(kSide * kSide, 1);
   std::vector<Triangle> tris = random_diagonals(5);
   const std::vector<Triangle> before = tris;
-  codec::flip_level_edges(tris, p, coarse, {}, 0);
+  codec::flip_level_edges(tris, p, counts, {}, 0);
   EXPECT_EQ(tris, before);
   // One coarse node: only the squares around it may change.
-  coarse[at(5, 5)] = 1;
-  codec::flip_level_edges(tris, p, coarse, {}, 0);
+  counts[at(5, 5)] = codec::kFlipMinCount;
+  codec::flip_level_edges(tris, p, counts, {}, 0);
   size_t changed = 0;
   for (size_t f = 0; f < tris.size(); ++f)
     if (tris[f] != before[f]) {
@@ -143,18 +143,18 @@ TEST(LevelFlips, ATriangleWoundAgainstTheSurfaceIsTurnedWithIt) {
   const std::vector<Triangle> even = random_diagonals(6);
   std::vector<Triangle> tris = with_one_reversed(even, at(4, 7));
   ASSERT_NE(tris, even);
-  // Among nodes of fewer than four vertices (the input's own faces) it stays as it is.
-  std::vector<uint8_t> coarse(kSide * kSide, 0);
+  // Among single vertices (the input's own faces) it stays as it is.
+  std::vector<uint8_t> counts(kSide * kSide, 1);
   const std::vector<Triangle> before = tris;
-  codec::flip_level_edges(tris, p, coarse, {}, 0);
+  codec::flip_level_edges(tris, p, counts, {}, 0);
   EXPECT_EQ(tris, before);
-  // With a coarse corner it is reversed, and only it: every edge is run both ways again.
-  coarse[at(4, 7)] = 1;
-  codec::flip_level_edges(tris, p, coarse, {}, 0);
+  // With a corner of two vertices it is reversed, and only it: every edge is run both ways again.
+  counts[at(4, 7)] = 2;
+  codec::flip_level_edges(tris, p, counts, {}, 0);
   expect_consistent(tris);
   size_t differ = 0;
   for (size_t f = 0; f < tris.size(); ++f) differ += tris[f] != before[f];
-  EXPECT_LE(differ, 7u);  // it, and the flips around the coarse node
+  EXPECT_EQ(differ, 1u);  // no flips: no node of four vertices
 }
 
 }  // namespace

@@ -38,11 +38,11 @@ struct Facet {
 
 class Flipper {
  public:
-  Flipper(std::vector<Triangle>& tris, std::span<const int64_t> placed, std::span<const uint8_t> coarse,
+  Flipper(std::vector<Triangle>& tris, std::span<const int64_t> placed, std::span<const uint8_t> counts,
           std::span<const double> data, size_t components)
-      : tris_(tris), coarse_(coarse), data_(data), comps_(components), at_(coarse.size()),
-        flipped_in_(coarse.size(), -1) {
-    pos_.resize(coarse.size());
+      : tris_(tris), counts_(counts), data_(data), comps_(components), at_(counts.size()),
+        flipped_in_(counts.size(), -1) {
+    pos_.resize(counts.size());
     for (size_t u = 0; u < pos_.size(); ++u)
       for (int a = 0; a < 3; ++a) pos_[u][a] = static_cast<double>(placed[3 * u + a]);
     double total = 0;
@@ -69,7 +69,7 @@ class Flipper {
     for (uint32_t f1 = 0; f1 < tris_.size(); ++f1)
       for (int k = 0; k < 3; ++k) {
         const uint32_t u = tris_[f1][k], v = tris_[f1][(k + 1) % 3];
-        if (u >= v || !(coarse_[u] || coarse_[v]) || crowded(u) || crowded(v)) continue;
+        if (u >= v || !(coarse(u) || coarse(v)) || crowded(u) || crowded(v)) continue;
         if (s > 0 && flipped_in_[u] < s - 1 && flipped_in_[v] < s - 1) continue;
         if (across(f1, k) == kNone) continue;
         if (try_flip(f1, k, s)) ++flips;
@@ -157,6 +157,7 @@ class Flipper {
   // A node on more than kMaxFan slots takes part in no flip: every look-up scans a node's
   // slots, and a hostile stream can make a level of one node on all of them.
   bool crowded(uint32_t a) const { return at_[a].size() > kMaxFan; }
+  bool coarse(uint32_t a) const { return counts_[a] >= kFlipMinCount; }
 
   int corner(uint32_t f, uint32_t a) const { return tris_[f][0] == a ? 0 : (tris_[f][1] == a ? 1 : 2); }
 
@@ -234,7 +235,7 @@ class Flipper {
   }
 
  public:
-  // The last step of §6.4: a slot with a corner of four vertices or more is reversed when its raw
+  // The last step of §6.4: a slot with a corner of two vertices or more is reversed when its raw
   // normal points against the sum of the raw normals at two or more of its corners. Clustering
   // folds a thin part's two sides onto each other and leaves triangles wound against the surface
   // around them; a viewer that shades both sides with smooth normals draws those dark, and a
@@ -247,7 +248,7 @@ class Flipper {
         for (int a = 0; a < 3; ++a) around[u][a] += n[a];
     }
     for (Triangle& t : tris_) {
-      if (!coarse_[t[0]] && !coarse_[t[1]] && !coarse_[t[2]]) continue;
+      if (counts_[t[0]] < 2 && counts_[t[1]] < 2 && counts_[t[2]] < 2) continue;  // the input's own face
       const Vec n = raw_normal(t);
       int against = 0;
       for (uint32_t u : t) against += dot(n, around[u]) < 0;
@@ -259,7 +260,7 @@ class Flipper {
   Vec raw_normal(const Triangle& t) const { return cross(sub(pos_[t[1]], pos_[t[0]]), sub(pos_[t[2]], pos_[t[0]])); }
 
   std::vector<Triangle>& tris_;
-  std::span<const uint8_t> coarse_;
+  std::span<const uint8_t> counts_;  // vertices per node, at most 255
   std::span<const double> data_;
   size_t comps_;
   std::vector<SmallVector<uint32_t, 8>> at_;  // the slots at each node
@@ -275,8 +276,8 @@ class Flipper {
 }  // namespace
 
 void flip_level_edges(std::vector<Triangle>& triangles, std::span<const int64_t> placed,
-                      std::span<const uint8_t> coarse, std::span<const double> data, size_t components) {
-  Flipper flipper(triangles, placed, coarse, data, components);
+                      std::span<const uint8_t> counts, std::span<const double> data, size_t components) {
+  Flipper flipper(triangles, placed, counts, data, components);
   for (int s = 0; s < kFlipSweeps; ++s)
     if (flipper.sweep(s) == 0) break;
   flipper.wind_with_surface();

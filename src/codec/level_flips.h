@@ -37,11 +37,12 @@ inline constexpr double kFlipDataWeight = 0.5;
 /// against the surface around them (§6.4's last step). `triangles` are the level's drawn
 /// triangles, each rotated to start at its smallest index and sorted (LodSource::flip_edges
 /// numbers the nodes by their rank first); `placed` holds three coordinates per node in placement
-/// units (placement.h); `coarse[u]` is 1 when node u stands for kFlipMinCount vertices or more
-/// (only an edge with such an end flips, so the input's own faces between single vertices stay); `data`
-/// holds `components` values per node, each scaled by its weight against the surface's term
-/// (none: geometry alone).
+/// units (placement.h); `counts[u]` is the number of vertices node u stands for, at most 255 (only
+/// an edge with an end of kFlipMinCount or more flips, and only a triangle with a corner of 2 or
+/// more is reversed, so the input's own faces between single vertices stay); `data` holds
+/// `components` values per node, each scaled by its weight against the surface's term (none:
+/// geometry alone).
 void flip_level_edges(std::vector<Triangle>& triangles, std::span<const int64_t> placed,
-                      std::span<const uint8_t> coarse, std::span<const double> data, size_t components);
+                      std::span<const uint8_t> counts, std::span<const double> data, size_t components);
 
 }  // namespace salient::codec

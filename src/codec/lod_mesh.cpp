@@ -85,12 +85,12 @@ void LodSource::flip_edges(std::vector<Triangle>& triangles) const {
   // the surface rather than the decoder's numbering and find what they read in the caches.
   const size_t n = cx_.node_count();
   const NodeLayout rank = node_layout(cx_, header_.params.position_bits, NodeOrder::kSpatial);
-  std::vector<uint8_t> coarse(n);
+  std::vector<uint8_t> counts(n);
   std::vector<int64_t> placed(3 * n);
   std::vector<double> data(n * flip_components_);
   for (uint32_t j = 0; j < n; ++j) {
     const NodeId id(rank.node_at(j));
-    coarse[j] = cx_.cell(id).count >= kFlipMinCount;
+    counts[j] = static_cast<uint8_t>(std::min<uint32_t>(cx_.cell(id).count, 255));
     for (int a = 0; a < 3; ++a)  // where §6.1 moves no node, every one is drawn at its centre
       placed[3 * j + a] = placed_.empty() ? cx_.cell(id).box.center2(a) * kPlacementScale : placed_[3 * id.value + a];
     std::copy_n(flip_data_.begin() + static_cast<std::ptrdiff_t>(id.value * flip_components_), flip_components_,
@@ -110,7 +110,7 @@ void LodSource::flip_edges(std::vector<Triangle>& triangles) const {
     std::sort(sorted.begin() + static_cast<std::ptrdiff_t>(first),
               sorted.begin() + static_cast<std::ptrdiff_t>(start[j]));
   triangles.swap(sorted);
-  flip_level_edges(triangles, placed, coarse, data, flip_components_);
+  flip_level_edges(triangles, placed, counts, data, flip_components_);
   for (Triangle& t : triangles)
     for (uint32_t& u : t) u = rank.node_at(u);
 }
