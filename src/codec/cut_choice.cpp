@@ -17,32 +17,42 @@
 
 namespace salient::codec {
 
-double KdEncoder::drive_dispersion() const {
-  const size_t terms = static_cast<size_t>(drive_.terms());
-  const auto metric = [&](uint32_t v, size_t t) { return &drive_.metric[(size_t{v} * terms + t) * 3]; };
+template <class Value>
+double KdEncoder::dispersion(const Value& value) const {
   double error = 0;
   for (uint32_t c = 0; c < cx_.node_count(); ++c) {
     const uint32_t b = begin_[c], count = cx_.cell(NodeId(c)).count;
     if (count < 2) continue;  // a single vertex is its own mean
-    for (size_t t = 0; t < terms; ++t)
-      error += drive_.weights[t] * spread(b, count, [&](uint32_t v) {
-                 const float* x = metric(v, t);
-                 return std::array<double, 3>{x[0], x[1], x[2]};
-               });
+    std::array<double, 3> mean{0, 0, 0};
+    for (uint32_t i = b; i < b + count; ++i) {
+      const std::array<double, 3> x = value(perm_[i]);
+      for (int k = 0; k < 3; ++k) mean[k] += x[k];
+    }
+    for (double& m : mean) m /= count;
+    for (uint32_t i = b; i < b + count; ++i) {
+      const std::array<double, 3> x = value(perm_[i]);
+      error += std::sqrt((x[0] - mean[0]) * (x[0] - mean[0]) + (x[1] - mean[1]) * (x[1] - mean[1]) +
+                         (x[2] - mean[2]) * (x[2] - mean[2]));
+    }
   }
   return qpos_.empty() ? 0 : error / static_cast<double>(qpos_.size());
 }
 
-double KdEncoder::position_dispersion() const {
+double KdEncoder::drive_dispersion() const {
+  const size_t terms = static_cast<size_t>(drive_.terms());
   double error = 0;
-  for (uint32_t c = 0; c < cx_.node_count(); ++c) {
-    const uint32_t b = begin_[c], count = cx_.cell(NodeId(c)).count;
-    if (count < 2) continue;
-    error += spread(b, count, [&](uint32_t v) {
-      return std::array<double, 3>{double(qpos_[v][0]), double(qpos_[v][1]), double(qpos_[v][2])};
-    });
-  }
-  return qpos_.empty() ? 0 : error / static_cast<double>(qpos_.size());
+  for (size_t t = 0; t < terms; ++t)
+    error += drive_.weights[t] * dispersion([&](uint32_t v) {
+               const float* x = &drive_.metric[(size_t{v} * terms + t) * 3];
+               return std::array<double, 3>{x[0], x[1], x[2]};
+             });
+  return error;
+}
+
+double KdEncoder::position_dispersion() const {
+  return dispersion([&](uint32_t v) {
+    return std::array<double, 3>{double(qpos_[v][0]), double(qpos_[v][1]), double(qpos_[v][2])};
+  });
 }
 
 namespace {

@@ -5,7 +5,6 @@
 #pragma once
 
 #include <array>
-#include <cmath>
 #include <cstdint>
 #include <functional>
 #include <vector>
@@ -81,23 +80,10 @@ class KdEncoder {
   /// For measure_placement: adds to `error` the errors of the level drawn at `placed` with either
   /// kind of drawn means, over the nodes' vertices (placement_choice.cpp).
   void measure_drawn_means(const std::vector<int64_t>& placed, std::array<double, 2>& error) const;
-  /// Σ over the `count` vertices perm_[b..] of the distance of value(v) from their mean.
+  /// Over every vertex, the distance of value(v) (three numbers) from the mean of its node's
+  /// vertices', per vertex (cut_choice.cpp, its only user).
   template <class Value>
-  double spread(uint32_t b, uint32_t count, const Value& value) const {
-    std::array<double, 3> mean{0, 0, 0};
-    for (uint32_t i = b; i < b + count; ++i) {
-      const std::array<double, 3> x = value(perm_[i]);
-      for (int k = 0; k < 3; ++k) mean[k] += x[k];
-    }
-    for (double& m : mean) m /= count;
-    double sum = 0;
-    for (uint32_t i = b; i < b + count; ++i) {
-      const std::array<double, 3> x = value(perm_[i]);
-      sum += std::sqrt((x[0] - mean[0]) * (x[0] - mean[0]) + (x[1] - mean[1]) * (x[1] - mean[1]) +
-                       (x[2] - mean[2]) * (x[2] - mean[2]));
-    }
-    return sum;
-  }
+  double dispersion(const Value& value) const;
   /// The node count of the first level measure_placement draws, for n vertices.
   static uint64_t first_placement_level(uint64_t n);
   /// Marks the input vertices that lie on an edge of one face alone, the outline, in on_outline_
