@@ -8,6 +8,7 @@
 #include <map>
 #include <random>
 #include <span>
+#include <tuple>
 
 #include "codec/kd_encoder.h"
 #include "properties/color.h"
@@ -249,6 +250,49 @@ TEST_P(LevelOfDetailAverage, CarriesTheCellAverage) {
 }
 
 INSTANTIATE_TEST_SUITE_P(MeanSlack, LevelOfDetailAverage, ::testing::Values(0, 2, 3, 6));
+
+// The encoder's slack grows with a property's bits (encoder.cpp, coarse_mean_slack), so that
+// coarse means are known to about the same share of every property's range; the full decode
+// stays exact at the widest slack.
+TEST(Properties, MeanSlackFollowsThePropertysBits) {
+  Mesh m = coloured_grid(7);
+  std::vector<double> heat(m.vertex_count()), depth(m.vertex_count());
+  for (size_t v = 0; v < m.vertex_count(); ++v) {
+    const Position& p = m.positions[v];
+    heat[v] = std::sin(3 * p[0]) + 0.5 * p[1];
+    depth[v] = std::cos(2 * p[1]) * p[0];
+  }
+  m = with_attribute(std::move(m), "heat", ScalarType::kFloat32, heat);
+  m = with_attribute(std::move(m), "depth", ScalarType::kFloat32, depth);
+  struct Case {
+    int given, color, heat, depth;  // --mean-slack, then what each property is written with
+  };
+  for (const Case c : {Case{3, 3, 8, 5}, Case{0, 0, 0, 0}, Case{1, 1, 7, 3}, Case{7, 7, 8, 8}}) {
+    StreamParams sp;
+    sp.properties.mean_slack = c.given;
+    sp.properties.scalar_bits_by_name = {{"depth", 12}};  // heat keeps the default 16
+    Expected<EncodeResult> enc = encode(m, sp);
+    ASSERT_TRUE(enc);
+    const Expected<StreamHeader> h = read_header(enc->bytes);
+    ASSERT_TRUE(h);
+    std::map<std::string, int> slack;
+    for (const PropertyDescriptor& d : h->properties) slack[d.sources.front().name] = d.mean_slack;
+    EXPECT_EQ(slack["red"], c.color) << c.given;
+    EXPECT_EQ(slack["heat"], c.heat) << c.given;
+    EXPECT_EQ(slack["depth"], c.depth) << c.given;
+    Expected<DecodeResult> r = decode(enc->bytes);
+    ASSERT_TRUE(r);
+    const auto map = match(m, r->mesh);
+    for (const auto& [name, values, bits] : {std::tuple{"heat", &heat, 16}, std::tuple{"depth", &depth, 12}}) {
+      const auto [lo, hi] = std::minmax_element(values->begin(), values->end());
+      const double step = (*hi - *lo) / std::ldexp(1.0, bits);  // at most one grid step of the range
+      const VertexAttribute* out = r->mesh.find_attribute(name);
+      ASSERT_NE(out, nullptr);
+      for (size_t v = 0; v < m.vertex_count(); ++v)
+        ASSERT_LE(std::fabs(out->values[map[v]] - (*values)[v]), step) << name << " vertex " << v;
+    }
+  }
+}
 
 TEST(Properties, PrefixesWithPropertiesAreValid) {
   const Mesh m = coloured_grid(6);

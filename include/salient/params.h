@@ -87,8 +87,10 @@ struct PropertyParams {
   // their directions (lengths are then lost, as in Draco). Encoder-only: not in the stream.
   bool normals_as_directions = false;
   // How coarsely a level's property means are coded until their cells split again
-  // (docs/FORMAT.md §5.6.1): 0 exact; m in 1..8 keeps a mean within 2^(m-3) grid units. The
-  // full decode is exact either way. The default is measured in docs/RESULTS.md §4.
+  // (docs/FORMAT.md §5.6.1): 0 exact; m in 1..8 keeps a mean within 2^(m-3) grid units for
+  // components of up to 10 bits; a property with wider components is written with m + 1 per
+  // bit above 10 (at most kMaxMeanSlack), the same share of its range. The full decode is exact
+  // either way. The default is measured in docs/RESULTS.md §4.
   int mean_slack = 3;
 
   Status validate() const;

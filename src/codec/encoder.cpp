@@ -24,6 +24,21 @@ namespace codec {
 
 namespace {
 
+/// The mean_slack written for a property (docs/FORMAT.md §5.6.1): `slack` (PropertyParams) for
+/// components of up to kSlackBits bits, one more per bit above, at most kMaxMeanSlack. The
+/// slack counts quantization units, so one slack for all gave a 16-bit scalar's coarse means 256
+/// times the share of its range that 8-bit colours get, and a level paid for that precision in
+/// vertices: colored_airplane's quality and color.ply's non-unit normals (16-bit scalars) took
+/// 40–50% of a coarse level's bits. At 10 bits the heat field's error fell at every rate too
+/// (docs/RESULTS.md §4, "Coarse means to a share of the range").
+constexpr int kSlackBits = 10;
+int coarse_mean_slack(const PropertyDescriptor& p, int slack) {
+  if (slack == 0) return 0;  // exact means stay exact
+  int widest = 0;
+  for (uint8_t b : p.bits) widest = std::max<int>(widest, b);
+  return std::min(kMaxMeanSlack, slack + std::max(0, widest - kSlackBits));
+}
+
 /// The encoder's symbol port for the shared event coder.
 struct EncodeIO {
   entropy::RangeEncoder& enc;
@@ -234,7 +249,7 @@ Status KdEncoder::prepare(const Mesh& mesh, const StreamParams& params, const En
         sum[j] += q[input * c + j];
       }
     }
-    p.mean_slack = static_cast<uint8_t>(params.properties.mean_slack);
+    p.mean_slack = static_cast<uint8_t>(coarse_mean_slack(p, params.properties.mean_slack));
     root_sums.insert(root_sums.end(), p.root_sum.begin(), p.root_sum.end());
     offset += c;
   }

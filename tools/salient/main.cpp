@@ -95,8 +95,9 @@ int main(int argc, char** argv) {
   encode->add_option("--qn", enc.normal_bits, "Bits per octahedral coordinate of normals")->capture_default_str();
   encode->add_option("--qs", enc.scalar_bits, "Bits of scalar properties: B for all, NAME=B for one (repeatable)");
   encode->add_option("--mean-slack", enc.mean_slack,
-                     "How coarsely coarse levels' property means are coded: 0 exact, M in 1..8 within 2^(M-2) "
-                     "units (the full decode is exact)")
+                     "How coarsely coarse levels' property means are coded: 0 exact, M in 1..8 within 2^(M-3) "
+                     "units for components of up to 10 bits, M + 1 per bit above, at most 8 (the full decode "
+                     "is exact)")
       ->capture_default_str();
   encode->add_option("--drive", enc.drive,
                      "With --split data: what drives the cut, color[=W],normal[=W],scalar:NAME[=W],curvature[=W] "
