@@ -267,6 +267,16 @@ done
 run rd_no_reference rd "$WORK/painted.ply" -o "$WORK/rd_noref" --rates 2 --samples 2000 --no-draco --no-reference --quiet
 expect "rd --no-reference: no simplified rows" test "$(cut -d, -f1 "$WORK/rd_noref/rd.csv" 2>/dev/null | tr '\n' ' ')" = \
   "split middle middle "
+run rd_skip rd "$WORK/painted.ply" -o "$WORK/rd_skip" --rates 2 --samples 2000 --no-draco --no-reference --quiet \
+  --skip COLOR
+expect "rd --skip COLOR exits 0 (got $rc)" test "$rc" -eq 0
+expect "rd --skip COLOR: no colour error measured (rd.csv's color_dE is empty)" \
+  test "$(cut -d, -f8 "$WORK/rd_skip/rd.csv" 2>/dev/null | tr '\n' ' ')" = "color_dE   "
+expect "rd --skip COLOR: more vertices at 2 bpv than with the colours" \
+  test "$(sed -n 2p "$WORK/rd_skip/rd.csv" | cut -d, -f4)" -gt "$(sed -n 2p "$WORK/rd_noref/rd.csv" | cut -d, -f4)"
+run rd_keep_none rd "$WORK/painted.ply" -o "$WORK/out/rd" --rates 2 --no-draco --keep no_such_attribute
+expect "rd --keep of an attribute the input lacks is an invalid argument, exit 2 (got $rc)" test "$rc" -eq 2
+expect "rd --keep of an attribute the input lacks: no output folder" out_is_empty
 
 echo "$((checks - failures)) of $checks checks passed"
 if [ "$failures" -ne 0 ]; then

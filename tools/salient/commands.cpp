@@ -444,6 +444,9 @@ Status run_rd(const RdArgs& args) {
 
   Expected<Mesh> mesh = read_input_mesh(args.input, args.quiet);
   if (!mesh) return mesh.status();
+  Expected<std::vector<std::string>> skipped = select_attributes(*mesh, args.skip, args.keep);
+  if (!skipped) return skipped.status();
+  if (!args.quiet && !skipped->empty()) note("left out of every stream and of the measures: " + join(*skipped));
 
   bool bar_open = false;
   if (!args.quiet) {

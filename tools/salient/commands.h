@@ -125,6 +125,9 @@ struct RdArgs {
   int position_bits = StreamParams{}.position_bits;  // --qp
   std::string color = color_space_name(PropertyParams{}.color);  // --color luv|rgb8
   int mean_slack = PropertyParams{}.mean_slack;      // --mean-slack
+  // --skip / --keep, as for encode: a comparison of the same content, such as the colours alone
+  // against a coder of positions and colours (docs/RESULTS.md §4).
+  std::vector<std::string> skip, keep;
   std::string drive;                                 // --drive, as for encode
   int nmax = StreamParams{}.nmax;                    // --nmax
   uint32_t data_share = StreamParams{}.data_share;   // --data-share

@@ -260,6 +260,11 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   rd->add_option("--color", rda.color, "Colour quantization: rgb8 or luv")->capture_default_str();
   rd->add_option("--mean-slack", rda.mean_slack, "As for encode")->capture_default_str();
+  CLI::Option* rd_skip = rd->add_option("--skip", rda.skip, "As for encode: attributes left out of every stream")
+                             ->delimiter(',');
+  rd->add_option("--keep", rda.keep, "As for encode: the only attributes coded (and measured)")
+      ->delimiter(',')
+      ->excludes(rd_skip);
   rd->add_option("--order", rda.order, "Refinement order of every stream: largest, data, auto (as for encode)")
       ->check(CLI::IsMember({"auto", "largest", "data"}))
       ->capture_default_str();
