@@ -13,6 +13,7 @@
 #include "codec_checks.h"
 #include "salient/decoder.h"
 #include "salient/encoder.h"
+#include "salient/metrics.h"
 #include "salient/samples.h"
 
 namespace salient {
@@ -294,6 +295,34 @@ TEST(Placement, TheEncoderWritesItsChoiceInTheHeader) {
   ASSERT_EQ(bad[11], 0);
   bad[11] = 2;
   EXPECT_EQ(read_header(bad).status().code(), StatusCode::kUnsupportedVersion);
+}
+
+// The encoder keeps the placement whose levels shade nearer the input's (placement_choice.cpp). On
+// the README's painted sample the distance from each node to its vertices' centroid, measured
+// before, chose Taubin's smoothing, whose levels render further from the input's views than
+// the thin plate's: the placement kept must render its 2 and 4 bpv levels at least as well.
+TEST(Placement, TheChoiceRendersAtLeastAsWellAsTheOther) {
+  const Mesh painted = make_sample(SampleKind::kPainted, 20000);
+  StreamParams params;  // 14 bits, as scripts/demo.sh encodes it
+  const auto [chosen_bytes, chosen] = encoded(painted, params);
+  params.placement = chosen.placement == Placement::kTaubin ? Placement::kThinPlate : Placement::kTaubin;
+  const auto [other_bytes, other] = encoded(painted, params);
+  ASSERT_NE(chosen.placement, other.placement);
+  EvalOptions eval;
+  eval.samples = 2000;  // the views' SSIM is what is compared
+  for (double bpv : {2.0, 4.0}) {
+    DecodeOptions prefix;
+    prefix.max_bytes = static_cast<uint64_t>(bpv * static_cast<double>(painted.vertex_count()) / 8);
+    double ssim[2];
+    for (int k = 0; k < 2; ++k) {
+      Expected<DecodeResult> level = decode(k == 0 ? chosen_bytes : other_bytes, prefix);
+      ASSERT_TRUE(level);
+      Expected<EvalResult> r = evaluate(painted, level->mesh, eval);
+      ASSERT_TRUE(r);
+      ssim[k] = r->ssim;
+    }
+    EXPECT_GE(ssim[0], ssim[1]) << bpv << " bpv, kept " << static_cast<int>(chosen.placement);
+  }
 }
 
 // Mean distance, in grid units, of a level's boundary nodes (ends of edges of one triangle

@@ -124,6 +124,7 @@ Status KdEncoder::prepare(const Mesh& mesh, const StreamParams& params, const En
                               ? first_placement_level(n)
                               : UINT64_MAX;
   placement_error_ = {};
+  shading_error_ = {};
   means_error_ = {};
   header_.vertex_count = n;
 

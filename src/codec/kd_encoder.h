@@ -72,7 +72,8 @@ class KdEncoder {
   void derive_truth(NodeId c, NodeId c2, uint32_t begin, uint32_t end);
   /// Placement::kAuto or DrawnMeans::kAuto (placement_choice.cpp): draws the current level both
   /// ways (§6.1) and adds, for each, the squared distances of its nodes from their vertices'
-  /// centroids, and with each the errors of both kinds of drawn means (§6.3).
+  /// centroids, how far its normals turn from the input's (shading_error), and with each the
+  /// errors of both kinds of drawn means (§6.3).
   void measure_placement();
   /// Once the walk has ended, puts the placement and the drawn means that measured nearer into
   /// the header.
@@ -80,6 +81,11 @@ class KdEncoder {
   /// For measure_placement: adds to `error` the errors of the level drawn at `placed` with either
   /// kind of drawn means, over the nodes' vertices (placement_choice.cpp).
   void measure_drawn_means(const std::vector<int64_t>& placed, std::array<double, 2>& error) const;
+  /// For measure_placement (placement_choice.cpp): per node, its vertices' input face normals
+  /// summed; and a drawn level's shading error against them.
+  std::vector<std::array<double, 3>> input_normals() const;
+  double shading_error(const std::vector<int64_t>& placed, const std::vector<std::array<double, 3>>& input,
+                       const std::vector<double>& count) const;
   /// Over every vertex, the distance of value(v) (three numbers) from the mean of its node's
   /// vertices', per vertex (cut_choice.cpp, its only user).
   template <class Value>
@@ -116,7 +122,8 @@ class KdEncoder {
   SplitDecisions d_;
   ConnectivityScratch scratch_;
   std::vector<std::pair<uint64_t, uint32_t>> tri_keys_;  // sorted (x, y) -> index in the parent's tris
-  std::array<double, 2> placement_error_{};           // Taubin, thin-plate (measure_placement)
+  std::array<double, 2> placement_error_{};           // Taubin, thin-plate (measure_placement): to the centroids
+  std::array<double, 2> shading_error_{};             // the same levels' normals against the input's
   std::array<std::array<double, 2>, 2> means_error_{};  // per placement: cell, moved means
   uint64_t next_placement_check_ = UINT64_MAX;        // node count of the next measure
 };

@@ -1,9 +1,10 @@
 // The encoder's choices of placement (Placement::kAuto, docs/FORMAT.md §6.1.1) and of the drawn
 // means (DrawnMeans::kAuto, §6.3). Thin-plate
 // bending draws smooth, densely sampled surfaces nearer their vertices than Taubin's smoothing
-// (swirl_colorgradient, frag_115), and coarse levels of small or thin shapes farther
-// (monkey2, colored_airplane's wings): docs/RESULTS.md §4. The encoder knows where each node's
-// vertices are, so it draws two of its levels both ways and keeps the nearer: one header byte.
+// (swirl_colorgradient, frag_115, the generated samples), and coarse levels of small or thin
+// shapes farther (monkey2, colored_airplane's wings, the classic models): docs/RESULTS.md §4.
+// The encoder knows where each node's vertices are and how the input's faces turn, so it draws
+// two of its levels both ways and keeps the nearer: one header byte.
 // Means moved to the drawn place are nearer the input's values on smooth fields (swirl, the
 // airplane's colormap, the heat field) and farther on noisy or sharp ones (frag_115's scan,
 // monkey2's painted regions, color.ply's strip): the same two levels tell which, one more byte.
@@ -20,6 +21,67 @@
 namespace salient::codec {
 
 uint64_t KdEncoder::first_placement_level(uint64_t n) { return std::clamp<uint64_t>(n / 16, 16, kFirstLevel); }
+
+namespace {
+
+/// (b − a) × (c − a).
+std::array<double, 3> raw_normal(const std::array<double, 3>& a, const std::array<double, 3>& b,
+                                 const std::array<double, 3>& c) {
+  std::array<double, 3> u, w;
+  for (int k = 0; k < 3; ++k) {
+    u[k] = b[k] - a[k];
+    w[k] = c[k] - a[k];
+  }
+  return {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]};
+}
+
+double norm(const std::array<double, 3>& v) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
+
+}  // namespace
+
+/// Per node, the summed raw normals of its vertices' input faces (grid units).
+std::vector<std::array<double, 3>> KdEncoder::input_normals() const {
+  const size_t nodes = cx_.node_count();
+  std::vector<std::array<double, 3>> sum(nodes, {0, 0, 0});
+  const auto grid = [&](uint32_t v) {
+    return std::array<double, 3>{static_cast<double>(qpos_[v][0]), static_cast<double>(qpos_[v][1]),
+                                 static_cast<double>(qpos_[v][2])};
+  };
+  for (const Triangle& t : tris_) {
+    const std::array<double, 3> f = raw_normal(grid(t[0]), grid(t[1]), grid(t[2]));
+    for (uint32_t v : t)
+      if (const uint32_t c = vnode_[v].value; c < nodes)
+        for (int a = 0; a < 3; ++a) sum[c][a] += f[a];
+  }
+  return sum;
+}
+
+/// How far a level drawn at `placed` shades from the input: at each node, 1 − cos of the angle
+/// between its triangles' summed normal (each wound as its record says) and `input` (from
+/// input_normals()), weighted by the node's vertex count `count`.
+double KdEncoder::shading_error(const std::vector<int64_t>& placed, const std::vector<std::array<double, 3>>& input,
+                                const std::vector<double>& count) const {
+  const auto at = [&](NodeId x) {
+    return std::array<double, 3>{static_cast<double>(placed[3 * x.value]), static_cast<double>(placed[3 * x.value + 1]),
+                                 static_cast<double>(placed[3 * x.value + 2])};
+  };
+  double error = 0;
+  for (size_t c = 0; c < input.size(); ++c) {
+    std::array<double, 3> level{0, 0, 0};
+    for (TriId id : cx_.node(NodeId(static_cast<uint32_t>(c))).tris) {
+      const complex::Tri& t = cx_.tri(id);
+      if (t.orient == complex::kBoth) continue;  // a collapse, drawn once either way (§6.2)
+      const std::array<double, 3> f = raw_normal(at(t.v[0]), at(t.v[1]), at(t.v[2]));
+      const double sign = t.orient == complex::kFlipped ? -1.0 : 1.0;
+      for (int a = 0; a < 3; ++a) level[a] += sign * f[a];
+    }
+    const double lengths = norm(level) * norm(input[c]);
+    if (lengths == 0) continue;
+    const double cosine = (level[0] * input[c][0] + level[1] * input[c][1] + level[2] * input[c][2]) / lengths;
+    error += count[c] * (1.0 - cosine);
+  }
+  return error;
+}
 
 void KdEncoder::measure_placement() {
   // At n / 16 and n / 4 nodes, the levels a viewer shows for long (2–6 bpv), but at most 2,048
@@ -42,8 +104,10 @@ void KdEncoder::measure_placement() {
   const std::vector<int64_t> bent =
       place_nodes(cx_, Placement::kThinPlate, header_.params.outline, header_.params.position_bits, &taubin);
   if (bent.empty()) return;  // every node a unit cell: both draw the same
+  const std::vector<std::array<double, 3>> input = input_normals();
   const std::vector<int64_t>* drawn[2] = {&taubin, &bent};
   for (int k = 0; k < 2; ++k) {
+    shading_error_[k] += shading_error(*drawn[k], input, count);
     double error = 0;
     for (size_t c = 0; c < nodes; ++c) {
       if (count[c] == 0) continue;
@@ -124,9 +188,20 @@ constexpr double kMovedMarginNum = 49, kMovedMarginDen = 50;
 }  // namespace
 
 void KdEncoder::choose_placement() {
+  // Thin-plate when its nodes lie nearer their centroids, or when its levels shade clearly
+  // nearer the input (by kShadingMargin). The centroids alone chose Taubin on the README's
+  // painted sample and on the generated scalar sample and 20k sphere, whose levels the thin
+  // plate renders better at 2–6 bpv (SSIM up to +0.007, +0.044, +0.022); the shading alone chose
+  // Taubin on frag_115's colour-driven stream (SSIM −0.004 to −0.010) and on color.ply. Over 17
+  // meshes (the shared ones, the generated samples) the rule takes the placement that renders
+  // better on every one; it still misses the painted sample's colour-driven stream
+  // (docs/RESULTS.md §4, "Placement chosen by the shading too").
+  constexpr double kShadingMargin = 0.92;
   if (header_.params.placement == Placement::kAuto)
-    header_.params.placement =
-        placement_error_[1] < placement_error_[0] ? Placement::kThinPlate : Placement::kTaubin;
+    header_.params.placement = placement_error_[1] < placement_error_[0] ||
+                                       shading_error_[1] < kShadingMargin * shading_error_[0]
+                                   ? Placement::kThinPlate
+                                   : Placement::kTaubin;
   if (header_.params.drawn_means == DrawnMeans::kAuto) {
     // Moved only when nearer by a margin: monkey2's painted regions measure within 1% either way,
     // and lose ΔE with the moved means (docs/RESULTS.md §4).
