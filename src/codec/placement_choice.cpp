@@ -17,27 +17,11 @@
 #include "codec/drawn_means.h"
 #include "codec/kd_encoder.h"
 #include "codec/placement.h"
+#include "codec/raw_normal.h"
 
 namespace salient::codec {
 
 uint64_t KdEncoder::first_placement_level(uint64_t n) { return std::clamp<uint64_t>(n / 16, 16, kFirstLevel); }
-
-namespace {
-
-/// (b − a) × (c − a).
-std::array<double, 3> raw_normal(const std::array<double, 3>& a, const std::array<double, 3>& b,
-                                 const std::array<double, 3>& c) {
-  std::array<double, 3> u, w;
-  for (int k = 0; k < 3; ++k) {
-    u[k] = b[k] - a[k];
-    w[k] = c[k] - a[k];
-  }
-  return {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]};
-}
-
-double norm(const std::array<double, 3>& v) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
-
-}  // namespace
 
 /// Per node, the summed raw normals of its vertices' input faces (grid units).
 std::vector<std::array<double, 3>> KdEncoder::input_normals() const {
@@ -75,7 +59,7 @@ double KdEncoder::shading_error(const std::vector<int64_t>& placed, const std::v
       const double sign = t.orient == complex::kFlipped ? -1.0 : 1.0;
       for (int a = 0; a < 3; ++a) level[a] += sign * f[a];
     }
-    const double lengths = norm(level) * norm(input[c]);
+    const double lengths = length(level) * length(input[c]);
     if (lengths == 0) continue;
     const double cosine = (level[0] * input[c][0] + level[1] * input[c][1] + level[2] * input[c][2]) / lengths;
     error += count[c] * (1.0 - cosine);
