@@ -1,8 +1,9 @@
-// Coded centroids (docs/FORMAT.md §5.7): the interval of every node holds the true centroid of
-// its input vertices, a freshly coded one is one slot wide, and streams with centroids stay
-// lossless and prefix-consistent.
+// Coded centroids (docs/FORMAT.md §5.7): the interval of every node, and of every centroid group
+// (§5.7.1), holds the true centroid of its input vertices, a freshly coded one is one slot wide,
+// and streams with centroids stay lossless and prefix-consistent.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -31,7 +32,7 @@ void expect_centroids_hold(const Mesh& mesh, const StreamParams& params) {
   const auto q = testing::input_grid(mesh, kd.header());
   entropy::RangeEncoder sink;
   std::vector<uint32_t> counts;
-  size_t coded = 0;
+  size_t coded = 0, max_groups = 0;
   while (kd.run(sink, 1) == 1) {
     const complex::Complex& cx = kd.complex();
     ASSERT_TRUE(cx.has_centroids());
@@ -63,11 +64,32 @@ void expect_centroids_hold(const Mesh& mesh, const StreamParams& params) {
         }
       }
     }
+    // Each centroid group's interval (§5.7.1) holds the mean of its nodes' vertices, and their
+    // counts add up to the group's.
+    std::vector<std::array<double, 3>> group_sum(cx.group_count(), {0, 0, 0});
+    std::vector<uint64_t> group_count(cx.group_count(), 0);
+    for (size_t i = 0; i < cx.node_count(); ++i) {
+      const uint32_t g = cx.group_of(complex::NodeId(static_cast<uint32_t>(i)));
+      if (g == 0) continue;
+      group_count[g - 1] += cx.cells()[i].count;
+      for (int a = 0; a < 3; ++a) group_sum[g - 1][a] += sum[i][a];
+    }
+    for (uint32_t g = 1; g <= cx.group_count(); ++g) {
+      ASSERT_EQ(group_count[g - 1], cx.group_vertices(g)) << "group " << g;
+      const complex::CentroidBox& interval = cx.group_interval(g);
+      for (int a = 0; a < 3; ++a) {
+        const double centroid = group_sum[g - 1][a] * codec::kPlacementScale / cx.group_vertices(g);
+        EXPECT_LE(static_cast<double>(interval.lo[a]), centroid) << "group " << g << " axis " << a;
+        EXPECT_GE(static_cast<double>(interval.hi[a]), centroid) << "group " << g << " axis " << a;
+      }
+    }
+    max_groups = std::max(max_groups, cx.group_count());
     if (::testing::Test::HasFailure()) return;
     counts.resize(cx.node_count());
     for (size_t i = 0; i < cx.node_count(); ++i) counts[i] = cx.cell(complex::NodeId(static_cast<uint32_t>(i))).count;
   }
   EXPECT_GT(coded, 0u) << "no centroid was coded";
+  EXPECT_GT(max_groups, 0u) << "no centroid group was made";
 }
 
 TEST(Centroid, IntervalsHoldTheInputCentroidsMiddleCuts) {

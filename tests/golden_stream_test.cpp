@@ -58,6 +58,8 @@ constexpr Golden kGolden[] = {
     {"painted300_v16_data.spm", 16, SplitMode::kData},
     {"painted300_v17_middle.spm", 17, SplitMode::kMiddle},
     {"painted300_v17_data.spm", 17, SplitMode::kData},
+    {"painted300_v18_middle.spm", 18, SplitMode::kMiddle},
+    {"painted300_v18_data.spm", 18, SplitMode::kData},
 };
 
 void PrintTo(const Golden& g, std::ostream* os) { *os << g.file; }
@@ -142,7 +144,7 @@ Mesh sheet_source() {
 }
 
 TEST(GoldenStreams, TheOpenSheetOfTheCurrentVersionDecodesAndIsReproduced) {
-  const Golden sheet{"sheet144_v17.spm", 17, SplitMode::kMiddle};
+  const Golden sheet{"sheet144_v18.spm", 18, SplitMode::kMiddle};
   ASSERT_EQ(sheet.version, bitstream::kFormatVersion) << "a new version needs a new sheet stream (tests/data/README.md)";
   const std::vector<uint8_t> bytes = read_golden(sheet);
   Expected<StreamHeader> h = read_header(bytes);

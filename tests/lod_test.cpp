@@ -271,6 +271,48 @@ TEST(Placement, TaubinsStepsKeepALargeNodeNearItsVerticesAlongTheSurface) {
   EXPECT_LT(offset, 0.1);
 }
 
+// Each node's distance from the centroid of its input vertices, squared and weighted by their
+// count, summed (placement units).
+double centroid_error(const Level& level, const Mesh& mesh, const std::vector<int64_t>& p) {
+  const complex::Complex& cx = level.kd.complex();
+  const auto q = testing::input_grid(mesh, level.kd.header());
+  std::vector<std::array<double, 3>> sum(cx.node_count(), {0, 0, 0});
+  for (size_t v = 0; v < q.size(); ++v)
+    for (int a = 0; a < 3; ++a)
+      sum[level.kd.vertex_node(static_cast<uint32_t>(v)).value][a] +=
+          static_cast<double>((2 * q[v][a] + 1) * codec::kPlacementScale);
+  double error = 0;
+  for (size_t i = 0; i < cx.node_count(); ++i) {
+    const double count = cx.cells()[i].count;
+    for (int a = 0; a < 3; ++a) {
+      const double d = static_cast<double>(p[3 * i + a]) - sum[i][a] / count;
+      error += count * d * d;
+    }
+  }
+  return error;
+}
+
+TEST(Placement, CentroidGroupsDrawCoarseLevelsNearerTheirVertices) {
+  // Taubin's steps draw a curved surface's coarse nodes off it; a group of nodes whose centroid
+  // was coded before it split into cells below the threshold is moved back together (FORMAT
+  // §6.1.3). On the lumpy painted sample, over four levels: held, the nodes lie nearer their
+  // vertices' centroids than unheld.
+  const Mesh mesh = make_sample(SampleKind::kPainted, 3000);
+  double held = 0, free = 0;
+  size_t groups = 0;
+  for (uint64_t events : {150, 300, 600, 1000}) {
+    Level level(mesh, testing::bits_params(12), events);
+    const complex::Complex& cx = level.kd.complex();
+    groups += cx.group_count();
+    held += centroid_error(level, mesh, codec::place_nodes(cx, Placement::kTaubin, Outline::kKept, 12));
+    free += centroid_error(level, mesh,
+                           codec::place_nodes(cx, Placement::kTaubin, Outline::kKept, 12, nullptr,
+                                              codec::NodeOrder::kAuto, false));
+  }
+  EXPECT_GT(groups, 0u);
+  EXPECT_LT(held, 0.9 * free) << "held " << held << ", unheld " << free;
+}
+
 // The stream `mesh` encodes to, and the parameters its header carries (empty bytes on failure).
 std::pair<std::vector<uint8_t>, StreamParams> encoded(const Mesh& mesh, const StreamParams& params) {
   Expected<EncodeResult> enc = encode(mesh, params);

@@ -13,7 +13,7 @@
 namespace salient::bitstream {
 
 inline constexpr uint8_t kMagic[4] = {'S', 'P', 'M', '1'};
-inline constexpr uint16_t kFormatVersion = 17;
+inline constexpr uint16_t kFormatVersion = 18;
 
 /// How many low bits of a split's property residuals wait for a later event (docs/FORMAT.md
 /// §5.6), for a split whose smaller child holds `count` vertices: none for a single vertex or

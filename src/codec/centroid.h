@@ -141,6 +141,7 @@ void code_centroids(IO& io, CentroidModels& m, const StreamHeader& h, const comp
     const CentroidBox& other = k == 1 ? sibling2 : d.centroid1;
     CentroidBox& out = k == 1 ? d.centroid1 : d.centroid2;
     const bool coded = nk >= h.params.centroid_threshold && !box.is_unit();
+    (k == 1 ? d.known1 : d.known2) = coded || box.is_unit();
     for (int a = 0; a < 3; ++a) {
       int64_t lo, hi;
       derive_interval(parent, other, nk, no, box, a, lo, hi);

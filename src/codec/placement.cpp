@@ -413,11 +413,62 @@ void damp_tangent(const int16_t* u, std::array<int64_t, 3>& step) {
   }
 }
 
+/// A node of a centroid group (docs/FORMAT.md §6.1.3) as Taubin's rounds hold it: its slot,
+/// group (0-based), vertex count, negative for a node that holds an outline point (§5.8), which
+/// counts towards the mean but keeps to its point, and its own interval. Listed once for the
+/// rounds.
+struct GroupMember {
+  uint32_t slot, group;
+  int64_t count;
+  CentroidBox interval;
+};
+
+std::vector<GroupMember> group_members(const Complex& cx, const NodeLayout& layout) {
+  std::vector<GroupMember> members;
+  for (size_t i = 0; cx.group_count() > 0 && i < cx.node_count(); ++i) {
+    const NodeId id(static_cast<uint32_t>(i));
+    const uint32_t g = cx.group_of(id);
+    if (g == 0) continue;
+    const int64_t count = cx.cells()[i].count;
+    members.push_back({layout.at(id.value), g - 1, cx.outline_points().find(id) != nullptr ? -count : count,
+                       cx.centroid(id)});
+  }
+  return members;
+}
+
+/// Moves each centroid group (§6.1.3) by one shift, so that the mean of its vertices, each
+/// node's position weighted by its count, lies in the group's interval; every moved node then
+/// kept to its own interval. Smoothing draws a coarse level out of the surface where it bends
+/// (the nodes of a thin part sit outside it, inflated); the group's centroid, coded before its
+/// cell split in two that are not coded, says by how much, for no bits. `shift` is scratch.
+template <typename Coord>
+void hold_groups(const Complex& cx, const std::vector<GroupMember>& members, std::vector<int64_t>& shift,
+                 std::vector<Coord>& p) {
+  if (members.empty()) return;
+  shift.assign(3 * cx.group_count(), 0);
+  for (const GroupMember& m : members)
+    for (int a = 0; a < 3; ++a) shift[3 * m.group + a] += std::abs(m.count) * p[3 * size_t{m.slot} + a];
+  for (uint32_t g = 1; g <= cx.group_count(); ++g) {
+    const CentroidBox& interval = cx.group_interval(g);
+    for (int a = 0; a < 3; ++a) {
+      int64_t& s = shift[3 * (g - 1) + a];
+      const int64_t mean = floor_div(s, cx.group_vertices(g));
+      s = std::clamp(mean, interval.lo[a], interval.hi[a]) - mean;
+    }
+  }
+  for (const GroupMember& m : members) {
+    if (m.count < 0) continue;
+    Coord* q = &p[3 * size_t{m.slot}];
+    for (int a = 0; a < 3; ++a)
+      q[a] = static_cast<Coord>(std::clamp<int64_t>(q[a] + shift[3 * m.group + a], m.interval.lo[a], m.interval.hi[a]));
+  }
+}
+
 /// place_nodes() with the positions, bounds and Laplacians kept as `Coord`; every sum, product
 /// and step is computed in int64_t, so the result does not depend on it.
 template <typename Coord>
 std::vector<int64_t> place(const Complex& cx, const NodeLayout& layout, Placement mode, Outline outline,
-                           int position_bits, const SmoothingLists& lists, std::vector<int64_t>* taubin) {
+                           int position_bits, const SmoothingLists& lists, std::vector<int64_t>* taubin, bool groups) {
   const size_t n = cx.node_count();
   const std::vector<uint32_t>& movable = lists.nodes;
   const std::vector<uint32_t>& at = lists.slots();
@@ -465,6 +516,8 @@ std::vector<int64_t> place(const Complex& cx, const NodeLayout& layout, Placemen
 
   std::vector<Coord> next(3 * movable.size());
   std::vector<int16_t> unit(3 * movable.size());
+  const std::vector<GroupMember> members = groups ? group_members(cx, layout) : std::vector<GroupMember>{};
+  std::vector<int64_t> shift;
   const int rounds = taubin_rounds(movable.size());
   for (int round = 0; round < rounds; ++round) {
     if (round % kNormalEvery == 0) unit_normals(cx, layout, position_bits, lists, p, unit);
@@ -488,15 +541,16 @@ std::vector<int64_t> place(const Complex& cx, const NodeLayout& layout, Placemen
         for (int a = 0; a < 3; ++a) p[3 * at[k] + a] = next[3 * k + a];
       });
     }
+    hold_groups(cx, members, shift, p);
   }
   // Back to the nodes' own numbering.
-  auto by_node = [&](std::vector<int64_t>& out) {
+  auto out_of_slots = [&](const std::vector<Coord>& from, std::vector<int64_t>& out) {
     out.resize(3 * n);
     for (size_t i = 0; i < n; ++i)
-      for (int a = 0; a < 3; ++a) out[3 * i + a] = p[3 * size_t{layout.at(static_cast<uint32_t>(i))} + a];
+      for (int a = 0; a < 3; ++a) out[3 * i + a] = from[3 * size_t{layout.at(static_cast<uint32_t>(i))} + a];
   };
   if (outline != Outline::kKept) push_boundary(cx, layout, position_bits, lists, on_point, p);
-  if (taubin) by_node(*taubin);
+  if (taubin) out_of_slots(p, *taubin);
   if (mode == Placement::kThinPlate && !movable.empty()) {
     // The bending may move a node a quarter of its range either way from where Taubin's steps
     // left it: unbounded, it pushed a few coarse nodes of frag_115 to their cells' corners
@@ -511,7 +565,7 @@ std::vector<int64_t> place(const Complex& cx, const NodeLayout& layout, Placemen
     thin_plate(cx, layout, position_bits, lists, bend_lists(cx, layout, lists), lowest, highest, p);
   }
   std::vector<int64_t> placed;
-  by_node(placed);
+  out_of_slots(p, placed);
   return placed;
 }
 
@@ -524,7 +578,7 @@ constexpr int kInt32PositionBits = 22;
 }  // namespace
 
 std::vector<int64_t> place_nodes(const Complex& cx, Placement mode, Outline outline, int position_bits,
-                                 std::vector<int64_t>* taubin, NodeOrder order) {
+                                 std::vector<int64_t>* taubin, NodeOrder order, bool groups) {
   bool coarse = false;
   const NodeLayout layout = node_layout(cx, position_bits, order);
   const SmoothingLists movable = movable_nodes(cx, layout, coarse);
@@ -532,8 +586,8 @@ std::vector<int64_t> place_nodes(const Complex& cx, Placement mode, Outline outl
   // in it, even without neighbours to pull it.
   if (movable.nodes.empty() && !(cx.has_centroids() && coarse)) return {};
   return position_bits <= kInt32PositionBits
-             ? place<int32_t>(cx, layout, mode, outline, position_bits, movable, taubin)
-             : place<int64_t>(cx, layout, mode, outline, position_bits, movable, taubin);
+             ? place<int32_t>(cx, layout, mode, outline, position_bits, movable, taubin, groups)
+             : place<int64_t>(cx, layout, mode, outline, position_bits, movable, taubin, groups);
 }
 
 }  // namespace salient::codec

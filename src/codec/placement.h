@@ -30,9 +30,12 @@ static_assert(kPlacementScale == complex::kCentroidScale, "centroid intervals ar
 /// pass of §6.1.1, for a grid of `position_bits`). Empty when every node is a unit cell (then
 /// every node sits at its centre, which is exact). `taubin`, if given, receives the placement
 /// before the thin-plate pass (the encoder's choice compares both without smoothing twice).
-/// `order` is how the passes keep the nodes (node_layout.h): the result is the same.
+/// `order` is how the passes keep the nodes (node_layout.h): the result is the same. Without
+/// `groups`, Taubin's rounds do not hold the centroid groups (§6.1.3): not what a decoder draws,
+/// but what the encoder's choice of placement measures (placement_choice.cpp says why).
 std::vector<int64_t> place_nodes(const complex::Complex& cx, Placement mode, Outline outline, int position_bits,
-                                 std::vector<int64_t>* taubin = nullptr, NodeOrder order = NodeOrder::kAuto);
+                                 std::vector<int64_t>* taubin = nullptr, NodeOrder order = NodeOrder::kAuto,
+                                 bool groups = true);
 
 /// Taubin's round count for a level of `moving` moving nodes (§6.1):
 /// min(40, max(8, 2^22 / moving)), 0 without moving nodes.

@@ -84,9 +84,13 @@ void KdEncoder::measure_placement() {
     for (int a = 0; a < 3; ++a) sum[c][a] += static_cast<double>((2 * int64_t{qpos_[v][a]} + 1) * kPlacementScale);
     count[c] += 1;
   }
+  // Measured without the centroid groups' hold (§6.1.3): the measures below were matched to the
+  // rendered levels without it, and with it Taubin's levels at these sizes measure nearer on the
+  // generated painted and scalar samples, whose fuller levels Taubin's steps ripple (the scalar
+  // sample at 8 bpv: SSIM 0.924 against the thin plate's 0.988; docs/RESULTS.md §4).
   std::vector<int64_t> taubin;
-  const std::vector<int64_t> bent =
-      place_nodes(cx_, Placement::kThinPlate, header_.params.outline, header_.params.position_bits, &taubin);
+  const std::vector<int64_t> bent = place_nodes(cx_, Placement::kThinPlate, header_.params.outline,
+                                                header_.params.position_bits, &taubin, NodeOrder::kAuto, false);
   if (bent.empty()) return;  // every node a unit cell: both draw the same
   const std::vector<std::array<double, 3>> input = input_normals();
   const std::vector<int64_t>* drawn[2] = {&taubin, &bent};

@@ -15,6 +15,9 @@ void Complex::reset(const Box& root, uint32_t count, const std::vector<uint64_t>
   centroids_.clear();
   wide_centroids_.clear();
   has_centroids_ = wide_ = false;
+  group_of_.clear();
+  group_interval_.clear();
+  group_vertices_.clear();
   outline_points_.clear();
   stride_ = root_sums.size();
   edges_ = 0;
@@ -33,6 +36,7 @@ void Complex::enable_centroids(const CentroidBox& root) {
   has_centroids_ = true;
   centroids_.clear();
   wide_centroids_.clear();
+  group_of_.clear();
   if (cells_.empty()) return;
   const Box& box = cells_[0].box;
   wide_ = box.size(0) > kPackedSide || box.size(1) > kPackedSide || box.size(2) > kPackedSide;
@@ -54,7 +58,10 @@ NodeId Complex::add_root(const Box& box, uint32_t count, const CentroidBox& cent
 }
 
 void Complex::reserve(size_t nodes, size_t tris) {
-  if (has_centroids_) (wide_ ? wide_centroids_.reserve(nodes) : centroids_.reserve(nodes));
+  if (has_centroids_) {
+    (wide_ ? wide_centroids_.reserve(nodes) : centroids_.reserve(nodes));
+    group_of_.reserve(nodes);
+  }
   nodes_.reserve(nodes);
   marks_.reserve(nodes);
   cells_.reserve(nodes);
@@ -81,10 +88,21 @@ NodeId Complex::apply_split(NodeId c, const SplitDecisions& d, uint8_t history) 
   const NodeId c2(static_cast<uint32_t>(nodes_.size()));
   nodes_.emplace_back();
   marks_.push_back(0);
+  const CentroidBox parent = has_centroids_ ? centroid(c) : CentroidBox{};  // against the old box
   cells_[c.value] = {d.box1, d.n1, history};
   cells_.push_back({d.box2, d.n2, history});
   if (has_centroids_) {
+    // The centroid groups (§5.7.1): both children join the parent's, or a new one when neither
+    // child's interval is its own.
+    uint32_t& g = group_of_[c.value];
+    if (g == 0 && !d.known1 && !d.known2 && d.n1 + d.n2 < kMaxGroupVertices) {
+      group_interval_.emplace_back(parent);
+      group_vertices_.push_back(d.n1 + d.n2);
+      g = static_cast<uint32_t>(group_interval_.size());
+    }
+    const uint32_t group = g;
     append_centroid();
+    group_of_.back() = group;
     set_centroid(c, d.centroid1);
     set_centroid(c2, d.centroid2);
   }

@@ -62,6 +62,8 @@ struct SplitDecisions {
   // sums, docs/FORMAT.md §5.6); the encoder passes the exact sums in.
   std::vector<uint64_t> sums1, sums2;
   CentroidBox centroid1, centroid2;  // the children's centroid intervals (streams with centroids)
+  // Whether each child's interval is its own (§5.7: coded, or a unit cell's grid point).
+  bool known1 = false, known2 = false;
   // The encoder's truth for the centroids: per axis, the sum of 2q + 1 over each child's vertices.
   std::array<uint64_t, 3> position_sum1{}, position_sum2{};
   // Outline points (streams with outline_bits, docs/FORMAT.md §5.8): whether each child holds
@@ -147,6 +149,19 @@ class Complex {
   /// centroids, the centroid interval `centroid`.
   NodeId add_root(const Box& box, uint32_t count, const CentroidBox& centroid);
   bool has_centroids() const { return has_centroids_; }
+  /// Centroid groups (docs/FORMAT.md §5.7.1): nodes whose vertices' mean is known together. A
+  /// node whose two children both go uncoded leaves its own interval to the pair and to all
+  /// their descendants, none of which is coded either; placement (§6.1.3) moves each group so
+  /// that the mean of its nodes lies in that interval, which no node's own interval says.
+  /// The node's group, 1-based; 0 for none (and in streams without centroids).
+  uint32_t group_of(NodeId id) const { return has_centroids_ ? group_of_[id.value] : 0; }
+  size_t group_count() const { return group_interval_.size(); }
+  /// Group g's interval and its vertex count.
+  const CentroidBox& group_interval(uint32_t g) const { return group_interval_[g - 1]; }
+  uint32_t group_vertices(uint32_t g) const { return group_vertices_[g - 1]; }
+  /// Groups are made for fewer vertices than this: a count times a coordinate (below 2^39,
+  /// §6.1) then stays below 2^61, and a group's sums in int64_t.
+  static constexpr uint32_t kMaxGroupVertices = uint32_t{1} << 22;
   OutlinePoints& outline_points() { return outline_points_; }
   const OutlinePoints& outline_points() const { return outline_points_; }
   [[gnu::always_inline]] CentroidBox centroid(NodeId id) const {
@@ -304,8 +319,12 @@ class Complex {
     } else {
       centroids_.emplace_back();
     }
+    group_of_.push_back(0);
   }
   bool has_centroids_ = false;
+  BigVector<uint32_t> group_of_;  // per node when has_centroids_
+  BigVector<CentroidBox> group_interval_;
+  BigVector<uint32_t> group_vertices_;
   OutlinePoints outline_points_;
   size_t stride_ = 0;
   std::vector<NodeId> fans_;  // scratch of apply_split
