@@ -413,55 +413,86 @@ void damp_tangent(const int16_t* u, std::array<int64_t, 3>& step) {
   }
 }
 
+// Taubin's rounds between two holds of the centroid groups (and the last round holds them): held
+// after every round, prefixes took 6–7% more time to decode, and every 8 rounds the levels lie 1%
+// further from the input (RMS, docs/RESULTS.md §4); every 4, 0.2–0.4%.
+constexpr int kHoldEvery = 4;
+
 /// A node of a centroid group (docs/FORMAT.md §6.1.3) as Taubin's rounds hold it: its slot,
-/// group (0-based), vertex count, negative for a node that holds an outline point (§5.8), which
-/// counts towards the mean but keeps to its point, and its own interval. Listed once for the
-/// rounds.
+/// vertex count, negative for a node that holds an outline point (§5.8), which counts towards
+/// the mean but keeps to its point, and its own interval.
 struct GroupMember {
-  uint32_t slot, group;
+  uint32_t slot;
   int64_t count;
   CentroidBox interval;
 };
 
-std::vector<GroupMember> group_members(const Complex& cx, const NodeLayout& layout) {
+/// The centroid groups' nodes, listed once for the rounds: the r-th group held, group[r]
+/// (1-based), has members[first[r]] .. members[first[r + 1] − 1], so that each group is held
+/// on its own.
+struct GroupMembers {
   std::vector<GroupMember> members;
-  for (size_t i = 0; cx.group_count() > 0 && i < cx.node_count(); ++i) {
-    const NodeId id(static_cast<uint32_t>(i));
+  std::vector<uint32_t> first, group;
+};
+
+GroupMembers group_members(const Complex& cx, const NodeLayout& layout) {
+  GroupMembers m;
+  if (cx.group_count() == 0) return m;
+  // Groups in the order of their first node's slot, their nodes by slot: a hold then reads the
+  // positions nearly in order (in the order groups were made, it took 6% of a prefix's decode).
+  std::vector<uint32_t> rank(cx.group_count(), UINT32_MAX);
+  uint32_t ranked = 0;
+  m.first.assign(cx.group_count() + 1, 0);
+  for (size_t j = 0; j < cx.node_count(); ++j) {
+    const uint32_t g = cx.group_of(NodeId(layout.node_at(static_cast<uint32_t>(j))));
+    if (g == 0) continue;
+    if (rank[g - 1] == UINT32_MAX) rank[g - 1] = ranked++;
+    ++m.first[rank[g - 1] + 1];
+  }
+  for (size_t r = 0; r < cx.group_count(); ++r) m.first[r + 1] += m.first[r];
+  m.group.resize(cx.group_count());
+  for (size_t g = 0; g < cx.group_count(); ++g)
+    if (rank[g] != UINT32_MAX) m.group[rank[g]] = static_cast<uint32_t>(g + 1);
+  m.first.resize(ranked + 1);
+  m.group.resize(ranked);
+  m.members.resize(m.first.back());
+  std::vector<uint32_t> fill(m.first.begin(), m.first.end() - 1);
+  for (size_t j = 0; j < cx.node_count(); ++j) {
+    const NodeId id(layout.node_at(static_cast<uint32_t>(j)));
     const uint32_t g = cx.group_of(id);
     if (g == 0) continue;
-    const int64_t count = cx.cells()[i].count;
-    members.push_back({layout.at(id.value), g - 1, cx.outline_points().find(id) != nullptr ? -count : count,
-                       cx.centroid(id)});
+    const int64_t count = cx.cells()[id.value].count;
+    m.members[fill[rank[g - 1]]++] = {static_cast<uint32_t>(j),
+                                      cx.outline_points().find(id) != nullptr ? -count : count, cx.centroid(id)};
   }
-  return members;
+  return m;
 }
 
 /// Moves each centroid group (§6.1.3) by one shift, so that the mean of its vertices, each
 /// node's position weighted by its count, lies in the group's interval; every moved node then
 /// kept to its own interval. Smoothing draws a coarse level out of the surface where it bends
 /// (the nodes of a thin part sit outside it, inflated); the group's centroid, coded before its
-/// cell split in two that are not coded, says by how much, for no bits. `shift` is scratch.
+/// cell split in two that are not coded, says by how much, for no bits. Groups share no node,
+/// so they are held on the cores.
 template <typename Coord>
-void hold_groups(const Complex& cx, const std::vector<GroupMember>& members, std::vector<int64_t>& shift,
-                 std::vector<Coord>& p) {
-  if (members.empty()) return;
-  shift.assign(3 * cx.group_count(), 0);
-  for (const GroupMember& m : members)
-    for (int a = 0; a < 3; ++a) shift[3 * m.group + a] += std::abs(m.count) * p[3 * size_t{m.slot} + a];
-  for (uint32_t g = 1; g <= cx.group_count(); ++g) {
-    const CentroidBox& interval = cx.group_interval(g);
+void hold_groups(const Complex& cx, const GroupMembers& m, std::vector<Coord>& p) {
+  for_each_node(m.group.size(), [&](size_t r) {
+    std::array<int64_t, 3> shift{};
+    for (uint32_t k = m.first[r]; k < m.first[r + 1]; ++k)
+      for (int a = 0; a < 3; ++a) shift[a] += std::abs(m.members[k].count) * p[3 * size_t{m.members[k].slot} + a];
+    const CentroidBox& interval = cx.group_interval(m.group[r]);
     for (int a = 0; a < 3; ++a) {
-      int64_t& s = shift[3 * (g - 1) + a];
-      const int64_t mean = floor_div(s, cx.group_vertices(g));
-      s = std::clamp(mean, interval.lo[a], interval.hi[a]) - mean;
+      const int64_t mean = floor_div(shift[a], cx.group_vertices(m.group[r]));
+      shift[a] = std::clamp(mean, interval.lo[a], interval.hi[a]) - mean;
     }
-  }
-  for (const GroupMember& m : members) {
-    if (m.count < 0) continue;
-    Coord* q = &p[3 * size_t{m.slot}];
-    for (int a = 0; a < 3; ++a)
-      q[a] = static_cast<Coord>(std::clamp<int64_t>(q[a] + shift[3 * m.group + a], m.interval.lo[a], m.interval.hi[a]));
-  }
+    for (uint32_t k = m.first[r]; k < m.first[r + 1]; ++k) {
+      const GroupMember& x = m.members[k];
+      if (x.count < 0) continue;
+      Coord* q = &p[3 * size_t{x.slot}];
+      for (int a = 0; a < 3; ++a)
+        q[a] = static_cast<Coord>(std::clamp<int64_t>(q[a] + shift[a], x.interval.lo[a], x.interval.hi[a]));
+    }
+  });
 }
 
 /// place_nodes() with the positions, bounds and Laplacians kept as `Coord`; every sum, product
@@ -516,8 +547,7 @@ std::vector<int64_t> place(const Complex& cx, const NodeLayout& layout, Placemen
 
   std::vector<Coord> next(3 * movable.size());
   std::vector<int16_t> unit(3 * movable.size());
-  const std::vector<GroupMember> members = groups ? group_members(cx, layout) : std::vector<GroupMember>{};
-  std::vector<int64_t> shift;
+  const GroupMembers members = groups ? group_members(cx, layout) : GroupMembers{};
   const int rounds = taubin_rounds(movable.size());
   for (int round = 0; round < rounds; ++round) {
     if (round % kNormalEvery == 0) unit_normals(cx, layout, position_bits, lists, p, unit);
@@ -541,7 +571,7 @@ std::vector<int64_t> place(const Complex& cx, const NodeLayout& layout, Placemen
         for (int a = 0; a < 3; ++a) p[3 * at[k] + a] = next[3 * k + a];
       });
     }
-    hold_groups(cx, members, shift, p);
+    if (round % kHoldEvery == kHoldEvery - 1 || round + 1 == rounds) hold_groups(cx, members, p);
   }
   // Back to the nodes' own numbering.
   auto out_of_slots = [&](const std::vector<Coord>& from, std::vector<int64_t>& out) {

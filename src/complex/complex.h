@@ -261,6 +261,7 @@ class Complex {
     __builtin_prefetch(&nodes_[c.value]);
     __builtin_prefetch(reinterpret_cast<const char*>(&nodes_[c.value] + 1) - 1);
     __builtin_prefetch(&cells_[c.value]);
+    if (has_centroids_) __builtin_prefetch(&group_of_[c.value], 1);  // apply_split's, scattered
   }
   void prefetch_neighbour_list(NodeId c) const {
     __builtin_prefetch(nodes_[c.value].nbrs.data());
