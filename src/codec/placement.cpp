@@ -574,13 +574,13 @@ std::vector<int64_t> place(const Complex& cx, const NodeLayout& layout, Placemen
     if (round % kHoldEvery == kHoldEvery - 1 || round + 1 == rounds) hold_groups(cx, members, p);
   }
   // Back to the nodes' own numbering.
-  auto out_of_slots = [&](const std::vector<Coord>& from, std::vector<int64_t>& out) {
+  auto by_node = [&](std::vector<int64_t>& out) {
     out.resize(3 * n);
     for (size_t i = 0; i < n; ++i)
-      for (int a = 0; a < 3; ++a) out[3 * i + a] = from[3 * size_t{layout.at(static_cast<uint32_t>(i))} + a];
+      for (int a = 0; a < 3; ++a) out[3 * i + a] = p[3 * size_t{layout.at(static_cast<uint32_t>(i))} + a];
   };
   if (outline != Outline::kKept) push_boundary(cx, layout, position_bits, lists, on_point, p);
-  if (taubin) out_of_slots(p, *taubin);
+  if (taubin) by_node(*taubin);
   if (mode == Placement::kThinPlate && !movable.empty()) {
     // The bending may move a node a quarter of its range either way from where Taubin's steps
     // left it: unbounded, it pushed a few coarse nodes of frag_115 to their cells' corners
@@ -595,7 +595,7 @@ std::vector<int64_t> place(const Complex& cx, const NodeLayout& layout, Placemen
     thin_plate(cx, layout, position_bits, lists, bend_lists(cx, layout, lists), lowest, highest, p);
   }
   std::vector<int64_t> placed;
-  out_of_slots(p, placed);
+  by_node(placed);
   return placed;
 }
 
