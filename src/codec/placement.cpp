@@ -440,6 +440,7 @@ GroupMembers group_members(const Complex& cx, const NodeLayout& layout) {
   if (cx.group_count() == 0) return m;
   // Groups in the order of their first node's slot, their nodes by slot: a hold then reads the
   // positions nearly in order (in the order groups were made, it took 6% of a prefix's decode).
+  // Every group has nodes (the two children that made it, or their descendants), so each gets a rank.
   std::vector<uint32_t> rank(cx.group_count(), UINT32_MAX);
   uint32_t ranked = 0;
   m.first.assign(cx.group_count() + 1, 0);
@@ -451,10 +452,7 @@ GroupMembers group_members(const Complex& cx, const NodeLayout& layout) {
   }
   for (size_t r = 0; r < cx.group_count(); ++r) m.first[r + 1] += m.first[r];
   m.group.resize(cx.group_count());
-  for (size_t g = 0; g < cx.group_count(); ++g)
-    if (rank[g] != UINT32_MAX) m.group[rank[g]] = static_cast<uint32_t>(g + 1);
-  m.first.resize(ranked + 1);
-  m.group.resize(ranked);
+  for (size_t g = 0; g < cx.group_count(); ++g) m.group[rank[g]] = static_cast<uint32_t>(g + 1);
   m.members.resize(m.first.back());
   std::vector<uint32_t> fill(m.first.begin(), m.first.end() - 1);
   for (size_t j = 0; j < cx.node_count(); ++j) {

@@ -181,9 +181,9 @@ void KdEncoder::choose_placement() {
   // painted sample and on the generated scalar sample and 20k sphere, whose levels the thin
   // plate renders better at 2–6 bpv (SSIM up to +0.007, +0.044, +0.022); the shading alone chose
   // Taubin on frag_115's colour-driven stream (SSIM −0.004 to −0.010) and on color.ply. Over 17
-  // meshes (the shared ones, the generated samples) the rule takes the placement that renders
-  // better on every one; it still misses the painted sample's colour-driven stream
-  // (docs/RESULTS.md §4, "Placement chosen by the shading too").
+  // meshes (the shared ones, the generated samples) the rule took the placement that renders
+  // better on every one with format 17; it missed the painted sample's colour-driven stream, and
+  // with format 18's groups cowHead's too (docs/RESULTS.md §4).
   constexpr double kShadingMargin = 0.92;
   if (header_.params.placement == Placement::kAuto)
     header_.params.placement = placement_error_[1] < placement_error_[0] ||
